@@ -1,0 +1,25 @@
+# One CMake project for everything built natively: the portable core, its C++ tests (ctest) and
+# its Python binding (built by scikit-build-core during `pip install`).
+cmake_minimum_required(VERSION 3.18)
+project(strapdown LANGUAGES CXX)
+
+option(STRAPDOWN_BUILD_TESTS "Build the C++ tests (ctest)" OFF)
+option(STRAPDOWN_BUILD_PYTHON "Build the Python binding" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+include(cmake/FindEigenFromCmeel.cmake)
+
+add_subdirectory(firmware/core)
+
+if(STRAPDOWN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/core)
+endif()
+
+if(STRAPDOWN_BUILD_PYTHON)
+  add_subdirectory(host/binding)
+endif()

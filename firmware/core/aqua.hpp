@@ -1,0 +1,60 @@
+// AQUA, the algebraic quaternion algorithm: attitude from one accelerometer and one
+// magnetometer sample, in closed form (Valenti, Dryanovski & Xiao, "Keeping a Good Attitude: A
+// Quaternion-Based Orientation Filter for IMUs and MARGs", Sensors 15(8):19302-19330, 2015).
+//
+//   q = q_mag ⊗ q_acc
+//
+// q_acc is the smallest rotation that turns the measured specific force onto the earth's up axis
+// (Valenti's eq. 25, with both branches a_z ≥ 0 and a_z < 0 so no attitude is singular); q_mag
+// is a rotation about the earth's vertical axis that turns the horizontal part of the levelled
+// magnetic field onto north (eq. 35, both branches). The magnetometer therefore acts on heading
+// only: a disturbed field can never tilt the solution.
+//
+// Frames: Valenti writes the global-to-local quaternion; Strapdown's q_EB is its conjugate, and
+// Strapdown's earth frame is ENU (north = +y) where Valenti's is x-north, so the heading branch
+// here aligns the field with +y. With that, q_EB = conj(q_LG,Valenti) up to a 90° heading offset.
+//
+// The Jacobians ∂q/∂a and ∂q/∂m (with respect to the raw, unnormalised vectors) are what the
+// AQUA Kalman filter uses to propagate sensor noise into its measurement covariance R_k
+// (Valenti et al., IEEE TIM 65(2):467-481, 2016, section IV-B).
+#pragma once
+
+#include "core/quaternion.hpp"
+
+namespace strapdown {
+
+template <typename Scalar> using Matrix43T = Eigen::Matrix<Scalar, 4, 3>;
+template <typename Scalar> using Matrix42T = Eigen::Matrix<Scalar, 4, 2>;
+
+enum class AquaStatus : unsigned char {
+    Ok = 0,
+    AccelerometerInvalid,  // not finite, or zero length: no attitude at all
+    MagnetometerInvalid,   // not finite, zero length, or (nearly) parallel to gravity: no heading
+};
+
+// Quaternion of the accelerometer alone (6D AQUA, eq. 25) from a *unit* specific-force vector.
+// Heading is arbitrary (a different one on each branch). Optionally returns ∂q_acc/∂â (4×3).
+template <typename Scalar>
+Vector4T<Scalar> accelerometerQuaternion(const Vector3T<Scalar>& aUnit, Matrix43T<Scalar>* jacobian = nullptr);
+
+// Heading quaternion (eq. 35 in ENU) from the levelled field l = R(q_acc) m. Only the direction
+// of (l_x, l_y) matters; it must not be zero. Optionally returns ∂q_mag/∂(l_x, l_y) (4×2).
+template <typename Scalar>
+Vector4T<Scalar> headingQuaternion(Scalar lx, Scalar ly, Matrix42T<Scalar>* jacobian = nullptr);
+
+// Smallest ratio |horizontal part of the levelled field| / |m| for which a heading is computed:
+// below it (field within ~0.6° of vertical) the heading is ill-conditioned and refused.
+template <typename Scalar> constexpr Scalar aquaMinimumHorizontalFieldRatio() { return Scalar(0.01); }
+
+// Full AQUA: q_EB from raw accelerometer (any unit) and magnetometer (any unit) samples.
+// On MagnetometerInvalid `q` is still written with the accelerometer-only quaternion.
+// When non-null, dqdAcc/dqdMag receive ∂q/∂a and ∂q/∂m (4×3 each) for the raw vectors.
+template <typename Scalar>
+AquaStatus aqua9D(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, Vector4T<Scalar>& q,
+                  Matrix43T<Scalar>* dqdAcc = nullptr, Matrix43T<Scalar>* dqdMag = nullptr);
+
+// Accelerometer-only AQUA from a raw accelerometer sample; optional ∂q/∂a (4×3).
+template <typename Scalar>
+AquaStatus aqua6D(const Vector3T<Scalar>& acc, Vector4T<Scalar>& q, Matrix43T<Scalar>* dqdAcc = nullptr);
+
+}  // namespace strapdown

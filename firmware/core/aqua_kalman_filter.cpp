@@ -1,0 +1,195 @@
+#include "core/aqua_kalman_filter.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace strapdown {
+namespace {
+
+// The quaternion's norm direction is not an attitude: AQUA's Jacobians and Q_k have no
+// component along q, so P would become singular there. Small isotropic floors on Q_k and R_k keep
+// P and P + R_k positive definite (and well conditioned in float) without touching the tangent
+// directions noticeably: 1e-7 in R is an attitude noise of 0.04°.
+template <typename S> constexpr S processNoiseFloor() { return S(1e-10); }
+template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
+
+template <typename S> bool allFinite(const Vector3T<S>& v) {
+    return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
+}
+
+template <typename S> Matrix4T<S> symmetrised(const Matrix4T<S>& m) { return (m + m.transpose()) * S(0.5); }
+
+}  // namespace
+
+template <typename S>
+AquaKalmanFilterT<S>::AquaKalmanFilterT(const AquaKalmanFilterParameters& parameters) {
+    setParameters(parameters);
+    reset();
+}
+
+template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanFilterParameters& p) {
+    parameters_ = p;
+    coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
+    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
+    coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
+    coefficients_.inverseDeviationScaleSquared =
+        p.accelerationDeviationScale > 0.0f
+            ? S(1) / (S(p.accelerationDeviationScale) * S(p.accelerationDeviationScale))
+            : S(0);
+    coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
+}
+
+template <typename S> void AquaKalmanFilterT<S>::reset() {
+    state_.q = quat::identity<S>();
+    state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
+    state_.initialized = false;
+    state_.flags = 0;
+}
+
+template <typename S> bool AquaKalmanFilterT<S>::setQuaternion(const Vector4& q) {
+    const S norm = q.norm();
+    if (!std::isfinite(norm) || !(norm > S(0))) return false;
+    state_.q = q / norm;
+    state_.initialized = true;
+    return true;
+}
+
+template <typename S>
+uint16_t AquaKalmanFilterT<S>::update(const Vector3& gyr, const Vector3& acc, const Vector3& mag, S dt) {
+    return step(gyr, acc, &mag, dt);
+}
+
+template <typename S> uint16_t AquaKalmanFilterT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
+    return step(gyr, acc, nullptr, dt);
+}
+
+template <typename S> bool AquaKalmanFilterT<S>::accelerometerUsable(const Vector3& acc) const {
+    if (!allFinite(acc)) return false;
+    const S norm = acc.norm();
+    return norm >= S(parameters_.minimumAcceleration) && norm <= S(parameters_.maximumAcceleration);
+}
+
+template <typename S> bool AquaKalmanFilterT<S>::magnetometerUsable(const Vector3& mag) const {
+    if (!allFinite(mag)) return false;
+    const S norm = mag.norm();
+    return norm >= S(parameters_.minimumMagneticField) && norm <= S(parameters_.maximumMagneticField);
+}
+
+template <typename S>
+uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
+    uint16_t flags = 0;
+    const bool accOk = accelerometerUsable(acc);
+    if (!accOk) flags |= kFlagAccelerometerRejected;
+    const Vector3* usableMag = mag;
+    if (mag == nullptr) {
+        flags |= kFlagMagnetometerAbsent;
+    } else if (!magnetometerUsable(*mag)) {
+        flags |= kFlagMagnetometerRejected;
+        usableMag = nullptr;
+    }
+
+    if (!state_.initialized) {
+        if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
+        state_.flags = flags;
+        return flags;
+    }
+
+    const bool dtOk = std::isfinite(dt) && dt > S(0) && dt <= S(parameters_.maximumTimeStep);
+    const bool gyrOk = allFinite(gyr) && gyr.norm() <= S(parameters_.maximumAngularRate);
+    if (!dtOk) flags |= kFlagTimeStepRejected;
+    if (!gyrOk) flags |= kFlagGyroscopeRejected;
+    if (dtOk && gyrOk) predict(gyr, dt);
+
+    if (accOk) {
+        Vector4 z;
+        Matrix43T<S> dzda, dzdm;
+        S magVariance = coefficients_.magnetometerVariance;
+        Vector3 field;
+        bool haveField = false;
+        if (usableMag != nullptr) {
+            const AquaStatus status = aqua9D<S>(acc, *usableMag, z, &dzda, &dzdm);
+            if (status == AquaStatus::Ok) {
+                haveField = true;
+            } else {
+                flags |= kFlagMagnetometerDegenerate;
+            }
+        }
+        if (!haveField) {
+            // 6D: the predicted north in the body frame stands in for the field (header comment).
+            field = quat::toRotationMatrix<S>(state_.q).transpose() * Vector3::UnitY();
+            magVariance = coefficients_.headingVariance6D;
+            haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
+        }
+        if (haveField) {
+            if (z.dot(state_.q) < S(0)) {
+                z = -z;
+                dzda = -dzda;
+                dzdm = -dzdm;
+            }
+            S accVariance = coefficients_.accelerometerVariance;
+            if (coefficients_.inverseDeviationScaleSquared > S(0)) {
+                const S deviation = acc.norm() - S(parameters_.gravity);
+                accVariance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
+            }
+            Matrix4 R = accVariance * dzda * dzda.transpose() + magVariance * dzdm * dzdm.transpose();
+            R.diagonal().array() += measurementNoiseFloor<S>();
+            if (!correct(z, R)) flags |= kFlagCorrectionSkipped;
+        } else {
+            flags |= kFlagCorrectionSkipped;
+        }
+    }
+
+    if (!state_.q.allFinite() || !state_.P.allFinite()) {
+        // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
+        flags |= kFlagNumericalReset;
+        reset();
+        if (accOk) initialise(acc, usableMag);
+    }
+    if (state_.initialized) flags |= kFlagInitialized;
+    state_.flags = flags;
+    return flags;
+}
+
+template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
+    // Eq. 5: q⁻ = q ⊗ exp(ω Δt / 2) = [exp(ω Δt / 2)]_R q; the exact transition is orthogonal.
+    const Matrix4 A = quat::rightMatrix<S>(quat::fromRotationVector<S>(gyr * dt));
+    state_.q = (A * state_.q).normalized();
+    // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I.
+    const Eigen::Matrix<S, 4, 3> xi = quat::leftMatrix<S>(state_.q).template rightCols<3>();
+    const S halfDt = dt / S(2);
+    Matrix4 Q = (halfDt * halfDt * coefficients_.gyroscopeVariance) * (xi * xi.transpose());
+    Q.diagonal().array() += processNoiseFloor<S>();
+    state_.P = symmetrised<S>(A * state_.P * A.transpose() + Q);
+}
+
+template <typename S> bool AquaKalmanFilterT<S>::correct(const Vector4& z, const Matrix4& R) {
+    // Eq. 7 with C_k = I: K = P (P + R)⁻¹, i.e. Kᵀ = (P + R)⁻¹ P for symmetric P and R.
+    const Eigen::LLT<Matrix4> innovation(state_.P + R);
+    if (innovation.info() != Eigen::Success) return false;
+    const Matrix4 K = innovation.solve(state_.P).transpose();
+    // Eq. 8, then back onto the unit sphere.
+    const Vector4 q = state_.q + K * (z - state_.q);
+    const S norm = q.norm();
+    if (!std::isfinite(norm) || !(norm > S(0))) return false;
+    state_.q = q / norm;
+    // Eq. 9 in Joseph form.
+    const Matrix4 IminusK = Matrix4::Identity() - K;
+    state_.P = symmetrised<S>(IminusK * state_.P * IminusK.transpose() + K * R * K.transpose());
+    return true;
+}
+
+template <typename S> bool AquaKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
+    Vector4 q;
+    AquaStatus status = AquaStatus::MagnetometerInvalid;
+    if (mag != nullptr) status = aqua9D<S>(acc, *mag, q);
+    if (status != AquaStatus::Ok && aqua6D<S>(acc, q) != AquaStatus::Ok) return false;
+    state_.q = q;
+    state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
+    state_.initialized = true;
+    return true;
+}
+
+template class AquaKalmanFilterT<float>;
+template class AquaKalmanFilterT<double>;
+
+}  // namespace strapdown

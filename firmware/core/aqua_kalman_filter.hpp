@@ -1,0 +1,113 @@
+// AQUA-KF: the linear Kalman filter on the attitude quaternion with AQUA as its measurement
+// (Valenti, Dryanovski & Xiao, "A Linear Kalman Filter for MARG Orientation Estimation Using the
+// Algebraic Quaternion Algorithm", IEEE TIM 65(2):467-481, 2016; the seed's eqs. 5-9).
+//
+//   state        x_k = q_EB (Hamilton, w x y z, body → ENU earth; see quaternion.hpp)
+//   prediction   x⁻ = A_k x⁺                          (eq. 5)  A_k = [exp(ω Δt / 2)]_R, exact
+//                P⁻ = A_k P⁺ A_kᵀ + Q_k               (eq. 6)  Q_k = (Δt/2)² Ξ(q) Σ_ω Ξ(q)ᵀ
+//   measurement  z_k = AQUA(a, m), C_k = I, sign chosen so that z_k · x⁻ ≥ 0 (q and −q are one attitude)
+//                R_k = J_a Σ_a J_aᵀ + J_m Σ_m J_mᵀ    (sensor noise through the AQUA Jacobians)
+//   correction   K = P⁻ (P⁻ + R_k)⁻¹                  (eq. 7)
+//                x⁺ = x⁻ + K (z_k − x⁻)               (eq. 8), then normalised
+//                P⁺ = (I − K) P⁻ (I − K)ᵀ + K R_k Kᵀ  (eq. 9 in Joseph form, kept SPD), symmetrised
+//
+// Without a magnetometer (6D), the measurement is AQUA with a pseudo field: the predicted north
+// direction in the body frame. The correction then levels the attitude and leaves the heading to
+// the gyroscope, whose uncertainty grows in P.
+//
+// An accelerometer far from 1 g carries little attitude information (linear acceleration, taps,
+// vibration): Σ_a is inflated by (1 + (Δ/δ_a)²), Δ = | |a| − g |, a soft version of the adaptive
+// gain of Valenti et al. 2015 (Sensors 15(8), section 5.1).
+//
+// Rules kept on every step: no input that is not finite, not positive or out of range enters the
+// state (the step is skipped and a flag says why, estimator_flags.hpp); |q| = 1; P symmetric
+// positive definite. No heap, no exceptions; Scalar = float on devices, double for reference.
+#pragma once
+
+#include <cstdint>
+
+#include "core/aqua.hpp"
+#include "core/estimator_flags.hpp"
+#include "core/quaternion.hpp"
+
+namespace strapdown {
+
+// Settings, plain floats so the firmware can store them and the host can set them one by one.
+struct AquaKalmanFilterParameters {
+    float gyroscopeNoise = 0.004f;            // σ_ω, rad/s: white noise of one gyroscope sample
+    float accelerometerNoise = 0.08f;         // σ_a, m/s²: noise of one accelerometer sample
+    float magnetometerNoise = 0.8f;           // σ_m, µT: noise of one magnetometer sample
+    float accelerationDeviationScale = 0.5f;  // δ_a, m/s²: Σ_a grows by (1 + (Δ/δ_a)²); 0 = off
+    float gravity = 9.80665f;                 // g, m/s²: the norm a still accelerometer reads
+    float headingNoise6D = 0.05f;             // σ of the 6D pseudo field (unit vector, ≈ rad)
+    float initialCovariance = 0.01f;          // P₀ = this · I at initialisation (quaternion units²)
+    float maximumAngularRate = 40.0f;         // rad/s: faster ω is rejected (2000 °/s is 34.9 rad/s)
+    float minimumAcceleration = 0.5f;         // m/s²: a shorter a (free fall) gives no correction
+    float maximumAcceleration = 320.0f;       // m/s²: beyond ±32 g the sample is rejected
+    float minimumMagneticField = 1.0f;        // µT: a shorter m gives a 6D correction
+    float maximumMagneticField = 5000.0f;     // µT: beyond the largest MEMS range, rejected
+    float maximumTimeStep = 1.0f;             // s: a longer Δt is rejected (the link stalled)
+};
+
+template <typename Scalar> class AquaKalmanFilterT {
+public:
+    using Vector3 = Vector3T<Scalar>;
+    using Vector4 = Vector4T<Scalar>;
+    using Matrix4 = Matrix4T<Scalar>;
+
+    explicit AquaKalmanFilterT(const AquaKalmanFilterParameters& parameters = AquaKalmanFilterParameters());
+
+    // Takes effect from the next step; the state is kept.
+    void setParameters(const AquaKalmanFilterParameters& parameters);
+    const AquaKalmanFilterParameters& parameters() const { return parameters_; }
+
+    // 9D step: ω [rad/s], a [m/s²], m [µT], Δt [s]. Returns the step's flags.
+    uint16_t update(const Vector3& gyr, const Vector3& acc, const Vector3& mag, Scalar dt);
+    // 6D step (no magnetometer).
+    uint16_t update(const Vector3& gyr, const Vector3& acc, Scalar dt);
+
+    // Forget the attitude; the next valid accelerometer (and magnetometer) sample re-initialises it.
+    void reset();
+    // Sets the attitude (normalised); keeps P. Refused (returns false) when q is not finite or zero.
+    bool setQuaternion(const Vector4& q);
+
+    bool initialized() const { return state_.initialized; }
+    const Vector4& quaternion() const { return state_.q; }
+    Vector3 eulerAngles() const { return quat::toEulerZYX<Scalar>(state_.q); }  // (roll, pitch, yaw), rad
+    const Matrix4& covariance() const { return state_.P; }
+    uint16_t flags() const { return state_.flags; }
+
+private:
+    // Derived from the parameters once, not on every step.
+    struct Coefficients {
+        Scalar gyroscopeVariance;
+        Scalar accelerometerVariance;
+        Scalar magnetometerVariance;
+        Scalar inverseDeviationScaleSquared;  // 1/δ_a², 0 when off
+        Scalar headingVariance6D;
+    };
+    struct State {
+        Vector4 q;
+        Matrix4 P;
+        bool initialized;
+        uint16_t flags;
+    };
+
+    uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
+    bool accelerometerUsable(const Vector3& acc) const;
+    bool magnetometerUsable(const Vector3& mag) const;
+    void predict(const Vector3& gyr, Scalar dt);
+    bool correct(const Vector4& z, const Matrix4& R);
+    bool initialise(const Vector3& acc, const Vector3* mag);
+
+    AquaKalmanFilterParameters parameters_;
+    Coefficients coefficients_;
+    State state_;
+};
+
+using AquaKalmanFilter = AquaKalmanFilterT<float>;
+
+extern template class AquaKalmanFilterT<float>;
+extern template class AquaKalmanFilterT<double>;
+
+}  // namespace strapdown

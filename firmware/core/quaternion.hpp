@@ -1,0 +1,124 @@
+// Quaternion helpers on plain Eigen vectors.
+//
+// Convention, used everywhere in Strapdown (firmware, binding, host):
+//   * Hamilton quaternions, scalar first: q = (w, x, y, z), stored as an Eigen 4-vector.
+//   * An attitude quaternion q_EB rotates vectors from the body frame B (the IMU board's axes)
+//     into the earth frame E:  v_E = q ⊗ (0, v_B) ⊗ q*,  i.e.  v_E = R(q) v_B.
+//   * Earth frame E is East-North-Up (ENU), with "north" the horizontal magnetic north.
+//     MAVLink's NED/FRD frames are converted at the protocol edge, never here.
+//   * Units: rad, rad/s, m/s², µT, s.
+//
+// Eigen::Quaternion stores (x, y, z, w) and its coefficient order is a classic source of bugs, so
+// the core uses Vector4 with an explicit (w, x, y, z) layout and these few free functions.
+#pragma once
+
+#include <Eigen/Core>
+#include <cmath>
+
+namespace strapdown {
+
+template <typename Scalar> using Vector3T = Eigen::Matrix<Scalar, 3, 1>;
+template <typename Scalar> using Vector4T = Eigen::Matrix<Scalar, 4, 1>;
+template <typename Scalar> using Matrix3T = Eigen::Matrix<Scalar, 3, 3>;
+template <typename Scalar> using Matrix4T = Eigen::Matrix<Scalar, 4, 4>;
+
+namespace quat {
+
+template <typename S> inline Vector4T<S> identity() { return Vector4T<S>(S(1), S(0), S(0), S(0)); }
+
+template <typename S> inline Vector4T<S> conjugate(const Vector4T<S>& q) {
+    return Vector4T<S>(q(0), -q(1), -q(2), -q(3));
+}
+
+// Hamilton product p ⊗ q.
+template <typename S> inline Vector4T<S> multiply(const Vector4T<S>& p, const Vector4T<S>& q) {
+    return Vector4T<S>(p(0) * q(0) - p(1) * q(1) - p(2) * q(2) - p(3) * q(3),
+                       p(0) * q(1) + p(1) * q(0) + p(2) * q(3) - p(3) * q(2),
+                       p(0) * q(2) - p(1) * q(3) + p(2) * q(0) + p(3) * q(1),
+                       p(0) * q(3) + p(1) * q(2) - p(2) * q(1) + p(3) * q(0));
+}
+
+// [p]_L such that p ⊗ q = [p]_L q.
+template <typename S> inline Matrix4T<S> leftMatrix(const Vector4T<S>& p) {
+    Matrix4T<S> m;
+    m << p(0), -p(1), -p(2), -p(3),
+         p(1),  p(0), -p(3),  p(2),
+         p(2),  p(3),  p(0), -p(1),
+         p(3), -p(2),  p(1),  p(0);
+    return m;
+}
+
+// [q]_R such that p ⊗ q = [q]_R p.
+template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
+    Matrix4T<S> m;
+    m << q(0), -q(1), -q(2), -q(3),
+         q(1),  q(0),  q(3), -q(2),
+         q(2), -q(3),  q(0),  q(1),
+         q(3),  q(2), -q(1),  q(0);
+    return m;
+}
+
+// R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB.
+template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
+    const S w = q(0), x = q(1), y = q(2), z = q(3);
+    Matrix3T<S> r;
+    r << S(1) - S(2) * (y * y + z * z), S(2) * (x * y - w * z), S(2) * (x * z + w * y),
+         S(2) * (x * y + w * z), S(1) - S(2) * (x * x + z * z), S(2) * (y * z - w * x),
+         S(2) * (x * z - w * y), S(2) * (y * z + w * x), S(1) - S(2) * (x * x + y * y);
+    return r;
+}
+
+// v_E = R(q) v_B.
+template <typename S> inline Vector3T<S> rotate(const Vector4T<S>& q, const Vector3T<S>& v) {
+    return toRotationMatrix(q) * v;
+}
+
+// Rotation by `angle` [rad] about the unit vector `axis`.
+template <typename S> inline Vector4T<S> fromAxisAngle(const Vector3T<S>& axis, S angle) {
+    const S h = angle / S(2);
+    const S s = std::sin(h);
+    return Vector4T<S>(std::cos(h), axis(0) * s, axis(1) * s, axis(2) * s);
+}
+
+// exp of the pure quaternion (0, θ/2): the rotation by the rotation vector θ [rad].
+template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& theta) {
+    const S angle = theta.norm();
+    if (angle < S(1e-6)) {
+        // Second-order series keeps |q| = 1 to rounding for tiny angles.
+        const Vector3T<S> h = theta / S(2);
+        return Vector4T<S>(S(1) - h.squaredNorm() / S(2), h(0), h(1), h(2)).normalized();
+    }
+    return fromAxisAngle<S>(theta / angle, angle);
+}
+
+// Rotation angle of q in [0, π] [rad].
+template <typename S> inline S angle(const Vector4T<S>& q) {
+    using std::abs;
+    using std::atan2;
+    return S(2) * atan2(q.template tail<3>().norm(), abs(q(0)));
+}
+
+// Tait-Bryan angles (roll φ about x, pitch θ about y, yaw ψ about z), intrinsic z-y'-x'':
+// R(q) = Rz(ψ) Ry(θ) Rx(φ). With q = q_EB in ENU, ψ is measured counter-clockwise from east.
+// Returned as (roll, pitch, yaw) [rad]; pitch is clamped to ±π/2 at gimbal lock.
+template <typename S> inline Vector3T<S> toEulerZYX(const Vector4T<S>& q) {
+    const S w = q(0), x = q(1), y = q(2), z = q(3);
+    const S roll = std::atan2(S(2) * (w * x + y * z), S(1) - S(2) * (x * x + y * y));
+    S sinPitch = S(2) * (w * y - z * x);
+    if (sinPitch > S(1)) sinPitch = S(1);
+    if (sinPitch < S(-1)) sinPitch = S(-1);
+    const S pitch = std::asin(sinPitch);
+    const S yaw = std::atan2(S(2) * (w * z + x * y), S(1) - S(2) * (y * y + z * z));
+    return Vector3T<S>(roll, pitch, yaw);
+}
+
+// Inverse of toEulerZYX.
+template <typename S> inline Vector4T<S> fromEulerZYX(S roll, S pitch, S yaw) {
+    const Vector4T<S> qx = fromAxisAngle<S>(Vector3T<S>::UnitX(), roll);
+    const Vector4T<S> qy = fromAxisAngle<S>(Vector3T<S>::UnitY(), pitch);
+    const Vector4T<S> qz = fromAxisAngle<S>(Vector3T<S>::UnitZ(), yaw);
+    return multiply<S>(qz, multiply<S>(qy, qx));
+}
+
+}  // namespace quat
+}  // namespace strapdown

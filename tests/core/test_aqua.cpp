@@ -1,0 +1,151 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/aqua.hpp"
+#include "test_support.hpp"
+
+using namespace strapdown;
+using namespace strapdown_test;
+
+namespace {
+
+// Central-difference Jacobian of f: R³ → R⁴ at x.
+template <typename F> Eigen::Matrix<double, 4, 3> numericJacobian(F f, const Vec3& x, double h) {
+    Eigen::Matrix<double, 4, 3> j;
+    for (int c = 0; c < 3; ++c) {
+        Vec3 xp = x, xm = x;
+        xp(c) += h;
+        xm(c) -= h;
+        j.col(c) = (f(xp) - f(xm)) / (2 * h);
+    }
+    return j;
+}
+
+Vec4 aquaOf(const Vec3& acc, const Vec3& mag) {
+    Vec4 q;
+    REQUIRE(aqua9D<double>(acc, mag, q) == AquaStatus::Ok);
+    return q;
+}
+
+}  // namespace
+
+TEST_CASE("AQUA returns the exact attitude of static poses over the whole sphere") {
+    int poses = 0;
+    for (double roll = -180; roll <= 180; roll += 22.5)
+        for (double pitch = -89; pitch <= 89; pitch += 17.8)
+            for (double yaw = -180; yaw < 180; yaw += 30) {
+                const Vec4 truth = quat::fromEulerZYX<double>(roll * kDeg, pitch * kDeg, yaw * kDeg);
+                const Vec4 q = aquaOf(bodyAccelerometer(truth), bodyMagnetometer(truth));
+                CHECK(q.norm() == doctest::Approx(1.0).epsilon(1e-12));
+                CHECK(attitudeError(q, truth) < 1e-7);
+                ++poses;
+            }
+    CHECK(poses > 1000);
+}
+
+TEST_CASE("AQUA at its branch boundaries: a_z = 0, a_z = −1, and the heading branch l_y = 0") {
+    // Upside down (a_z = −1 exactly) at several headings.
+    for (double yaw : {0.0, 45.0, 90.0, 180.0, -135.0}) {
+        const Vec4 truth = quat::fromEulerZYX<double>(kPi, 0.0, yaw * kDeg);
+        const Vec3 acc = bodyAccelerometer(truth);
+        CHECK(acc(2) == doctest::Approx(-kGravity));
+        CHECK(attitudeError(aquaOf(acc, bodyMagnetometer(truth)), truth) < 1e-9);
+    }
+    // a_z crossing zero (roll ±90°) from both sides gives the same, exact attitude.
+    for (double eps : {-1e-9, 0.0, 1e-9}) {
+        const Vec4 truth = quat::fromEulerZYX<double>(kPi / 2 + eps, 0.2, 1.0);
+        CHECK(attitudeError(aquaOf(bodyAccelerometer(truth), bodyMagnetometer(truth)), truth) < 1e-7);
+    }
+    // Headings where the levelled field lies on the l_y = 0 boundary (yaw ±90°) and just beside it.
+    for (double yaw : {90.0, -90.0, 90.0 + 1e-7, -90.0 - 1e-7, 180.0, -180.0}) {
+        const Vec4 truth = quat::fromEulerZYX<double>(0.1, -0.3, yaw * kDeg);
+        CHECK(attitudeError(aquaOf(bodyAccelerometer(truth), bodyMagnetometer(truth)), truth) < 1e-7);
+    }
+}
+
+TEST_CASE("both accelerometer branches rotate the measured specific force onto up") {
+    for (double az : {1.0, 0.5, 1e-12, 0.0, -1e-12, -0.5, -1.0}) {
+        const double h = std::sqrt(1 - az * az);
+        const Vec3 a(0.6 * h, -0.8 * h, az);
+        const Vec4 q = accelerometerQuaternion<double>(a);
+        CHECK((quat::rotate<double>(q, a) - Vec3::UnitZ()).norm() < 1e-12);
+    }
+}
+
+TEST_CASE("6D AQUA levels the body but leaves heading to the branch") {
+    const Vec4 truth = quat::fromEulerZYX<double>(0.4, -0.2, 1.3);
+    Vec4 q;
+    REQUIRE(aqua6D<double>(bodyAccelerometer(truth), q) == AquaStatus::Ok);
+    const Vec3 upInBody = quat::toRotationMatrix<double>(truth).transpose() * Vec3::UnitZ();
+    CHECK((quat::rotate<double>(q, upInBody) - Vec3::UnitZ()).norm() < 1e-12);
+}
+
+TEST_CASE("the magnetometer changes heading only, never inclination") {
+    const Vec4 truth = quat::fromEulerZYX<double>(0.5, 0.3, -0.7);
+    const Vec3 acc = bodyAccelerometer(truth);
+    const Vec3 upInBody = acc.normalized();
+    for (const Vec3& disturbance : {Vec3(30, 0, 0), Vec3(0, -50, 10), Vec3(5, 5, 80)}) {
+        const Vec4 q = aquaOf(acc, bodyMagnetometer(truth) + disturbance);
+        CHECK((quat::rotate<double>(q, upInBody) - Vec3::UnitZ()).norm() < 1e-12);
+    }
+}
+
+TEST_CASE("AQUA Jacobians equal finite differences, on both branches of both factors") {
+    int checked = 0;
+    for (double roll : {10.0, 80.0, 100.0, 170.0, -120.0})
+        for (double yaw : {-150.0, -60.0, 20.0, 100.0}) {
+            const Vec4 truth = quat::fromEulerZYX<double>(roll * kDeg, 0.3, yaw * kDeg);
+            const Vec3 acc = bodyAccelerometer(truth) + Vec3(0.3, -0.2, 0.1);
+            const Vec3 mag = bodyMagnetometer(truth) + Vec3(-2.0, 1.0, 3.0);
+            Vec4 q;
+            Matrix43T<double> dqda, dqdm;
+            REQUIRE(aqua9D<double>(acc, mag, q, &dqda, &dqdm) == AquaStatus::Ok);
+            const auto fa = [&](const Vec3& a) {
+                Vec4 r;
+                aqua9D<double>(a, mag, r);
+                return Vec4(r.dot(q) < 0 ? -r : r);
+            };
+            const auto fm = [&](const Vec3& m) {
+                Vec4 r;
+                aqua9D<double>(acc, m, r);
+                return Vec4(r.dot(q) < 0 ? -r : r);
+            };
+            const auto na = numericJacobian(fa, acc, 1e-6);
+            const auto nm = numericJacobian(fm, mag, 1e-5);
+            CHECK((dqda - na).norm() < 1e-7 * (1 + na.norm()));
+            CHECK((dqdm - nm).norm() < 1e-7 * (1 + nm.norm()));
+            // A radial change of either vector does not move the quaternion.
+            CHECK((dqda * acc).norm() < 1e-12);
+            CHECK((dqdm * mag).norm() < 1e-12);
+            ++checked;
+        }
+    CHECK(checked == 20);
+}
+
+TEST_CASE("AQUA refuses what carries no attitude") {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    Vec4 q(7, 7, 7, 7);
+    CHECK(aqua9D<double>(Vec3(nan, 0, 9.8), Vec3(0, 20, -40), q) == AquaStatus::AccelerometerInvalid);
+    CHECK(aqua9D<double>(Vec3(0, 0, 0), Vec3(0, 20, -40), q) == AquaStatus::AccelerometerInvalid);
+    CHECK(aqua6D<double>(Vec3(inf, 0, 0), q) == AquaStatus::AccelerometerInvalid);
+    CHECK(q == Vec4(7, 7, 7, 7));  // untouched on failure
+
+    // No heading from a bad field, or from a field parallel to gravity, but the tilt is returned.
+    const Vec3 level(0, 0, kGravity);
+    CHECK(aqua9D<double>(level, Vec3(0, 0, 0), q) == AquaStatus::MagnetometerInvalid);
+    CHECK((quat::rotate<double>(q, Vec3::UnitZ()) - Vec3::UnitZ()).norm() < 1e-12);
+    CHECK(aqua9D<double>(level, Vec3(nan, 1, 1), q) == AquaStatus::MagnetometerInvalid);
+    CHECK(aqua9D<double>(level, Vec3(0.0001, 0, -50), q) == AquaStatus::MagnetometerInvalid);
+    CHECK(aqua9D<double>(level, Vec3(1.0, 0, -50), q) == AquaStatus::Ok);  // 1.1°: still a heading
+}
+
+TEST_CASE("AQUA in float agrees with double") {
+    const Vec4 truth = quat::fromEulerZYX<double>(2.5, -0.4, 0.9);
+    const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
+    Vector4T<float> qf;
+    REQUIRE(aqua9D<float>(acc.cast<float>(), mag.cast<float>(), qf) == AquaStatus::Ok);
+    CHECK(attitudeError(qf.cast<double>(), truth) < 1e-5);
+}

@@ -1,0 +1,234 @@
+#include <doctest/doctest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <cstdlib>
+#include <random>
+
+#include "allocation_counter.hpp"
+#include "core/aqua_kalman_filter.hpp"
+#include "test_support.hpp"
+
+using namespace strapdown;
+using namespace strapdown_test;
+
+namespace {
+
+using FilterD = AquaKalmanFilterT<double>;
+using FilterF = AquaKalmanFilterT<float>;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+template <typename M> double smallestEigenvalue(const M& p) {
+    const Eigen::Matrix4d pd = p.template cast<double>();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(pd);
+    return solver.eigenvalues().minCoeff();
+}
+
+struct Noise {
+    std::mt19937 rng{12345};
+    std::normal_distribution<double> n{0.0, 1.0};
+    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
+};
+
+}  // namespace
+
+TEST_CASE("initialises from the first valid AQUA solution") {
+    FilterD f;
+    CHECK_FALSE(f.initialized());
+    const Vec4 truth = quat::fromEulerZYX<double>(0.3, -0.2, 2.0);
+    uint16_t flags = f.update(Vec3::Zero(), Vec3(kNaN, 0, 0), bodyMagnetometer(truth), 0.01);
+    CHECK_FALSE(f.initialized());
+    CHECK((flags & kFlagAccelerometerRejected) != 0);
+    flags = f.update(Vec3::Zero(), bodyAccelerometer(truth), bodyMagnetometer(truth), 0.01);
+    CHECK(f.initialized());
+    CHECK((flags & kFlagInitializedNow) != 0);
+    CHECK(attitudeError(f.quaternion(), truth) < 1e-9);
+}
+
+TEST_CASE("prediction alone integrates a constant rate to the analytic quaternion") {
+    FilterD f;
+    const Vec4 q0 = quat::fromEulerZYX<double>(0.2, 0.1, -0.4);
+    f.setQuaternion(q0);
+    const Vec3 omega(0.3, -1.1, 0.7);  // rad/s, body frame
+    const double dt = 0.005;
+    const int steps = 2000;
+    for (int i = 0; i < steps; ++i) {
+        // No accelerometer: the correction is skipped, so this is pure eq. 5.
+        const uint16_t flags = f.update(omega, Vec3(kNaN, kNaN, kNaN), dt);
+        REQUIRE((flags & kFlagAccelerometerRejected) != 0);
+    }
+    const double t = steps * dt;
+    const Vec4 analytic = quat::multiply<double>(q0, quat::fromAxisAngle<double>(omega.normalized(), omega.norm() * t));
+    CHECK(attitudeError(f.quaternion(), analytic) < 1e-9);
+}
+
+TEST_CASE("a constant-rate rotation with consistent measurements is tracked exactly") {
+    FilterD f;
+    const Vec4 q0 = quat::fromEulerZYX<double>(-0.5, 0.3, 1.0);
+    const Vec3 omega(0.8, 0.2, -0.5);
+    const double dt = 1.0 / 285.7;
+    double worst = 0;
+    for (int i = 0; i <= 3000; ++i) {
+        const Vec4 truth = quat::multiply<double>(q0, quat::fromRotationVector<double>(omega * (i * dt)));
+        f.update(omega, bodyAccelerometer(truth), bodyMagnetometer(truth), dt);
+        worst = std::max(worst, attitudeError(f.quaternion(), truth));
+    }
+    CHECK(worst < 1e-6);
+}
+
+TEST_CASE("converges from a wrong start (9D) and levels from a wrong start (6D)") {
+    Noise noise;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.4, -0.6, 2.2);
+    const Vec4 wrong = quat::fromEulerZYX<double>(-0.3, 0.5, -1.0);  // ~150° away
+    REQUIRE(attitudeError(wrong, truth) > 2.0);
+    const double dt = 0.005;
+
+    FilterD f9;
+    f9.setQuaternion(wrong);
+    for (int i = 0; i < 4000; ++i)
+        f9.update(noise.vec(0.004), bodyAccelerometer(truth) + noise.vec(0.05), bodyMagnetometer(truth) + noise.vec(0.5), dt);
+    CHECK(attitudeError(f9.quaternion(), truth) < 1.0 * kDeg);
+
+    FilterD f6;
+    f6.setQuaternion(wrong);
+    for (int i = 0; i < 4000; ++i) f6.update(noise.vec(0.004), bodyAccelerometer(truth) + noise.vec(0.05), dt);
+    const Vec3 upInBody = bodyAccelerometer(truth).normalized();
+    const Vec3 upEstimated = quat::rotate<double>(f6.quaternion(), upInBody);
+    CHECK(std::acos(std::min(1.0, upEstimated(2))) < 1.0 * kDeg);  // inclination correct
+}
+
+TEST_CASE("6D heading follows the gyroscope and is not pulled by the accelerometer") {
+    FilterD f;
+    const Vec4 start = quat::fromEulerZYX<double>(0.0, 0.0, 1.0);
+    f.setQuaternion(start);
+    const double dt = 0.005;
+    // Static, level: heading must stay exactly where it started.
+    for (int i = 0; i < 2000; ++i) f.update(Vec3::Zero(), bodyAccelerometer(start), dt);
+    CHECK(quat::toEulerZYX<double>(f.quaternion())(2) == doctest::Approx(1.0).epsilon(1e-9));
+    // Yaw at 0.5 rad/s for 2 s: heading advances by 1 rad.
+    for (int i = 0; i < 400; ++i) f.update(Vec3(0, 0, 0.5), bodyAccelerometer(start), dt);
+    CHECK(quat::toEulerZYX<double>(f.quaternion())(2) == doctest::Approx(2.0).epsilon(1e-6));
+    CHECK((f.flags() & kFlagMagnetometerAbsent) != 0);
+}
+
+TEST_CASE("bad inputs never enter the state and are flagged") {
+    FilterD f;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.1, 0.2, 0.3);
+    const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
+    f.update(Vec3::Zero(), acc, mag, 0.01);
+    REQUIRE(f.initialized());
+    const Vec4 before = f.quaternion();
+
+    struct Case {
+        Vec3 gyr, acc, mag;
+        double dt;
+        uint16_t expected;
+    };
+    const Case cases[] = {
+        {Vec3(kNaN, 0, 0), acc, mag, 0.01, kFlagGyroscopeRejected},
+        {Vec3(100, 0, 0), acc, mag, 0.01, kFlagGyroscopeRejected},  // 5700 °/s: out of range
+        {Vec3(0.5, 0, 0), acc, mag, kNaN, kFlagTimeStepRejected},
+        {Vec3(0.5, 0, 0), acc, mag, -0.01, kFlagTimeStepRejected},
+        {Vec3(0.5, 0, 0), acc, mag, 0.0, kFlagTimeStepRejected},
+        {Vec3(0.5, 0, 0), acc, mag, 30.0, kFlagTimeStepRejected},
+    };
+    for (const Case& c : cases) {
+        const uint16_t flags = f.update(c.gyr, c.acc, c.mag, c.dt);
+        CHECK((flags & c.expected) != 0);
+        CHECK(attitudeError(f.quaternion(), before) < 1e-9);  // consistent measurement, no prediction
+        CHECK(f.quaternion().allFinite());
+    }
+    // Bad accelerometer: no correction (the prediction with zero rate changes nothing).
+    for (const Vec3& a : {Vec3(kNaN, 0, 9), Vec3(kInf, 0, 0), Vec3(0, 0, 0), Vec3(0, 0, 1e4)}) {
+        const uint16_t flags = f.update(Vec3::Zero(), a, mag, 0.01);
+        CHECK((flags & kFlagAccelerometerRejected) != 0);
+        CHECK(attitudeError(f.quaternion(), before) < 1e-9);
+    }
+    // Bad magnetometer: a 6D step instead, flagged, heading kept.
+    for (const Vec3& m : {Vec3(kNaN, 0, 0), Vec3(0, 0, 0), Vec3(1e5, 0, 0)}) {
+        const uint16_t flags = f.update(Vec3::Zero(), acc, m, 0.01);
+        CHECK((flags & kFlagMagnetometerRejected) != 0);
+        CHECK(attitudeError(f.quaternion(), before) < 1e-9);
+    }
+    // A field parallel to gravity has no heading: flagged degenerate, 6D step.
+    const uint16_t flags = f.update(Vec3::Zero(), acc, acc * 5.0, 0.01);
+    CHECK((flags & kFlagMagnetometerDegenerate) != 0);
+    CHECK(attitudeError(f.quaternion(), before) < 1e-9);
+    CHECK(smallestEigenvalue(f.covariance()) > 0);
+}
+
+TEST_CASE("reset re-initialises from AQUA") {
+    FilterD f;
+    const Vec4 a = quat::fromEulerZYX<double>(0.1, 0.2, 0.3);
+    const Vec4 b = quat::fromEulerZYX<double>(-1.0, 0.5, -2.0);
+    f.update(Vec3::Zero(), bodyAccelerometer(a), bodyMagnetometer(a), 0.01);
+    REQUIRE(attitudeError(f.quaternion(), a) < 1e-9);
+    f.reset();
+    CHECK_FALSE(f.initialized());
+    const uint16_t flags = f.update(Vec3::Zero(), bodyAccelerometer(b), bodyMagnetometer(b), 0.01);
+    CHECK((flags & kFlagInitializedNow) != 0);
+    CHECK(attitudeError(f.quaternion(), b) < 1e-9);
+}
+
+TEST_CASE("10^7 noisy float steps keep |q| = 1 and P symmetric positive definite, with no allocation") {
+    Noise noise;
+    FilterF f;
+    const double dt = 0.0035;
+    Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);
+    Vec3 omega(0.5, -0.3, 0.8);
+    double worstNorm = 0, worstEigen = 1e30, worstAsymmetry = 0;
+    strapdown_test::AllocationScope allocations;
+    for (long i = 0; i < 10000000L; ++i) {
+        if (i % 20000 == 0) omega = noise.vec(1.5);  // a new random rotation every 70 s
+        truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+        const Vec3 gyr = omega + noise.vec(0.01);
+        const Vec3 acc = bodyAccelerometer(truth) + noise.vec(0.3);
+        const Vec3 mag = bodyMagnetometer(truth) + noise.vec(1.0);
+        if (i % 2 == 0)
+            f.update(gyr.cast<float>(), acc.cast<float>(), mag.cast<float>(), float(dt));
+        else
+            f.update(gyr.cast<float>(), acc.cast<float>(), float(dt));
+        if (i % 100000 == 0) {
+            truth.normalize();
+            worstNorm = std::max(worstNorm, std::abs(double(f.quaternion().norm()) - 1.0));
+            worstEigen = std::min(worstEigen, smallestEigenvalue(f.covariance()));
+            worstAsymmetry = std::max(worstAsymmetry, double((f.covariance() - f.covariance().transpose()).norm()));
+        }
+    }
+    CHECK(allocations.count() == 0);
+    CHECK(worstNorm < 1e-6);
+    CHECK(worstEigen > 0);
+    CHECK(worstAsymmetry == 0);
+    CHECK(attitudeError(f.quaternion().cast<double>(), truth.normalized()) < 5 * kDeg);
+}
+
+TEST_CASE("the allocation counter itself sees an allocation") {
+    strapdown_test::AllocationScope allocations;
+    int* volatile p = new int(3);  // volatile: the compiler may not elide the pair
+    CHECK(allocations.count() == 1);
+    delete p;
+    void* volatile m = std::malloc(16);
+    CHECK(allocations.count() == 2);
+    std::free(m);
+}
+
+TEST_CASE("float and double instantiations of the same code agree") {
+    Noise noise;
+    FilterF ff;
+    FilterD fd;
+    Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);
+    const Vec3 omega(0.4, 0.9, -0.2);
+    const double dt = 0.0035;
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+        const Vec3 gyr = omega + noise.vec(0.01), acc = bodyAccelerometer(truth) + noise.vec(0.2),
+                   mag = bodyMagnetometer(truth) + noise.vec(0.8);
+        ff.update(gyr.cast<float>(), acc.cast<float>(), mag.cast<float>(), float(dt));
+        fd.update(gyr, acc, mag, dt);
+        worst = std::max(worst, attitudeError(ff.quaternion().cast<double>(), fd.quaternion()));
+    }
+    CHECK(worst < 0.01 * kDeg);
+}

@@ -1,0 +1,52 @@
+#include <doctest/doctest.h>
+
+#include "core/quaternion.hpp"
+#include "test_support.hpp"
+
+using namespace strapdown;
+using namespace strapdown_test;
+
+TEST_CASE("quaternion product is Hamilton's: i j = k, and rotate() agrees with q v q*") {
+    const Vec4 i(0, 1, 0, 0), j(0, 0, 1, 0), k(0, 0, 0, 1);
+    CHECK((quat::multiply<double>(i, j) - k).norm() == doctest::Approx(0.0));
+    CHECK((quat::multiply<double>(j, i) + k).norm() == doctest::Approx(0.0));
+
+    const Vec4 q = quat::fromAxisAngle<double>(Vec3(1, 2, 3).normalized(), 0.7);
+    const Vec3 v(0.3, -1.2, 2.5);
+    const Vec4 pure(0, v(0), v(1), v(2));
+    const Vec4 rotated = quat::multiply<double>(quat::multiply<double>(q, pure), quat::conjugate<double>(q));
+    CHECK((rotated.tail<3>() - quat::rotate<double>(q, v)).norm() < 1e-12);
+}
+
+TEST_CASE("a quarter turn about z takes body x (east) to north") {
+    const Vec4 q = quat::fromAxisAngle<double>(Vec3::UnitZ(), kPi / 2);
+    CHECK((quat::rotate<double>(q, Vec3::UnitX()) - Vec3::UnitY()).norm() < 1e-12);
+}
+
+TEST_CASE("left and right product matrices") {
+    const Vec4 p = Vec4(0.1, -0.4, 0.8, 0.2).normalized();
+    const Vec4 q = Vec4(-0.7, 0.1, 0.3, 0.6).normalized();
+    const Vec4 pq = quat::multiply<double>(p, q);
+    CHECK((quat::leftMatrix<double>(p) * q - pq).norm() < 1e-12);
+    CHECK((quat::rightMatrix<double>(q) * p - pq).norm() < 1e-12);
+}
+
+TEST_CASE("Euler angles round-trip and have the documented meaning") {
+    const double roll = 0.3, pitch = -0.5, yaw = 2.0;
+    const Vec4 q = quat::fromEulerZYX<double>(roll, pitch, yaw);
+    const Vec3 e = quat::toEulerZYX<double>(q);
+    CHECK(e(0) == doctest::Approx(roll));
+    CHECK(e(1) == doctest::Approx(pitch));
+    CHECK(e(2) == doctest::Approx(yaw));
+    // Yaw alone, counter-clockwise from east: body x points at heading angle yaw in the EN plane.
+    const Vec3 x = quat::rotate<double>(quat::fromEulerZYX<double>(0, 0, yaw), Vec3::UnitX());
+    CHECK(std::atan2(x(1), x(0)) == doctest::Approx(yaw));
+}
+
+TEST_CASE("rotation vector exponential for tiny and large angles stays unit") {
+    for (double a : {0.0, 1e-9, 1e-7, 1e-3, 0.5, 1.3}) {  // |θ| = 2.29 a < π
+        const Vec4 q = quat::fromRotationVector<double>(Vec3(a, -2 * a, 0.5 * a));
+        CHECK(q.norm() == doctest::Approx(1.0).epsilon(1e-14));
+        CHECK(quat::angle<double>(q) == doctest::Approx(a * std::sqrt(1 + 4 + 0.25)).epsilon(1e-9));
+    }
+}
