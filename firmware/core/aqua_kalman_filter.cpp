@@ -103,21 +103,32 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     if (accOk) {
         Vector4 z;
         Matrix43T<S> dzda, dzdm;
-        S magVariance = coefficients_.magnetometerVariance;
+        const Matrix3T<S> predicted = quat::toRotationMatrix<S>(state_.q);  // body → earth, at x⁻
         Vector3 field;
+        S fieldVariance = coefficients_.headingVariance6D;
         bool haveField = false;
         if (usableMag != nullptr) {
-            const AquaStatus status = aqua9D<S>(acc, *usableMag, z, &dzda, &dzdm);
-            if (status == AquaStatus::Ok) {
-                haveField = true;
+            if (parameters_.levelFieldWithPrediction) {
+                // The field's horizontal direction in the *predicted* earth frame, as a unit vector
+                // in the body frame: AQUA with it takes its heading from the magnetometer and its
+                // tilt from the accelerometer only (header comment).
+                const Vector3 l = predicted * (*usableMag);
+                const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
+                if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * usableMag->norm()) {
+                    field = predicted.transpose() * Vector3(l(0) / horizontal, l(1) / horizontal, S(0));
+                    fieldVariance = coefficients_.magnetometerVariance / (horizontal * horizontal);
+                    haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
+                }
             } else {
-                flags |= kFlagMagnetometerDegenerate;
+                fieldVariance = coefficients_.magnetometerVariance;
+                haveField = aqua9D<S>(acc, *usableMag, z, &dzda, &dzdm) == AquaStatus::Ok;
             }
+            if (!haveField) flags |= kFlagMagnetometerDegenerate;
         }
         if (!haveField) {
             // 6D: the predicted north in the body frame stands in for the field (header comment).
-            field = quat::toRotationMatrix<S>(state_.q).transpose() * Vector3::UnitY();
-            magVariance = coefficients_.headingVariance6D;
+            field = predicted.transpose() * Vector3::UnitY();
+            fieldVariance = coefficients_.headingVariance6D;
             haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
         }
         if (haveField) {
@@ -131,7 +142,13 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
                 const S deviation = acc.norm() - S(parameters_.gravity);
                 accVariance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
             }
-            Matrix4 R = accVariance * dzda * dzda.transpose() + magVariance * dzdm * dzdm.transpose();
+            Matrix4 R = accVariance * dzda * dzda.transpose() + fieldVariance * dzdm * dzdm.transpose();
+            // z is a unit quaternion: its own direction carries no attitude information, and R from
+            // the Jacobians is zero along it. Left so, the filter would treat z's direction as exact,
+            // and for a large innovation that direction has a sizeable tangent part at x⁻ which it
+            // would then pull hard (a 30° disturbance moved the estimate by 0.7° per sample). One
+            // unit of variance along z says "no information there".
+            R += z * z.transpose();
             R.diagonal().array() += measurementNoiseFloor<S>();
             if (!correct(z, R)) flags |= kFlagCorrectionSkipped;
         } else {

@@ -32,7 +32,7 @@
 
 namespace strapdown {
 
-// Settings, plain floats so the firmware can store them and the host can set them one by one.
+// Settings, plain data so the firmware can store them and the host can set them one by one.
 struct AquaKalmanFilterParameters {
     float gyroscopeNoise = 0.004f;            // σ_ω, rad/s: white noise of one gyroscope sample
     float accelerometerNoise = 0.08f;         // σ_a, m/s²: noise of one accelerometer sample
@@ -47,6 +47,7 @@ struct AquaKalmanFilterParameters {
     float minimumMagneticField = 1.0f;        // µT: a shorter m gives a 6D correction
     float maximumMagneticField = 5000.0f;     // µT: beyond the largest MEMS range, rejected
     float maximumTimeStep = 1.0f;             // s: a longer Δt is rejected (the link stalled)
+    bool levelFieldWithPrediction = true;     // heading from the field levelled by x⁻ (see above)
 };
 
 template <typename Scalar> class AquaKalmanFilterT {

@@ -1,0 +1,56 @@
+# Strapdown: every build, test and benchmark entry point. `make test` works on a fresh Debian
+# machine: it installs what is missing (system packages with apt, Python packages in .venv).
+#
+#   make run     the main job (for now: AQUA-KF on the BROAD trials in ../shared/data/broad)
+#   make test    install what is missing, then every test (ctest + pytest)
+#   make bench   every benchmark, one JSON object per line
+
+VENV      ?= .venv
+PY        := $(VENV)/bin/python
+NATIVE    := build/native
+APT_PKGS  := cmake g++ make doctest-dev python3-venv
+CORE_SRC  := $(wildcard firmware/core/*) $(wildcard host/binding/*) CMakeLists.txt $(wildcard cmake/*) pyproject.toml
+
+.PHONY: all setup system-packages python-env test test-native test-python run bench clean
+
+all: test
+
+setup: system-packages python-env
+
+system-packages:
+	@missing=""; for p in $(APT_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing system packages:$$missing"; \
+	  if [ "$$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null \
+	    || { echo "strapdown: could not install$$missing (hint: run as root or install them by hand)"; exit 1; }; \
+	fi
+
+python-env: $(VENV)/.installed
+
+$(VENV)/.installed: $(CORE_SRC)
+	@test -x $(PY) || python3 -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmeel-eigen>=3.4"
+	$(PY) -m pip install -q --no-build-isolation -e ".[test]"
+	@touch $@
+
+test: setup test-native test-python
+
+test-native: setup
+	cmake -S . -B $(NATIVE) -DSTRAPDOWN_BUILD_TESTS=ON -DCMAKE_BUILD_TYPE=Release \
+	  -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DPython_EXECUTABLE=$(abspath $(PY)) >/dev/null
+	cmake --build $(NATIVE) -j2
+	cd $(NATIVE) && ctest --output-on-failure
+
+test-python: setup
+	$(PY) -m pytest
+
+run: setup
+	$(VENV)/bin/strapdown eval broad
+
+bench: setup
+	@$(PY) tests/bench/run_all.py
+
+clean:
+	rm -rf build

@@ -1,0 +1,240 @@
+// Python binding of the estimator core (module strapdown._core). The Python side runs the very
+// same C++ as the firmware: per-sample objects, and batch calls that loop over a whole recording
+// in C++ with the GIL released.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "core/aqua.hpp"
+#include "core/aqua_kalman_filter.hpp"
+#include "core/compensation.hpp"
+#include "core/estimator_flags.hpp"
+
+namespace nb = nanobind;
+using namespace strapdown;
+
+namespace {
+
+using InputN3 = nb::ndarray<const double, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using Input3 = nb::ndarray<const double, nb::shape<3>, nb::c_contig, nb::device::cpu>;
+using Input4 = nb::ndarray<const double, nb::shape<4>, nb::c_contig, nb::device::cpu>;
+using Input33 = nb::ndarray<const double, nb::shape<3, 3>, nb::c_contig, nb::device::cpu>;
+
+template <typename T, size_t Cols> nb::ndarray<nb::numpy, T> newArray(size_t rows, T** data) {
+    T* buffer = new T[rows * Cols > 0 ? rows * Cols : 1];
+    nb::capsule owner(buffer, [](void* p) noexcept { delete[] static_cast<T*>(p); });
+    *data = buffer;
+    if (Cols == 1) return nb::ndarray<nb::numpy, T>(buffer, {rows}, owner);
+    return nb::ndarray<nb::numpy, T>(buffer, {rows, Cols}, owner);
+}
+
+template <typename S> Vector3T<S> vec3(const double* p) { return Vector3T<S>(S(p[0]), S(p[1]), S(p[2])); }
+
+template <typename S> nb::ndarray<nb::numpy, double> toArray(const Vector4T<S>& q) {
+    double* d;
+    auto out = newArray<double, 1>(4, &d);
+    for (int i = 0; i < 4; ++i) d[i] = double(q(i));
+    return out;
+}
+
+void checkSameLength(const InputN3& a, const InputN3& b, const char* what) {
+    if (a.shape(0) != b.shape(0))
+        throw nb::value_error((std::string(what) + ": arrays must have the same number of rows").c_str());
+}
+
+// Whole recording through one filter: returns (N×4 quaternions, N flags).
+template <typename S>
+nb::tuple runAquaKalmanFilter(InputN3 gyr, InputN3 acc, std::optional<InputN3> mag, double dt,
+                              const AquaKalmanFilterParameters& parameters) {
+    checkSameLength(gyr, acc, "gyr and acc");
+    if (mag) checkSameLength(gyr, *mag, "gyr and mag");
+    const size_t n = gyr.shape(0);
+    double* q;
+    uint16_t* flags;
+    auto quaternions = newArray<double, 4>(n, &q);
+    auto flagArray = newArray<uint16_t, 1>(n, &flags);
+    const double* g = gyr.data();
+    const double* a = acc.data();
+    const double* m = mag ? mag->data() : nullptr;
+    {
+        nb::gil_scoped_release release;
+        AquaKalmanFilterT<S> filter(parameters);
+        for (size_t i = 0; i < n; ++i) {
+            flags[i] = m ? filter.update(vec3<S>(g + 3 * i), vec3<S>(a + 3 * i), vec3<S>(m + 3 * i), S(dt))
+                         : filter.update(vec3<S>(g + 3 * i), vec3<S>(a + 3 * i), S(dt));
+            const Vector4T<S>& qi = filter.quaternion();
+            for (int k = 0; k < 4; ++k) q[4 * i + k] = filter.initialized() ? double(qi(k)) : NAN;
+        }
+    }
+    return nb::make_tuple(quaternions, flagArray);
+}
+
+// AQUA on every row: returns (N×4 quaternions, N status codes); NaN rows where acc is invalid.
+template <typename S> nb::tuple runAqua(InputN3 acc, std::optional<InputN3> mag) {
+    if (mag) checkSameLength(acc, *mag, "acc and mag");
+    const size_t n = acc.shape(0);
+    double* q;
+    uint8_t* status;
+    auto quaternions = newArray<double, 4>(n, &q);
+    auto statusArray = newArray<uint8_t, 1>(n, &status);
+    const double* a = acc.data();
+    const double* m = mag ? mag->data() : nullptr;
+    {
+        nb::gil_scoped_release release;
+        for (size_t i = 0; i < n; ++i) {
+            Vector4T<S> qi;
+            const AquaStatus s = m ? aqua9D<S>(vec3<S>(a + 3 * i), vec3<S>(m + 3 * i), qi) : aqua6D<S>(vec3<S>(a + 3 * i), qi);
+            status[i] = static_cast<uint8_t>(s);
+            for (int k = 0; k < 4; ++k) q[4 * i + k] = s == AquaStatus::AccelerometerInvalid ? NAN : double(qi(k));
+        }
+    }
+    return nb::make_tuple(quaternions, statusArray);
+}
+
+template <typename S> void bindFilter(nb::module_& m, const char* name, const char* doc) {
+    using Filter = AquaKalmanFilterT<S>;
+    nb::class_<Filter>(m, name, doc)
+        .def(nb::init<const AquaKalmanFilterParameters&>(), nb::arg("parameters") = AquaKalmanFilterParameters())
+        .def(
+            "update",
+            [](Filter& f, Input3 gyr, Input3 acc, std::optional<Input3> mag, double dt) -> uint16_t {
+                return mag ? f.update(vec3<S>(gyr.data()), vec3<S>(acc.data()), vec3<S>(mag->data()), S(dt))
+                           : f.update(vec3<S>(gyr.data()), vec3<S>(acc.data()), S(dt));
+            },
+            nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(), nb::arg("dt"),
+            "One step: gyr [rad/s], acc [m/s²], mag [µT] or None (6D), dt [s]. Returns the step's flags.")
+        .def("reset", &Filter::reset)
+        .def(
+            "set_quaternion", [](Filter& f, Input4 q) {
+                const double* d = q.data();
+                return f.setQuaternion(Vector4T<S>(S(d[0]), S(d[1]), S(d[2]), S(d[3])));
+            },
+            nb::arg("q"))
+        .def_prop_ro("initialized", &Filter::initialized)
+        .def_prop_ro("quaternion", [](const Filter& f) { return toArray<S>(f.quaternion()); },
+                     nb::rv_policy::move, "q_EB (w, x, y, z): body → ENU earth")
+        .def_prop_ro("euler_angles", [](const Filter& f) {
+            const Vector3T<S> e = f.eulerAngles();
+            double* d;
+            auto out = newArray<double, 1>(3, &d);
+            for (int i = 0; i < 3; ++i) d[i] = double(e(i));
+            return out;
+        }, nb::rv_policy::move, "(roll, pitch, yaw) [rad], intrinsic z-y'-x'' in ENU")
+        .def_prop_ro("covariance", [](const Filter& f) {
+            double* d;
+            auto out = newArray<double, 4>(4, &d);
+            for (int r = 0; r < 4; ++r)
+                for (int c = 0; c < 4; ++c) d[4 * r + c] = double(f.covariance()(r, c));
+            return out;
+        }, nb::rv_policy::move)
+        .def_prop_ro("flags", &Filter::flags)
+        .def_prop_ro("parameters", &Filter::parameters)
+        .def("set_parameters", &Filter::setParameters, nb::arg("parameters"));
+}
+
+void copyMatrix(float dst[9], Input33 m) {
+    for (int i = 0; i < 9; ++i) dst[i] = float(m.data()[i]);
+}
+
+nb::ndarray<nb::numpy, double> compensateRows(InputN3 raw, Input33 matrixA, std::optional<Input33> matrixB,
+                                              Input3 bias, int kind) {
+    const size_t n = raw.shape(0);
+    double* out;
+    auto result = newArray<double, 3>(n, &out);
+    SensorCalibration c{};
+    float b[3] = {float(bias.data()[0]), float(bias.data()[1]), float(bias.data()[2])};
+    if (kind == 0) {
+        copyMatrix(c.accelerometer.misalignment, matrixA);
+        copyMatrix(c.accelerometer.scale, *matrixB);
+        std::memcpy(c.accelerometer.bias, b, sizeof b);
+    } else if (kind == 1) {
+        copyMatrix(c.magnetometer.softIronInverse, matrixA);
+        std::memcpy(c.magnetometer.bias, b, sizeof b);
+    } else {
+        copyMatrix(c.gyroscope.scale, matrixA);
+        std::memcpy(c.gyroscope.bias, b, sizeof b);
+    }
+    const double* r = raw.data();
+    for (size_t i = 0; i < n; ++i) {
+        const Vector3T<double> in = vec3<double>(r + 3 * i);
+        const Vector3T<double> v = kind == 0   ? compensateAccelerometer<double>(c.accelerometer, in)
+                                   : kind == 1 ? compensateMagnetometer<double>(c.magnetometer, in)
+                                               : compensateGyroscope<double>(c.gyroscope, in);
+        for (int k = 0; k < 3; ++k) out[3 * i + k] = v(k);
+    }
+    return result;
+}
+
+}  // namespace
+
+NB_MODULE(_core, m) {
+    m.doc() = "Strapdown estimator core (C++), bound to Python. Quaternions are q_EB = (w, x, y, z), "
+              "body → East-North-Up earth frame; units rad/s, m/s², µT, s.";
+
+    nb::class_<AquaKalmanFilterParameters>(m, "AquaKalmanFilterParameters",
+                                           "Settings of AQUA-KF (see firmware/core/aqua_kalman_filter.hpp).")
+        .def(nb::init<>())
+        .def_rw("gyroscope_noise", &AquaKalmanFilterParameters::gyroscopeNoise, "σ_ω, rad/s")
+        .def_rw("accelerometer_noise", &AquaKalmanFilterParameters::accelerometerNoise, "σ_a, m/s²")
+        .def_rw("magnetometer_noise", &AquaKalmanFilterParameters::magnetometerNoise, "σ_m, µT")
+        .def_rw("acceleration_deviation_scale", &AquaKalmanFilterParameters::accelerationDeviationScale,
+                "δ_a, m/s² (0 = off)")
+        .def_rw("gravity", &AquaKalmanFilterParameters::gravity, "g, m/s²")
+        .def_rw("heading_noise_6d", &AquaKalmanFilterParameters::headingNoise6D, "6D pseudo-field σ")
+        .def_rw("initial_covariance", &AquaKalmanFilterParameters::initialCovariance, "P₀ scale")
+        .def_rw("maximum_angular_rate", &AquaKalmanFilterParameters::maximumAngularRate, "rad/s")
+        .def_rw("minimum_acceleration", &AquaKalmanFilterParameters::minimumAcceleration, "m/s²")
+        .def_rw("maximum_acceleration", &AquaKalmanFilterParameters::maximumAcceleration, "m/s²")
+        .def_rw("minimum_magnetic_field", &AquaKalmanFilterParameters::minimumMagneticField, "µT")
+        .def_rw("maximum_magnetic_field", &AquaKalmanFilterParameters::maximumMagneticField, "µT")
+        .def_rw("maximum_time_step", &AquaKalmanFilterParameters::maximumTimeStep, "s")
+        .def_rw("level_field_with_prediction", &AquaKalmanFilterParameters::levelFieldWithPrediction,
+                "heading from the field levelled by the prediction (True) or by the accelerometer (Valenti)");
+
+    bindFilter<float>(m, "AquaKalmanFilter", "AQUA-KF in single precision, as on the devices.");
+    bindFilter<double>(m, "AquaKalmanFilterF64", "AQUA-KF in double precision (reference).");
+
+    m.def("run_aqua_kf", &runAquaKalmanFilter<float>, nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(),
+          nb::arg("dt"), nb::arg("parameters") = AquaKalmanFilterParameters(),
+          "Runs AQUA-KF (float) over N samples; returns (N×4 quaternions, N flags).");
+    m.def("run_aqua_kf_f64", &runAquaKalmanFilter<double>, nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(),
+          nb::arg("dt"), nb::arg("parameters") = AquaKalmanFilterParameters(),
+          "Runs AQUA-KF (double) over N samples; returns (N×4 quaternions, N flags).");
+    m.def("aqua", &runAqua<double>, nb::arg("acc"), nb::arg("mag").none() = nb::none(),
+          "AQUA per row (double): returns (N×4 quaternions, N status: 0 ok, 1 acc invalid, 2 no heading).");
+    m.def("aqua_f32", &runAqua<float>, nb::arg("acc"), nb::arg("mag").none() = nb::none(),
+          "AQUA per row in float, as on the devices.");
+
+    m.def("compensate_accelerometer",
+          [](InputN3 raw, Input33 misalignment, Input33 scale, Input3 bias) {
+              return compensateRows(raw, misalignment, scale, bias, 0);
+          },
+          nb::arg("raw"), nb::arg("misalignment"), nb::arg("scale"), nb::arg("bias"), "Eq. 1 per row.");
+    m.def("compensate_magnetometer",
+          [](InputN3 raw, Input33 softIronInverse, Input3 bias) {
+              return compensateRows(raw, softIronInverse, std::nullopt, bias, 1);
+          },
+          nb::arg("raw"), nb::arg("soft_iron_inverse"), nb::arg("bias"), "Eq. 2 per row.");
+    m.def("compensate_gyroscope",
+          [](InputN3 raw, Input33 scale, Input3 bias) { return compensateRows(raw, scale, std::nullopt, bias, 2); },
+          nb::arg("raw"), nb::arg("scale"), nb::arg("bias"), "Eq. 4 per row.");
+
+    nb::module_ flags = m.def_submodule("flags", "Estimator step flags (firmware/core/estimator_flags.hpp).");
+    flags.attr("INITIALIZED") = int(kFlagInitialized);
+    flags.attr("INITIALIZED_NOW") = int(kFlagInitializedNow);
+    flags.attr("TIME_STEP_REJECTED") = int(kFlagTimeStepRejected);
+    flags.attr("GYROSCOPE_REJECTED") = int(kFlagGyroscopeRejected);
+    flags.attr("ACCELEROMETER_REJECTED") = int(kFlagAccelerometerRejected);
+    flags.attr("MAGNETOMETER_REJECTED") = int(kFlagMagnetometerRejected);
+    flags.attr("MAGNETOMETER_DEGENERATE") = int(kFlagMagnetometerDegenerate);
+    flags.attr("MAGNETOMETER_ABSENT") = int(kFlagMagnetometerAbsent);
+    flags.attr("CORRECTION_SKIPPED") = int(kFlagCorrectionSkipped);
+    flags.attr("NUMERICAL_RESET") = int(kFlagNumericalReset);
+}

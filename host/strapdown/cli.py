@@ -1,0 +1,96 @@
+"""`strapdown` command line. Every user error ends in one line with a hint, never a traceback."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Dict, List, Optional
+
+from . import __version__
+from .errors import StrapdownError
+
+
+def _parse_params(items: List[str]) -> Dict[str, str]:
+    params: Dict[str, str] = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise StrapdownError(f"--param {item!r} is not key=value", "e.g. --param gyroscope_noise=0.005")
+        params[key.strip()] = value.strip()
+    return params
+
+
+def _cmd_eval_broad(args: argparse.Namespace) -> int:
+    from .estimators import get_estimator, resolve_parameters
+    from .eval import broad
+
+    paths = args.paths
+    if not paths:
+        default = broad.default_broad_dir()
+        if default is None:
+            raise StrapdownError(
+                "no BROAD directory given and none found",
+                "pass a directory of BROAD .mat files, or set STRAPDOWN_BROAD_DIR",
+            )
+        paths = [str(default)]
+    estimator = get_estimator(args.estimator)
+    params = resolve_parameters(estimator, _parse_params(args.param))
+    trials = [broad.load_trial(p) for p in broad.find_trials(paths)]
+    result = broad.evaluate(trials, estimator, params)
+    if args.json:
+        print(json.dumps(result))
+        return 0
+    print(f"BROAD evaluation of {result['estimator']} on {len(trials)} trials "
+          "(Laidig et al., Data 6(7):72, 2021; RMSE in degrees over motion phases)")
+    print(f"{'trial':<48} {'total':>7} {'heading':>8} {'inclin.':>8}")
+    for row in result["trials"]:
+        print(f"{row['name']:<48} {row['total_rmse_deg']:7.2f} {row['heading_rmse_deg']:8.2f} "
+              f"{row['inclination_rmse_deg']:8.2f}")
+    m = result["mean"]
+    print(f"{'mean':<48} {m['total_rmse_deg']:7.2f} {m['heading_rmse_deg']:8.2f} {m['inclination_rmse_deg']:8.2f}")
+    for group, g in result.get("groups", {}).items():
+        print(f"{'mean ' + group + ' (' + str(g['trials']) + ')':<48} {g['total_rmse_deg']:7.2f} "
+              f"{g['heading_rmse_deg']:8.2f} {g['inclination_rmse_deg']:8.2f}")
+    print(f"estimator updates per second: {result['updates_per_s']:.3g}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
+    parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    evaluate = commands.add_parser("eval", help="evaluate estimators on reference data")
+    datasets = evaluate.add_subparsers(dest="dataset", metavar="DATASET")
+    broad = datasets.add_parser("broad", help="BROAD benchmark trials (.mat)")
+    broad.add_argument("paths", nargs="*", metavar="DIR",
+                       help="directories of BROAD .mat trials, or .mat files "
+                            "(default: $STRAPDOWN_BROAD_DIR or ../shared/data/broad)")
+    broad.add_argument("--estimator", default="aqua-kf", help="aqua-kf (default), aqua, vqf, fusion")
+    broad.add_argument("--param", action="append", default=[], metavar="K=V",
+                       help="estimator parameter, repeatable (e.g. --param mode=6d)")
+    broad.add_argument("--json", action="store_true", help="print one JSON object")
+    broad.set_defaults(handler=_cmd_eval_broad)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    handler = getattr(args, "handler", None)
+    if handler is None:
+        parser.print_help()
+        return 2
+    try:
+        return handler(args)
+    except StrapdownError as exc:
+        print(f"strapdown: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("strapdown: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,1 @@
+"""Evaluation of attitude estimators against reference data (BROAD)."""
