@@ -37,6 +37,18 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
             ? S(1) / (S(p.accelerationDeviationScale) * S(p.accelerationDeviationScale))
             : S(0);
     coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
+    coefficients_.inverseNormScaleSquared =
+        p.magneticNormDeviationScale > 0.0f ? S(1) / (S(p.magneticNormDeviationScale) * S(p.magneticNormDeviationScale)) : S(0);
+    coefficients_.inverseDipScaleSquared =
+        p.magneticDipDeviationScale > 0.0f ? S(1) / (S(p.magneticDipDeviationScale) * S(p.magneticDipDeviationScale)) : S(0);
+    coefficients_.fieldReferenceTimeConstant = p.magneticReferenceTimeConstant > 0.0f ? S(p.magneticReferenceTimeConstant) : S(1);
+    RestDetectionParameters rest;
+    rest.gyroscopeThreshold = p.restGyroscopeThreshold;
+    rest.accelerometerThreshold = p.restAccelerometerThreshold;
+    rest.minimumTime = p.restMinimumTime;
+    rest.maximumBias = p.maximumGyroscopeBias;
+    rest.gravity = p.gravity;
+    rest_.setParameters(rest);
 }
 
 template <typename S> void AquaKalmanFilterT<S>::reset() {
@@ -44,6 +56,10 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.initialized = false;
     state_.flags = 0;
+    state_.fieldReferenceValid = false;
+    state_.fieldNormReference = S(0);
+    state_.fieldDipReference = S(0);
+    rest_.reset();
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::setQuaternion(const Vector4& q) {
@@ -98,64 +114,11 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     const bool gyrOk = allFinite(gyr) && gyr.norm() <= S(parameters_.maximumAngularRate);
     if (!dtOk) flags |= kFlagTimeStepRejected;
     if (!gyrOk) flags |= kFlagGyroscopeRejected;
-    if (dtOk && gyrOk) predict(gyr, dt);
-
-    if (accOk) {
-        Vector4 z;
-        Matrix43T<S> dzda, dzdm;
-        const Matrix3T<S> predicted = quat::toRotationMatrix<S>(state_.q);  // body → earth, at x⁻
-        Vector3 field;
-        S fieldVariance = coefficients_.headingVariance6D;
-        bool haveField = false;
-        if (usableMag != nullptr) {
-            if (parameters_.levelFieldWithPrediction) {
-                // The field's horizontal direction in the *predicted* earth frame, as a unit vector
-                // in the body frame: AQUA with it takes its heading from the magnetometer and its
-                // tilt from the accelerometer only (header comment).
-                const Vector3 l = predicted * (*usableMag);
-                const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
-                if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * usableMag->norm()) {
-                    field = predicted.transpose() * Vector3(l(0) / horizontal, l(1) / horizontal, S(0));
-                    fieldVariance = coefficients_.magnetometerVariance / (horizontal * horizontal);
-                    haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
-                }
-            } else {
-                fieldVariance = coefficients_.magnetometerVariance;
-                haveField = aqua9D<S>(acc, *usableMag, z, &dzda, &dzdm) == AquaStatus::Ok;
-            }
-            if (!haveField) flags |= kFlagMagnetometerDegenerate;
-        }
-        if (!haveField) {
-            // 6D: the predicted north in the body frame stands in for the field (header comment).
-            field = predicted.transpose() * Vector3::UnitY();
-            fieldVariance = coefficients_.headingVariance6D;
-            haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
-        }
-        if (haveField) {
-            if (z.dot(state_.q) < S(0)) {
-                z = -z;
-                dzda = -dzda;
-                dzdm = -dzdm;
-            }
-            S accVariance = coefficients_.accelerometerVariance;
-            if (coefficients_.inverseDeviationScaleSquared > S(0)) {
-                const S deviation = acc.norm() - S(parameters_.gravity);
-                accVariance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
-            }
-            Matrix4 R = accVariance * dzda * dzda.transpose() + fieldVariance * dzdm * dzdm.transpose();
-            // z is a unit quaternion: its own direction carries no attitude information, and R from
-            // the Jacobians is zero along it. Left so, the filter would treat z's direction as exact,
-            // and for a large innovation that direction has a sizeable tangent part at x⁻ which it
-            // would then pull hard (a 30° disturbance moved the estimate by 0.7° per sample). One
-            // unit of variance along z says "no information there".
-            R += z * z.transpose();
-            R.diagonal().array() += measurementNoiseFloor<S>();
-            if (!correct(z, R)) flags |= kFlagCorrectionSkipped;
-        } else {
-            flags |= kFlagCorrectionSkipped;
-        }
+    if (dtOk && gyrOk) {
+        if (parameters_.restBiasEstimation && accOk && rest_.update(gyr, acc, dt)) flags |= kFlagAtRest;
+        predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
     }
-
+    if (accOk) flags |= correct(acc, usableMag, dtOk ? dt : S(0));
     if (!state_.q.allFinite() || !state_.P.allFinite()) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
@@ -179,20 +142,97 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     state_.P = symmetrised<S>(A * state_.P * A.transpose() + Q);
 }
 
-template <typename S> bool AquaKalmanFilterT<S>::correct(const Vector4& z, const Matrix4& R) {
+template <typename S>
+S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& levelledField, S fieldNorm, S dt, uint16_t& flags) {
+    if (coefficients_.inverseNormScaleSquared <= S(0) && coefficients_.inverseDipScaleSquared <= S(0)) return S(1);
+    const S horizontal = std::sqrt(levelledField(0) * levelledField(0) + levelledField(1) * levelledField(1));
+    const S dip = std::atan2(-levelledField(2), horizontal);  // rad, positive pointing down
+    if (!state_.fieldReferenceValid) {
+        state_.fieldNormReference = fieldNorm;
+        state_.fieldDipReference = dip;
+        state_.fieldReferenceValid = true;
+        return S(1);
+    }
+    const S dn = fieldNorm - state_.fieldNormReference;
+    const S dd = dip - state_.fieldDipReference;
+    const S factor = S(1) + dn * dn * coefficients_.inverseNormScaleSquared + dd * dd * coefficients_.inverseDipScaleSquared;
+    if (factor > S(4)) flags |= kFlagMagnetometerDisturbed;  // beyond 1.7 deviation scales
+    // The reference follows the local field slowly, and disturbed samples more slowly still.
+    const S alpha = (S(1) - std::exp(-dt / coefficients_.fieldReferenceTimeConstant)) / factor;
+    state_.fieldNormReference += alpha * dn;
+    state_.fieldDipReference += alpha * dd;
+    return factor;
+}
+
+template <typename S>
+uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S dt) {
+    uint16_t flags = 0;
+    const Matrix3T<S> predicted = quat::toRotationMatrix<S>(state_.q);  // body → earth, at x⁻
+    Vector4 z;
+    Matrix43T<S> dzda, dzdm;
+    S fieldVariance = coefficients_.headingVariance6D;
+    bool haveField = false;
+    if (mag != nullptr) {
+        const S fieldNorm = mag->norm();
+        const Vector3 l = predicted * (*mag);  // the field in the predicted earth frame
+        const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
+        if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * fieldNorm) {
+            const S disturbance = fieldDisturbanceFactor(l, fieldNorm, dt, flags);
+            if (parameters_.levelFieldWithPrediction) {
+                // The field's horizontal direction in the predicted earth frame, as a unit vector in
+                // the body frame: AQUA with it takes heading from the magnetometer and tilt from the
+                // accelerometer alone (header comment). Its heading variance is σ_m² / |l_h|².
+                const Vector3 field = predicted.transpose() * Vector3(l(0) / horizontal, l(1) / horizontal, S(0));
+                fieldVariance = coefficients_.magnetometerVariance / (horizontal * horizontal);
+                haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
+            } else {
+                fieldVariance = coefficients_.magnetometerVariance;  // Valenti: the raw field
+                haveField = aqua9D<S>(acc, *mag, z, &dzda, &dzdm) == AquaStatus::Ok;
+            }
+            fieldVariance *= disturbance;
+        }
+        if (!haveField) flags |= kFlagMagnetometerDegenerate;
+    }
+    if (!haveField) {
+        // 6D: the predicted north in the body frame stands in for the field (header comment).
+        const Vector3 north = predicted.transpose() * Vector3::UnitY();
+        fieldVariance = coefficients_.headingVariance6D;
+        haveField = aqua9D<S>(acc, north, z, &dzda, &dzdm) == AquaStatus::Ok;
+    }
+    if (!haveField) return flags | kFlagCorrectionSkipped;
+
+    if (z.dot(state_.q) < S(0)) {  // q and −q: measure on the side of the prediction
+        z = -z;
+        dzda = -dzda;
+        dzdm = -dzdm;
+    }
+    S accVariance = coefficients_.accelerometerVariance;
+    if (coefficients_.inverseDeviationScaleSquared > S(0)) {
+        const S deviation = acc.norm() - S(parameters_.gravity);
+        accVariance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
+    }
+    Matrix4 R = accVariance * dzda * dzda.transpose() + fieldVariance * dzdm * dzdm.transpose();
+    // z is a unit quaternion: its own direction carries no attitude information, and R from the
+    // Jacobians is zero along it. Left so, the filter would treat z's direction as exact, and for a
+    // large innovation that direction has a sizeable tangent part at x⁻ which it would then pull
+    // hard (on BROAD a 30° disturbance moved the estimate by 0.7° per sample). One unit of
+    // variance along z says "no information there".
+    R += z * z.transpose();
+    R.diagonal().array() += measurementNoiseFloor<S>();
+
     // Eq. 7 with C_k = I: K = P (P + R)⁻¹, i.e. Kᵀ = (P + R)⁻¹ P for symmetric P and R.
     const Eigen::LLT<Matrix4> innovation(state_.P + R);
-    if (innovation.info() != Eigen::Success) return false;
+    if (innovation.info() != Eigen::Success) return flags | kFlagCorrectionSkipped;
     const Matrix4 K = innovation.solve(state_.P).transpose();
     // Eq. 8, then back onto the unit sphere.
     const Vector4 q = state_.q + K * (z - state_.q);
     const S norm = q.norm();
-    if (!std::isfinite(norm) || !(norm > S(0))) return false;
+    if (!std::isfinite(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
     state_.q = q / norm;
     // Eq. 9 in Joseph form.
     const Matrix4 IminusK = Matrix4::Identity() - K;
     state_.P = symmetrised<S>(IminusK * state_.P * IminusK.transpose() + K * R * K.transpose());
-    return true;
+    return flags;
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {

@@ -29,15 +29,16 @@
 #include "core/aqua.hpp"
 #include "core/estimator_flags.hpp"
 #include "core/quaternion.hpp"
+#include "core/rest_bias_estimator.hpp"
 
 namespace strapdown {
 
 // Settings, plain data so the firmware can store them and the host can set them one by one.
 struct AquaKalmanFilterParameters {
-    float gyroscopeNoise = 0.004f;            // σ_ω, rad/s: white noise of one gyroscope sample
-    float accelerometerNoise = 0.08f;         // σ_a, m/s²: noise of one accelerometer sample
-    float magnetometerNoise = 0.8f;           // σ_m, µT: noise of one magnetometer sample
-    float accelerationDeviationScale = 0.5f;  // δ_a, m/s²: Σ_a grows by (1 + (Δ/δ_a)²); 0 = off
+    float gyroscopeNoise = 0.003f;            // σ_ω, rad/s: white noise of one gyroscope sample
+    float accelerometerNoise = 0.3f;          // σ_a, m/s²: noise (and small motion) of one sample
+    float magnetometerNoise = 1.0f;           // σ_m, µT: noise (and local field error) of one sample
+    float accelerationDeviationScale = 10.0f; // δ_a, m/s²: Σ_a grows by (1 + (Δ/δ_a)²); 0 = off
     float gravity = 9.80665f;                 // g, m/s²: the norm a still accelerometer reads
     float headingNoise6D = 0.05f;             // σ of the 6D pseudo field (unit vector, ≈ rad)
     float initialCovariance = 0.01f;          // P₀ = this · I at initialisation (quaternion units²)
@@ -48,6 +49,14 @@ struct AquaKalmanFilterParameters {
     float maximumMagneticField = 5000.0f;     // µT: beyond the largest MEMS range, rejected
     float maximumTimeStep = 1.0f;             // s: a longer Δt is rejected (the link stalled)
     bool levelFieldWithPrediction = true;     // heading from the field levelled by x⁻ (see above)
+    float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT: Σ_m grows with (Δ|m|/δ)²; 0 = off
+    float magneticDipDeviationScale = 0.1f;   // δ_dip, rad: Σ_m grows with (Δdip/δ)²; 0 = off
+    float magneticReferenceTimeConstant = 30.0f;  // s: how fast the field reference follows
+    bool restBiasEstimation = true;           // remove the gyroscope bias measured at rest (eq. 3)
+    float restGyroscopeThreshold = 0.035f;    // rad/s, see rest_bias_estimator.hpp
+    float restAccelerometerThreshold = 0.5f;  // m/s²
+    float restMinimumTime = 1.5f;             // s
+    float maximumGyroscopeBias = 0.035f;      // rad/s: the rest bias is clipped to this
 };
 
 template <typename Scalar> class AquaKalmanFilterT {
@@ -76,6 +85,8 @@ public:
     const Vector4& quaternion() const { return state_.q; }
     Vector3 eulerAngles() const { return quat::toEulerZYX<Scalar>(state_.q); }  // (roll, pitch, yaw), rad
     const Matrix4& covariance() const { return state_.P; }
+    const Vector3& gyroscopeBias() const { return rest_.bias(); }  // rad/s, from rest (eq. 3)
+    bool atRest() const { return rest_.atRest(); }
     uint16_t flags() const { return state_.flags; }
 
 private:
@@ -86,24 +97,32 @@ private:
         Scalar magnetometerVariance;
         Scalar inverseDeviationScaleSquared;  // 1/δ_a², 0 when off
         Scalar headingVariance6D;
+        Scalar inverseNormScaleSquared;  // 1/δ_|m|², 0 when off
+        Scalar inverseDipScaleSquared;   // 1/δ_dip², 0 when off
+        Scalar fieldReferenceTimeConstant;
     };
     struct State {
         Vector4 q;
         Matrix4 P;
         bool initialized;
         uint16_t flags;
+        bool fieldReferenceValid;
+        Scalar fieldNormReference;  // µT
+        Scalar fieldDipReference;   // rad
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool accelerometerUsable(const Vector3& acc) const;
     bool magnetometerUsable(const Vector3& mag) const;
     void predict(const Vector3& gyr, Scalar dt);
-    bool correct(const Vector4& z, const Matrix4& R);
+    uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
+    Scalar fieldDisturbanceFactor(const Vector3& levelledField, Scalar fieldNorm, Scalar dt, uint16_t& flags);
     bool initialise(const Vector3& acc, const Vector3* mag);
 
     AquaKalmanFilterParameters parameters_;
     Coefficients coefficients_;
     State state_;
+    RestBiasEstimatorT<Scalar> rest_;
 };
 
 using AquaKalmanFilter = AquaKalmanFilterT<float>;

@@ -135,6 +135,14 @@ template <typename S> void bindFilter(nb::module_& m, const char* name, const ch
             return out;
         }, nb::rv_policy::move)
         .def_prop_ro("flags", &Filter::flags)
+        .def_prop_ro("at_rest", &Filter::atRest)
+        .def_prop_ro("gyroscope_bias", [](const Filter& f) {
+            const Vector3T<S>& b = f.gyroscopeBias();
+            double* d;
+            auto out = newArray<double, 1>(3, &d);
+            for (int i = 0; i < 3; ++i) d[i] = double(b(i));
+            return out;
+        }, nb::rv_policy::move, "rad/s, measured at rest (eq. 3)")
         .def_prop_ro("parameters", &Filter::parameters)
         .def("set_parameters", &Filter::setParameters, nb::arg("parameters"));
 }
@@ -196,7 +204,15 @@ NB_MODULE(_core, m) {
         .def_rw("maximum_magnetic_field", &AquaKalmanFilterParameters::maximumMagneticField, "µT")
         .def_rw("maximum_time_step", &AquaKalmanFilterParameters::maximumTimeStep, "s")
         .def_rw("level_field_with_prediction", &AquaKalmanFilterParameters::levelFieldWithPrediction,
-                "heading from the field levelled by the prediction (True) or by the accelerometer (Valenti)");
+                "heading from the field levelled by the prediction (True) or by the accelerometer (Valenti)")
+        .def_rw("magnetic_norm_deviation_scale", &AquaKalmanFilterParameters::magneticNormDeviationScale, "µT (0 = off)")
+        .def_rw("magnetic_dip_deviation_scale", &AquaKalmanFilterParameters::magneticDipDeviationScale, "rad (0 = off)")
+        .def_rw("magnetic_reference_time_constant", &AquaKalmanFilterParameters::magneticReferenceTimeConstant, "s")
+        .def_rw("rest_bias_estimation", &AquaKalmanFilterParameters::restBiasEstimation, "bool")
+        .def_rw("rest_gyroscope_threshold", &AquaKalmanFilterParameters::restGyroscopeThreshold, "rad/s")
+        .def_rw("rest_accelerometer_threshold", &AquaKalmanFilterParameters::restAccelerometerThreshold, "m/s²")
+        .def_rw("rest_minimum_time", &AquaKalmanFilterParameters::restMinimumTime, "s")
+        .def_rw("maximum_gyroscope_bias", &AquaKalmanFilterParameters::maximumGyroscopeBias, "rad/s");
 
     bindFilter<float>(m, "AquaKalmanFilter", "AQUA-KF in single precision, as on the devices.");
     bindFilter<double>(m, "AquaKalmanFilterF64", "AQUA-KF in double precision (reference).");
@@ -237,4 +253,6 @@ NB_MODULE(_core, m) {
     flags.attr("MAGNETOMETER_ABSENT") = int(kFlagMagnetometerAbsent);
     flags.attr("CORRECTION_SKIPPED") = int(kFlagCorrectionSkipped);
     flags.attr("NUMERICAL_RESET") = int(kFlagNumericalReset);
+    flags.attr("AT_REST") = int(kFlagAtRest);
+    flags.attr("MAGNETOMETER_DISTURBED") = int(kFlagMagnetometerDisturbed);
 }

@@ -87,13 +87,17 @@ TEST_CASE("converges from a wrong start (9D) and levels from a wrong start (6D)"
 
     FilterD f9;
     f9.setQuaternion(wrong);
-    for (int i = 0; i < 4000; ++i)
+    double afterTenSeconds = 0;
+    for (int i = 0; i < 16000; ++i) {  // 80 s
         f9.update(noise.vec(0.004), bodyAccelerometer(truth) + noise.vec(0.05), bodyMagnetometer(truth) + noise.vec(0.5), dt);
+        if (i == 2000) afterTenSeconds = attitudeError(f9.quaternion(), truth);
+    }
+    CHECK(afterTenSeconds < 10.0 * kDeg);  // the bulk of 150° within 10 s
     CHECK(attitudeError(f9.quaternion(), truth) < 1.0 * kDeg);
 
     FilterD f6;
     f6.setQuaternion(wrong);
-    for (int i = 0; i < 4000; ++i) f6.update(noise.vec(0.004), bodyAccelerometer(truth) + noise.vec(0.05), dt);
+    for (int i = 0; i < 16000; ++i) f6.update(noise.vec(0.004), bodyAccelerometer(truth) + noise.vec(0.05), dt);
     const Vec3 upInBody = bodyAccelerometer(truth).normalized();
     const Vec3 upEstimated = quat::rotate<double>(f6.quaternion(), upInBody);
     CHECK(std::acos(std::min(1.0, upEstimated(2))) < 1.0 * kDeg);  // inclination correct

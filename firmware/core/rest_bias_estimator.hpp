@@ -1,0 +1,58 @@
+// Rest detection and the gyroscope bias measured at rest: the seed's eq. 3 (bias = mean of N
+// stationary samples) applied on line, every time the sensor is found still, so the bias that a
+// factory or bench calibration left behind (and its drift with temperature) keeps being removed.
+//
+// Rest: for at least `minimumTime`, the gyroscope and the accelerometer stay within thresholds
+// of their own first-order low-pass values (no vibration, no taps), the low-passed angular rate is
+// small (no slow turn mistaken for bias) and the low-passed specific force is near g (no
+// sustained acceleration). While at rest the bias is the mean of the still period's gyroscope
+// samples (eq. 3), limited to ±maximumBias; it is kept when motion resumes.
+#pragma once
+
+#include "core/compensation.hpp"
+#include "core/quaternion.hpp"
+
+namespace strapdown {
+
+struct RestDetectionParameters {
+    float gyroscopeThreshold = 0.035f;     // rad/s (2 °/s): |ω − ω_lp| and |ω_lp| below this
+    float accelerometerThreshold = 0.5f;   // m/s²: |a − a_lp| and | |a_lp| − g | below this
+    float minimumTime = 1.5f;              // s: stillness needed before the sensor counts as at rest
+    float filterTimeConstant = 0.5f;       // s: time constant of the low-pass filters
+    float maximumBias = 0.035f;            // rad/s: the estimate is clipped to this
+    float gravity = 9.80665f;              // m/s²
+};
+
+template <typename Scalar> class RestBiasEstimatorT {
+public:
+    using Vector3 = Vector3T<Scalar>;
+
+    explicit RestBiasEstimatorT(const RestDetectionParameters& parameters = RestDetectionParameters());
+    void setParameters(const RestDetectionParameters& parameters) { parameters_ = parameters; }
+
+    // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
+    // Returns whether the sensor is at rest after this sample.
+    bool update(const Vector3& gyr, const Vector3& acc, Scalar dt);
+    void reset();
+
+    bool atRest() const { return atRest_; }
+    const Vector3& bias() const { return bias_; }  // rad/s; zero until the first rest
+    Scalar restTime() const { return restTime_; }  // s, of the current still period
+
+private:
+    RestDetectionParameters parameters_;
+    Vector3 gyrLowPass_;
+    Vector3 accLowPass_;
+    Vector3 bias_;
+    GyroBiasEstimator restMean_;  // eq. 3 over the current rest period
+    Scalar restTime_;
+    bool filtersStarted_;
+    bool atRest_;
+};
+
+using RestBiasEstimator = RestBiasEstimatorT<float>;
+
+extern template class RestBiasEstimatorT<float>;
+extern template class RestBiasEstimatorT<double>;
+
+}  // namespace strapdown
