@@ -1,6 +1,5 @@
 #include "core/aqua_kalman_filter.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 namespace strapdown {
@@ -15,6 +14,39 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 
 template <typename S> bool allFinite(const Vector3T<S>& v) {
     return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
+}
+
+// Solves A X = B for symmetric positive definite 4×4 A by Cholesky, written out because Eigen's
+// general triangular solver is a quarter of the whole update's cost at this size. Returns false
+// if A is not positive definite (a non-positive pivot).
+template <typename S> bool solveSymmetricPositiveDefinite(const Matrix4T<S>& A, const Matrix4T<S>& B, Matrix4T<S>& X) {
+    S L[4][4] = {};
+    for (int j = 0; j < 4; ++j) {
+        S d = A(j, j);
+        for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
+        if (!(d > S(0))) return false;
+        L[j][j] = std::sqrt(d);
+        const S inv = S(1) / L[j][j];
+        for (int i = j + 1; i < 4; ++i) {
+            S v = A(i, j);
+            for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
+            L[i][j] = v * inv;
+        }
+    }
+    for (int c = 0; c < 4; ++c) {
+        S y[4];
+        for (int i = 0; i < 4; ++i) {  // L y = b
+            S v = B(i, c);
+            for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
+            y[i] = v / L[i][i];
+        }
+        for (int i = 3; i >= 0; --i) {  // Lᵀ x = y
+            S v = y[i];
+            for (int k = i + 1; k < 4; ++k) v -= L[k][i] * X(k, c);
+            X(i, c) = v / L[i][i];
+        }
+    }
+    return true;
 }
 
 template <typename S> Matrix4T<S> symmetrised(const Matrix4T<S>& m) { return (m + m.transpose()) * S(0.5); }
@@ -58,7 +90,9 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.flags = 0;
     state_.fieldReferenceValid = false;
     state_.fieldNormReference = S(0);
-    state_.fieldDipReference = S(0);
+    state_.fieldSinDipReference = S(0);
+    state_.fieldAlphaDt = S(-1);
+    state_.fieldAlpha = S(0);
     rest_.reset();
 }
 
@@ -81,14 +115,16 @@ template <typename S> uint16_t AquaKalmanFilterT<S>::update(const Vector3& gyr, 
 
 template <typename S> bool AquaKalmanFilterT<S>::accelerometerUsable(const Vector3& acc) const {
     if (!allFinite(acc)) return false;
-    const S norm = acc.norm();
-    return norm >= S(parameters_.minimumAcceleration) && norm <= S(parameters_.maximumAcceleration);
+    const S norm2 = acc.squaredNorm();
+    const S lo = S(parameters_.minimumAcceleration), hi = S(parameters_.maximumAcceleration);
+    return norm2 >= lo * lo && norm2 <= hi * hi;
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::magnetometerUsable(const Vector3& mag) const {
     if (!allFinite(mag)) return false;
-    const S norm = mag.norm();
-    return norm >= S(parameters_.minimumMagneticField) && norm <= S(parameters_.maximumMagneticField);
+    const S norm2 = mag.squaredNorm();
+    const S lo = S(parameters_.minimumMagneticField), hi = S(parameters_.maximumMagneticField);
+    return norm2 >= lo * lo && norm2 <= hi * hi;
 }
 
 template <typename S>
@@ -111,7 +147,8 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     }
 
     const bool dtOk = std::isfinite(dt) && dt > S(0) && dt <= S(parameters_.maximumTimeStep);
-    const bool gyrOk = allFinite(gyr) && gyr.norm() <= S(parameters_.maximumAngularRate);
+    const S maxRate = S(parameters_.maximumAngularRate);
+    const bool gyrOk = allFinite(gyr) && gyr.squaredNorm() <= maxRate * maxRate;
     if (!dtOk) flags |= kFlagTimeStepRejected;
     if (!gyrOk) flags |= kFlagGyroscopeRejected;
     if (dtOk && gyrOk) {
@@ -135,32 +172,40 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     const Matrix4 A = quat::rightMatrix<S>(quat::fromRotationVector<S>(gyr * dt));
     state_.q = (A * state_.q).normalized();
     // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I.
-    const Eigen::Matrix<S, 4, 3> xi = quat::leftMatrix<S>(state_.q).template rightCols<3>();
+    // Ξ's columns are orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ.
     const S halfDt = dt / S(2);
-    Matrix4 Q = (halfDt * halfDt * coefficients_.gyroscopeVariance) * (xi * xi.transpose());
+    Matrix4 Q = (halfDt * halfDt * coefficients_.gyroscopeVariance) *
+                (Matrix4::Identity() - state_.q * state_.q.transpose());
     Q.diagonal().array() += processNoiseFloor<S>();
     state_.P = symmetrised<S>(A * state_.P * A.transpose() + Q);
 }
 
 template <typename S>
-S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& levelledField, S fieldNorm, S dt, uint16_t& flags) {
+S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& levelledField, S fieldNorm, S horizontal, S dt,
+                                               uint16_t& flags) {
     if (coefficients_.inverseNormScaleSquared <= S(0) && coefficients_.inverseDipScaleSquared <= S(0)) return S(1);
-    const S horizontal = std::sqrt(levelledField(0) * levelledField(0) + levelledField(1) * levelledField(1));
-    const S dip = std::atan2(-levelledField(2), horizontal);  // rad, positive pointing down
+    // sin(dip) = −l_z/|m| (positive pointing down); a change of it by δ is a dip change of about
+    // δ / cos(dip) = δ |m| / |l_h| rad, which spares an atan2 per sample.
+    const S sinDip = -levelledField(2) / fieldNorm;
     if (!state_.fieldReferenceValid) {
         state_.fieldNormReference = fieldNorm;
-        state_.fieldDipReference = dip;
+        state_.fieldSinDipReference = sinDip;
         state_.fieldReferenceValid = true;
         return S(1);
     }
     const S dn = fieldNorm - state_.fieldNormReference;
-    const S dd = dip - state_.fieldDipReference;
-    const S factor = S(1) + dn * dn * coefficients_.inverseNormScaleSquared + dd * dd * coefficients_.inverseDipScaleSquared;
+    const S dSinDip = sinDip - state_.fieldSinDipReference;
+    const S dDip = dSinDip * fieldNorm / horizontal;
+    const S factor = S(1) + dn * dn * coefficients_.inverseNormScaleSquared + dDip * dDip * coefficients_.inverseDipScaleSquared;
     if (factor > S(4)) flags |= kFlagMagnetometerDisturbed;  // beyond 1.7 deviation scales
     // The reference follows the local field slowly, and disturbed samples more slowly still.
-    const S alpha = (S(1) - std::exp(-dt / coefficients_.fieldReferenceTimeConstant)) / factor;
+    if (dt != state_.fieldAlphaDt) {
+        state_.fieldAlpha = S(1) - std::exp(-dt / coefficients_.fieldReferenceTimeConstant);
+        state_.fieldAlphaDt = dt;
+    }
+    const S alpha = state_.fieldAlpha / factor;
     state_.fieldNormReference += alpha * dn;
-    state_.fieldDipReference += alpha * dd;
+    state_.fieldSinDipReference += alpha * dSinDip;
     return factor;
 }
 
@@ -177,7 +222,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S
         const Vector3 l = predicted * (*mag);  // the field in the predicted earth frame
         const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
         if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * fieldNorm) {
-            const S disturbance = fieldDisturbanceFactor(l, fieldNorm, dt, flags);
+            const S disturbance = fieldDisturbanceFactor(l, fieldNorm, horizontal, dt, flags);
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal direction in the predicted earth frame, as a unit vector in
                 // the body frame: AQUA with it takes heading from the magnetometer and tilt from the
@@ -221,9 +266,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S
     R.diagonal().array() += measurementNoiseFloor<S>();
 
     // Eq. 7 with C_k = I: K = P (P + R)⁻¹, i.e. Kᵀ = (P + R)⁻¹ P for symmetric P and R.
-    const Eigen::LLT<Matrix4> innovation(state_.P + R);
-    if (innovation.info() != Eigen::Success) return flags | kFlagCorrectionSkipped;
-    const Matrix4 K = innovation.solve(state_.P).transpose();
+    Matrix4 Kt;
+    if (!solveSymmetricPositiveDefinite<S>(state_.P + R, state_.P, Kt)) return flags | kFlagCorrectionSkipped;
+    const Matrix4 K = Kt.transpose();
     // Eq. 8, then back onto the unit sphere.
     const Vector4 q = state_.q + K * (z - state_.q);
     const S norm = q.norm();

@@ -107,8 +107,10 @@ private:
         bool initialized;
         uint16_t flags;
         bool fieldReferenceValid;
-        Scalar fieldNormReference;  // µT
-        Scalar fieldDipReference;   // rad
+        Scalar fieldNormReference;    // µT
+        Scalar fieldSinDipReference;  // sin of the dip angle
+        Scalar fieldAlphaDt;          // the Δt fieldAlpha was computed for
+        Scalar fieldAlpha;            // 1 − exp(−Δt/τ_ref)
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
@@ -116,7 +118,8 @@ private:
     bool magnetometerUsable(const Vector3& mag) const;
     void predict(const Vector3& gyr, Scalar dt);
     uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
-    Scalar fieldDisturbanceFactor(const Vector3& levelledField, Scalar fieldNorm, Scalar dt, uint16_t& flags);
+    Scalar fieldDisturbanceFactor(const Vector3& levelledField, Scalar fieldNorm, Scalar horizontal, Scalar dt,
+                                  uint16_t& flags);
     bool initialise(const Vector3& acc, const Vector3* mag);
 
     AquaKalmanFilterParameters parameters_;

@@ -17,6 +17,8 @@ template <typename S> void RestBiasEstimatorT<S>::reset() {
     restTime_ = S(0);
     filtersStarted_ = false;
     atRest_ = false;
+    alphaDt_ = S(-1);
+    alpha_ = S(0);
 }
 
 template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
@@ -25,16 +27,22 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
         accLowPass_ = acc;
         filtersStarted_ = true;
     } else {
-        // First-order low-pass, exact discretisation of time constant τ.
-        const S alpha = S(1) - std::exp(-dt / S(parameters_.filterTimeConstant));
-        gyrLowPass_ += alpha * (gyr - gyrLowPass_);
-        accLowPass_ += alpha * (acc - accLowPass_);
+        // First-order low-pass, exact discretisation of time constant τ; α is recomputed only when
+        // the sample period changes (it is constant on a fixed-rate device).
+        if (dt != alphaDt_) {
+            alpha_ = S(1) - std::exp(-dt / S(parameters_.filterTimeConstant));
+            alphaDt_ = dt;
+        }
+        gyrLowPass_ += alpha_ * (gyr - gyrLowPass_);
+        accLowPass_ += alpha_ * (acc - accLowPass_);
     }
-    const S thG = S(parameters_.gyroscopeThreshold);
+    const S thG2 = S(parameters_.gyroscopeThreshold) * S(parameters_.gyroscopeThreshold);
     const S thA = S(parameters_.accelerometerThreshold);
-    const bool still = (gyr - gyrLowPass_).norm() < thG && gyrLowPass_.norm() < thG &&
-                       (acc - accLowPass_).norm() < thA &&
-                       std::abs(accLowPass_.norm() - S(parameters_.gravity)) < thA;
+    const S g = S(parameters_.gravity);
+    const S accLowPassNorm2 = accLowPass_.squaredNorm();
+    const bool still = (gyr - gyrLowPass_).squaredNorm() < thG2 && gyrLowPass_.squaredNorm() < thG2 &&
+                       (acc - accLowPass_).squaredNorm() < thA * thA &&
+                       accLowPassNorm2 > (g - thA) * (g - thA) && accLowPassNorm2 < (g + thA) * (g + thA);
     if (!still) {
         restTime_ = S(0);
         atRest_ = false;

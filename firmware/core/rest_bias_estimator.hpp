@@ -28,7 +28,10 @@ public:
     using Vector3 = Vector3T<Scalar>;
 
     explicit RestBiasEstimatorT(const RestDetectionParameters& parameters = RestDetectionParameters());
-    void setParameters(const RestDetectionParameters& parameters) { parameters_ = parameters; }
+    void setParameters(const RestDetectionParameters& parameters) {
+        parameters_ = parameters;
+        alphaDt_ = Scalar(-1);  // recompute the low-pass coefficient
+    }
 
     // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
     // Returns whether the sensor is at rest after this sample.
@@ -46,6 +49,8 @@ private:
     Vector3 bias_;
     GyroBiasEstimator restMean_;  // eq. 3 over the current rest period
     Scalar restTime_;
+    Scalar alphaDt_;  // the Δt alpha_ was computed for
+    Scalar alpha_;    // low-pass coefficient 1 − exp(−Δt/τ)
     bool filtersStarted_;
     bool atRest_;
 };
