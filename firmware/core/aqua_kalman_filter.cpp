@@ -1,5 +1,6 @@
 #include "core/aqua_kalman_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace strapdown {
@@ -181,12 +182,14 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
 }
 
 template <typename S>
-S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& levelledField, S fieldNorm, S horizontal, S dt,
+S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& acc, const Vector3& mag, S fieldNorm, S dt,
                                                uint16_t& flags) {
     if (coefficients_.inverseNormScaleSquared <= S(0) && coefficients_.inverseDipScaleSquared <= S(0)) return S(1);
-    // sin(dip) = −l_z/|m| (positive pointing down); a change of it by δ is a dip change of about
-    // δ / cos(dip) = δ |m| / |l_h| rad, which spares an atan2 per sample.
-    const S sinDip = -levelledField(2) / fieldNorm;
+    // The dip is measured against the accelerometer, not the estimate, so a wrong estimate never
+    // makes a good field look disturbed: sin(dip) = −m·â/|m| (positive pointing down). A change of
+    // sin(dip) by δ is a dip change of about δ / cos(dip) rad, which spares an atan2 per sample.
+    const S sinDip = -mag.dot(acc) / (fieldNorm * acc.norm());
+    const S cosDip = std::sqrt(std::max(S(1) - sinDip * sinDip, S(1e-4)));
     if (!state_.fieldReferenceValid) {
         state_.fieldNormReference = fieldNorm;
         state_.fieldSinDipReference = sinDip;
@@ -195,7 +198,7 @@ S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& levelledField, S f
     }
     const S dn = fieldNorm - state_.fieldNormReference;
     const S dSinDip = sinDip - state_.fieldSinDipReference;
-    const S dDip = dSinDip * fieldNorm / horizontal;
+    const S dDip = dSinDip / cosDip;
     const S factor = S(1) + dn * dn * coefficients_.inverseNormScaleSquared + dDip * dDip * coefficients_.inverseDipScaleSquared;
     if (factor > S(4)) flags |= kFlagMagnetometerDisturbed;  // beyond 1.7 deviation scales
     // The reference follows the local field slowly, and disturbed samples more slowly still.
@@ -222,7 +225,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S
         const Vector3 l = predicted * (*mag);  // the field in the predicted earth frame
         const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
         if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * fieldNorm) {
-            const S disturbance = fieldDisturbanceFactor(l, fieldNorm, horizontal, dt, flags);
+            const S disturbance = fieldDisturbanceFactor(acc, *mag, fieldNorm, dt, flags);
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal direction in the predicted earth frame, as a unit vector in
                 // the body frame: AQUA with it takes heading from the magnetometer and tilt from the

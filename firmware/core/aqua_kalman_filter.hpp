@@ -50,7 +50,7 @@ struct AquaKalmanFilterParameters {
     float maximumTimeStep = 1.0f;             // s: a longer Δt is rejected (the link stalled)
     bool levelFieldWithPrediction = true;     // heading from the field levelled by x⁻ (see above)
     float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT: Σ_m grows with (Δ|m|/δ)²; 0 = off
-    float magneticDipDeviationScale = 0.1f;   // δ_dip, rad: Σ_m grows with (Δdip/δ)²; 0 = off
+    float magneticDipDeviationScale = 0.3f;   // δ_dip, rad: Σ_m grows with (Δdip/δ)²; 0 = off
     float magneticReferenceTimeConstant = 30.0f;  // s: how fast the field reference follows
     bool restBiasEstimation = true;           // remove the gyroscope bias measured at rest (eq. 3)
     float restGyroscopeThreshold = 0.035f;    // rad/s, see rest_bias_estimator.hpp
@@ -118,8 +118,7 @@ private:
     bool magnetometerUsable(const Vector3& mag) const;
     void predict(const Vector3& gyr, Scalar dt);
     uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
-    Scalar fieldDisturbanceFactor(const Vector3& levelledField, Scalar fieldNorm, Scalar horizontal, Scalar dt,
-                                  uint16_t& flags);
+    Scalar fieldDisturbanceFactor(const Vector3& acc, const Vector3& mag, Scalar fieldNorm, Scalar dt, uint16_t& flags);
     bool initialise(const Vector3& acc, const Vector3* mag);
 
     AquaKalmanFilterParameters parameters_;
