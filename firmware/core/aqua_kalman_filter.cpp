@@ -199,8 +199,11 @@ S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& acc, const Vector3
     const S dn = fieldNorm - state_.fieldNormReference;
     const S dSinDip = sinDip - state_.fieldSinDipReference;
     const S dDip = dSinDip / cosDip;
-    const S factor = S(1) + dn * dn * coefficients_.inverseNormScaleSquared + dDip * dDip * coefficients_.inverseDipScaleSquared;
-    if (factor > S(4)) flags |= kFlagMagnetometerDisturbed;  // beyond 1.7 deviation scales
+    // Squared, so that a field far off (a magnet) is all but ignored while small departures
+    // (a slightly wrong calibration, noise) keep most of their weight.
+    const S deviation = dn * dn * coefficients_.inverseNormScaleSquared + dDip * dDip * coefficients_.inverseDipScaleSquared;
+    const S factor = (S(1) + deviation) * (S(1) + deviation);
+    if (deviation > S(1)) flags |= kFlagMagnetometerDisturbed;  // beyond one deviation scale
     // The reference follows the local field slowly, and disturbed samples more slowly still.
     if (dt != state_.fieldAlphaDt) {
         state_.fieldAlpha = S(1) - std::exp(-dt / coefficients_.fieldReferenceTimeConstant);

@@ -3,21 +3,36 @@
 // Algebraic Quaternion Algorithm", IEEE TIM 65(2):467-481, 2016; the seed's eqs. 5-9).
 //
 //   state        x_k = q_EB (Hamilton, w x y z, body → ENU earth; see quaternion.hpp)
-//   prediction   x⁻ = A_k x⁺                          (eq. 5)  A_k = [exp(ω Δt / 2)]_R, exact
+//   prediction   x⁻ = A_k x⁺                          (eq. 5)  A_k = [exp((ω − b) Δt / 2)]_R, exact
 //                P⁻ = A_k P⁺ A_kᵀ + Q_k               (eq. 6)  Q_k = (Δt/2)² Ξ(q) Σ_ω Ξ(q)ᵀ
-//   measurement  z_k = AQUA(a, m), C_k = I, sign chosen so that z_k · x⁻ ≥ 0 (q and −q are one attitude)
-//                R_k = J_a Σ_a J_aᵀ + J_m Σ_m J_mᵀ    (sensor noise through the AQUA Jacobians)
+//   measurement  z_k = AQUA(a, f), C_k = I, sign chosen so that z_k · x⁻ ≥ 0 (q and −q are one attitude)
+//                R_k = J_a Σ_a J_aᵀ + J_f Σ_f J_fᵀ + z_k z_kᵀ   (noise through the AQUA Jacobians)
 //   correction   K = P⁻ (P⁻ + R_k)⁻¹                  (eq. 7)
 //                x⁺ = x⁻ + K (z_k − x⁻)               (eq. 8), then normalised
 //                P⁺ = (I − K) P⁻ (I − K)ᵀ + K R_k Kᵀ  (eq. 9 in Joseph form, kept SPD), symmetrised
 //
-// Without a magnetometer (6D), the measurement is AQUA with a pseudo field: the predicted north
-// direction in the body frame. The correction then levels the attitude and leaves the heading to
-// the gyroscope, whose uncertainty grows in P.
+// Where this differs from the paper, and why (each measured on the BROAD dev set, README):
+//   * z_k z_kᵀ in R_k. AQUA's output is a unit quaternion, so R from the Jacobians is zero along
+//     z_k itself; the filter then takes that direction as exact, and for a large innovation it has
+//     a sizeable tangent part at x⁻ that gets pulled hard. Unit variance along z_k removes that
+//     (mean BROAD error 45.7° → 9.8° before any tuning).
+//   * The field f. Valenti levels the magnetometer with the accelerometer's tilt; with the steep
+//     dip of most places (BROAD: 71°) every accelerometer disturbance then turns into a heading
+//     error about three times larger. Here f is the unit horizontal direction of the measured field
+//     in the *predicted* earth frame, expressed in the body frame, with variance σ_m²/|m_h|²: the
+//     magnetometer corrects heading only and the accelerometer tilt only
+//     (levelFieldWithPrediction = false gives the paper's form).
+//   * Gyroscope bias b from rest (seed eq. 3 applied on line, rest_bias_estimator.hpp): the paper's
+//     filter has no bias state, so a 0.5 °/s residual bias (BROAD's IMU has it) is a constant
+//     heading pull; measuring it whenever the sensor is still removes most of it.
+//   * Disturbance weighting. Σ_a is inflated by (1 + (Δ/δ_a)²), Δ = | |a| − g | (linear
+//     acceleration, taps, vibration; a soft form of the adaptive gain of Valenti et al. 2015,
+//     Sensors 15(8), section 5.1). Σ_f is inflated by (1 + d)², d = (Δ|m|/δ_|m|)² + (Δdip/δ_dip)², against a
+//     reference norm and dip that follow the local field with time constant τ_ref (nearby steel,
+//     magnets); the dip is measured against the accelerometer, never against the estimate.
 //
-// An accelerometer far from 1 g carries little attitude information (linear acceleration, taps,
-// vibration): Σ_a is inflated by (1 + (Δ/δ_a)²), Δ = | |a| − g |, a soft version of the adaptive
-// gain of Valenti et al. 2015 (Sensors 15(8), section 5.1).
+// Without a magnetometer (6D), f is the predicted north direction in the body frame: the
+// correction levels the attitude and leaves the heading to the gyroscope, whose uncertainty grows.
 //
 // Rules kept on every step: no input that is not finite, not positive or out of range enters the
 // state (the step is skipped and a flag says why, estimator_flags.hpp); |q| = 1; P symmetric
@@ -49,8 +64,8 @@ struct AquaKalmanFilterParameters {
     float maximumMagneticField = 5000.0f;     // µT: beyond the largest MEMS range, rejected
     float maximumTimeStep = 1.0f;             // s: a longer Δt is rejected (the link stalled)
     bool levelFieldWithPrediction = true;     // heading from the field levelled by x⁻ (see above)
-    float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT: Σ_m grows with (Δ|m|/δ)²; 0 = off
-    float magneticDipDeviationScale = 0.3f;   // δ_dip, rad: Σ_m grows with (Δdip/δ)²; 0 = off
+    float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT: Σ_f grows with (Δ|m|/δ)² (above); 0 = off
+    float magneticDipDeviationScale = 0.6f;   // δ_dip, rad: Σ_f grows with (Δdip/δ)² (above); 0 = off
     float magneticReferenceTimeConstant = 30.0f;  // s: how fast the field reference follows
     bool restBiasEstimation = true;           // remove the gyroscope bias measured at rest (eq. 3)
     float restGyroscopeThreshold = 0.035f;    // rad/s, see rest_bias_estimator.hpp

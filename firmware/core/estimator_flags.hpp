@@ -18,7 +18,7 @@ enum EstimatorFlag : uint16_t {
     kFlagCorrectionSkipped = 1u << 8,      // innovation covariance not invertible: no correction
     kFlagNumericalReset = 1u << 9,         // state became non-finite and was re-initialised
     kFlagAtRest = 1u << 10,                // rest detected: the gyroscope bias is being measured
-    kFlagMagnetometerDisturbed = 1u << 11, // field norm or dip far from the reference: heading trusts it less
+    kFlagMagnetometerDisturbed = 1u << 11, // field norm or dip beyond one deviation scale from the reference
 };
 
 }  // namespace strapdown

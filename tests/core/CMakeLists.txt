@@ -6,6 +6,7 @@ add_executable(core_tests
   test_quaternion.cpp
   test_compensation.cpp
   test_aqua.cpp
+  test_rest_bias_estimator.cpp
   test_aqua_kalman_filter.cpp)
 target_link_libraries(core_tests PRIVATE strapdown_core doctest::doctest)
 target_compile_definitions(core_tests PRIVATE EIGEN_NO_MALLOC DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)

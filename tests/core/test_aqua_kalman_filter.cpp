@@ -236,3 +236,76 @@ TEST_CASE("float and double instantiations of the same code agree") {
     }
     CHECK(worst < 0.01 * kDeg);
 }
+
+TEST_CASE("a constant gyroscope bias measured at rest no longer drifts the heading (6D)") {
+    Noise noise;
+    const Vec3 bias(0.0, 0.0, 0.00873);  // 0.5 °/s about z, as BROAD's IMU has
+    const double dt = 0.005;
+    const Vec4 start = quat::fromEulerZYX<double>(0.1, -0.1, 0.5);
+    const Vec3 omega(0.0, 0.0, 0.3);
+    double error[2];
+    for (int withRest = 0; withRest < 2; ++withRest) {
+        AquaKalmanFilterParameters p;
+        p.restBiasEstimation = withRest == 1;
+        FilterD f(p);
+        f.update(Vec3::Zero(), bodyAccelerometer(start), dt);
+        f.setQuaternion(start);
+        for (int i = 0; i < 1000; ++i) f.update(bias + noise.vec(0.003), bodyAccelerometer(start) + noise.vec(0.05), dt);
+        if (withRest) {
+            CHECK(f.atRest());
+            CHECK((f.gyroscopeBias() - bias).norm() < 5e-4);
+        }
+        Vec4 truth = start;  // then turn about the vertical for 20 s
+        for (int i = 0; i < 4000; ++i) {
+            truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+            f.update(omega + bias + noise.vec(0.003), bodyAccelerometer(truth) + noise.vec(0.05), dt);
+        }
+        error[withRest] = attitudeError(f.quaternion(), truth);
+    }
+    CHECK(error[0] > 10.0 * kDeg);  // 25 s at 0.5 °/s
+    CHECK(error[1] < 1.0 * kDeg);
+    CHECK(error[1] < error[0] / 10);
+}
+
+TEST_CASE("a magnet near the sensor never tilts the attitude, is flagged, and heading recovers") {
+    Noise noise;
+    FilterD f;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.1, 0.8);
+    const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
+    const Vec3 upInBody = acc.normalized();
+    const double dt = 0.005;
+    for (int i = 0; i < 4000; ++i) f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + noise.vec(0.5), dt);
+    REQUIRE(attitudeError(f.quaternion(), truth) < 0.5 * kDeg);
+
+    const Vec3 magnet(40.0, -25.0, 30.0);  // µT, in the body frame: norm and dip both change
+    double worstTilt = 0, worstHeading = 0;
+    int disturbed = 0;
+    for (int i = 0; i < 2000; ++i) {  // 10 s with the magnet
+        const uint16_t flags = f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + magnet + noise.vec(0.5), dt);
+        if (flags & kFlagMagnetometerDisturbed) ++disturbed;
+        const Vec3 up = quat::rotate<double>(f.quaternion(), upInBody);
+        worstTilt = std::max(worstTilt, std::acos(std::min(1.0, up(2))));
+        worstHeading = std::max(worstHeading, attitudeError(f.quaternion(), truth));
+    }
+    CHECK(worstTilt < 0.3 * kDeg);
+    CHECK(disturbed > 1900);
+    CHECK(worstHeading < 10.0 * kDeg);  // undisturbed AQUA would say 57°
+    for (int i = 0; i < 6000; ++i) f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + noise.vec(0.5), dt);
+    CHECK(attitudeError(f.quaternion(), truth) < 1.0 * kDeg);
+}
+
+TEST_CASE("the paper's levelling (field levelled by the accelerometer) tracks consistent data too") {
+    AquaKalmanFilterParameters p;
+    p.levelFieldWithPrediction = false;
+    FilterD f(p);
+    const Vec4 q0 = quat::fromEulerZYX<double>(-0.5, 0.3, 1.0);
+    const Vec3 omega(0.8, 0.2, -0.5);
+    const double dt = 1.0 / 285.7;
+    double worst = 0;
+    for (int i = 0; i <= 3000; ++i) {
+        const Vec4 truth = quat::multiply<double>(q0, quat::fromRotationVector<double>(omega * (i * dt)));
+        f.update(omega, bodyAccelerometer(truth), bodyMagnetometer(truth), dt);
+        worst = std::max(worst, attitudeError(f.quaternion(), truth));
+    }
+    CHECK(worst < 1e-6);
+}
