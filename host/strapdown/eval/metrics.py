@@ -31,11 +31,12 @@ class ErrorRmse:
 def error_angles(q_est: np.ndarray, q_ref: np.ndarray):
     """Per-sample (total, heading, inclination) errors in rad. NaN rows of q_est count as 180°."""
     q_err = quat.normalized(quat.multiply(q_est, quat.conjugate(q_ref)))
-    w = np.abs(q_err[:, 0])
-    z = np.abs(q_err[:, 3])
-    total = 2.0 * np.arccos(np.clip(w, 0.0, 1.0))
+    w, x, y, z = np.abs(q_err).T
+    # The paper's arccos forms, written with atan2 of the same half-angle cosine and sine
+    # (|q_err| = 1), which keeps full precision for small errors.
+    total = 2.0 * np.arctan2(np.sqrt(x * x + y * y + z * z), w)
     heading = 2.0 * np.arctan2(z, w)
-    inclination = 2.0 * np.arccos(np.clip(np.sqrt(w * w + z * z), 0.0, 1.0))
+    inclination = 2.0 * np.arctan2(np.sqrt(x * x + y * y), np.sqrt(w * w + z * z))
     lost = ~np.isfinite(q_est).all(axis=1)
     total[lost] = heading[lost] = inclination[lost] = np.pi  # an estimate that is missing is wrong
     return total, heading, inclination
