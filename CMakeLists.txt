@@ -5,6 +5,7 @@ project(strapdown LANGUAGES CXX)
 
 option(STRAPDOWN_BUILD_TESTS "Build the C++ tests (ctest)" OFF)
 option(STRAPDOWN_BUILD_PYTHON "Build the Python binding" OFF)
+option(STRAPDOWN_BUILD_BENCH "Build the native benchmarks" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -18,6 +19,10 @@ add_subdirectory(firmware/core)
 if(STRAPDOWN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/core)
+endif()
+
+if(STRAPDOWN_BUILD_BENCH)
+  add_subdirectory(tests/bench)
 endif()
 
 if(STRAPDOWN_BUILD_PYTHON)

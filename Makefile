@@ -50,6 +50,9 @@ run: setup
 	$(VENV)/bin/strapdown eval broad
 
 bench: setup
+	@cmake -S . -B build/bench -DSTRAPDOWN_BUILD_BENCH=ON -DCMAKE_BUILD_TYPE=Release \
+	  -DPython_EXECUTABLE=$(abspath $(PY)) >/dev/null && cmake --build build/bench -j2 >/dev/null
+	@build/bench/tests/bench/core_throughput
 	@$(PY) tests/bench/run_all.py
 
 clean:

@@ -111,23 +111,26 @@ def _run_fusion(gyr, acc, mag, rate, params) -> EstimatorOutput:
     except ImportError:
         raise StrapdownError("the peer estimator 'fusion' is not installed", "pip install imufusion") from None
     ahrs = imufusion.Ahrs()
-    ahrs.settings = imufusion.AhrsSettings(
-        imufusion.CONVENTION_ENU,
-        float(params.get("gain", 0.5)),
-        float(params.get("gyroscope_range", 2000.0)),
-        float(params.get("acceleration_rejection", 10.0)),
-        float(params.get("magnetic_rejection", 10.0)),
-        int(float(params.get("recovery_trigger_period", 5.0)) * rate),
-    )
+    settings = imufusion.AhrsSettings()
+    settings.convention = imufusion.CONVENTION_ENU
+    settings.gain = float(params.get("gain", 0.5))
+    settings.gyroscope_range = float(params.get("gyroscope_range", 2000.0))
+    settings.acceleration_rejection = float(params.get("acceleration_rejection", 10.0))
+    settings.magnetic_rejection = float(params.get("magnetic_rejection", 10.0))
+    settings.sample_rate = float(rate)
+    settings.rejection_timeout = float(params.get("recovery_trigger_period", 5.0)) * rate
+    ahrs.set_settings(settings)
     dt = 1.0 / rate
-    gyr_deg = np.degrees(gyr)
-    acc_g = acc / 9.81
+    ahrs.set_sample_period(dt)
+    gyr_deg = np.ascontiguousarray(np.degrees(gyr))
+    acc_g = np.ascontiguousarray(acc / 9.80665)
+    mag = np.ascontiguousarray(mag)
     n = gyr.shape[0]
     out = np.empty((n, 4))
     start = time.perf_counter()
     for i in range(n):
-        ahrs.update(gyr_deg[i], acc_g[i], mag[i], dt)
-        out[i] = ahrs.quaternion.wxyz
+        ahrs.update(gyr_deg[i], acc_g[i], mag[i])
+        out[i] = ahrs.get_quaternion()
     return EstimatorOutput(out, time.perf_counter() - start)
 
 

@@ -16,3 +16,4 @@ target_link_options(core_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,-
 
 include(doctest)
 doctest_discover_tests(core_tests)
+
