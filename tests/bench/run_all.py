@@ -58,6 +58,14 @@ def accuracy(trials):
                  peer="vqf (real-time 9D, defaults)", peer_value=round(peer["groups"][group]["total_rmse_deg"], 3))
 
 
+def emit_ratio(what, value, peer, peer_value, missing):
+    if peer_value is None:
+        emit(bench="throughput", what=what, value=round(value), unit="updates/s", peer=None, note=missing)
+    else:
+        emit(bench="throughput", what=what, value=round(value), unit="updates/s", peer=peer,
+             peer_value=round(peer_value), ratio=round(value / peer_value, 3))
+
+
 def throughput(gyr, acc, mag, rate):
     n = len(gyr)
     dt = 1.0 / rate
@@ -72,14 +80,8 @@ def throughput(gyr, acc, mag, rate):
         if VQF is not None:
             peer.append(best_rate(lambda: VQF(dt).updateBatch(gyr, acc, mag), n, repeats=2))
     ours_rate = max(ours)
-    if VQF is not None:
-        peer_rate = max(peer)
-        emit(bench="throughput", what="AQUA-KF 9D updates/s, C++ core via its batch call (float)",
-             value=round(ours_rate), unit="updates/s", peer="vqf VQF.updateBatch 9D (C++)",
-             peer_value=round(peer_rate), ratio=round(ours_rate / peer_rate, 3))
-    else:
-        emit(bench="throughput", what="AQUA-KF 9D updates/s, C++ core via its batch call (float)",
-             value=round(ours_rate), unit="updates/s", peer=None, note="vqf not installed")
+    emit_ratio("AQUA-KF 9D updates/s, C++ core via its batch call (float)", ours_rate,
+               "vqf VQF.updateBatch 9D (C++)", max(peer) if peer else None, "vqf not installed")
 
     try:
         import imufusion
@@ -104,12 +106,10 @@ def throughput(gyr, acc, mag, rate):
                 ahrs.update(gyr_deg[i], acc_g[i], mag[i])
 
         peer_ps = best_rate(fusion_per_sample, m, repeats=3)
-        emit(bench="throughput", what="AQUA-KF 9D updates/s, per-sample Python call of the C++ object",
-             value=round(ours_ps), unit="updates/s", peer="imufusion Ahrs.update (C, per-sample Python call)",
-             peer_value=round(peer_ps), ratio=round(ours_ps / peer_ps, 3))
     else:
-        emit(bench="throughput", what="AQUA-KF 9D updates/s, per-sample Python call of the C++ object",
-             value=round(ours_ps), unit="updates/s", peer=None, note="imufusion not installed")
+        peer_ps = None
+    emit_ratio("AQUA-KF 9D updates/s, per-sample Python call of the C++ object", ours_ps,
+               "imufusion Ahrs.update (C, per-sample Python call)", peer_ps, "imufusion not installed")
 
 
 def main():

@@ -64,8 +64,9 @@ TEST_CASE("prediction alone integrates a constant rate to the analytic quaternio
     CHECK(attitudeError(f.quaternion(), analytic) < 1e-9);
 }
 
-TEST_CASE("a constant-rate rotation with consistent measurements is tracked exactly") {
-    FilterD f;
+// Worst error while tracking a constant-rate rotation from noise-free, consistent measurements.
+double worstTrackingError(const AquaKalmanFilterParameters& parameters) {
+    FilterD f(parameters);
     const Vec4 q0 = quat::fromEulerZYX<double>(-0.5, 0.3, 1.0);
     const Vec3 omega(0.8, 0.2, -0.5);
     const double dt = 1.0 / 285.7;
@@ -75,7 +76,11 @@ TEST_CASE("a constant-rate rotation with consistent measurements is tracked exac
         f.update(omega, bodyAccelerometer(truth), bodyMagnetometer(truth), dt);
         worst = std::max(worst, attitudeError(f.quaternion(), truth));
     }
-    CHECK(worst < 1e-6);
+    return worst;
+}
+
+TEST_CASE("a constant-rate rotation with consistent measurements is tracked exactly") {
+    CHECK(worstTrackingError(AquaKalmanFilterParameters()) < 1e-6);
 }
 
 TEST_CASE("converges from a wrong start (9D) and levels from a wrong start (6D)") {
@@ -297,15 +302,5 @@ TEST_CASE("a magnet near the sensor never tilts the attitude, is flagged, and he
 TEST_CASE("the paper's levelling (field levelled by the accelerometer) tracks consistent data too") {
     AquaKalmanFilterParameters p;
     p.levelFieldWithPrediction = false;
-    FilterD f(p);
-    const Vec4 q0 = quat::fromEulerZYX<double>(-0.5, 0.3, 1.0);
-    const Vec3 omega(0.8, 0.2, -0.5);
-    const double dt = 1.0 / 285.7;
-    double worst = 0;
-    for (int i = 0; i <= 3000; ++i) {
-        const Vec4 truth = quat::multiply<double>(q0, quat::fromRotationVector<double>(omega * (i * dt)));
-        f.update(omega, bodyAccelerometer(truth), bodyMagnetometer(truth), dt);
-        worst = std::max(worst, attitudeError(f.quaternion(), truth));
-    }
-    CHECK(worst < 1e-6);
+    CHECK(worstTrackingError(p) < 1e-6);
 }
