@@ -4,6 +4,7 @@ add_library(strapdown_core STATIC
   compensation.cpp
   aqua.cpp
   rest_bias_estimator.cpp
+  magnetic_disturbance.cpp
   aqua_kalman_filter.cpp)
 target_include_directories(strapdown_core PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
 target_link_libraries(strapdown_core PUBLIC Eigen3::Eigen)

@@ -70,11 +70,11 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
             ? S(1) / (S(p.accelerationDeviationScale) * S(p.accelerationDeviationScale))
             : S(0);
     coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
-    coefficients_.inverseNormScaleSquared =
-        p.magneticNormDeviationScale > 0.0f ? S(1) / (S(p.magneticNormDeviationScale) * S(p.magneticNormDeviationScale)) : S(0);
-    coefficients_.inverseDipScaleSquared =
-        p.magneticDipDeviationScale > 0.0f ? S(1) / (S(p.magneticDipDeviationScale) * S(p.magneticDipDeviationScale)) : S(0);
-    coefficients_.fieldReferenceTimeConstant = p.magneticReferenceTimeConstant > 0.0f ? S(p.magneticReferenceTimeConstant) : S(1);
+    MagneticDisturbanceParameters magnetic;
+    magnetic.normDeviationScale = p.magneticNormDeviationScale;
+    magnetic.dipDeviationScale = p.magneticDipDeviationScale;
+    magnetic.referenceTimeConstant = p.magneticReferenceTimeConstant;
+    magneticDisturbance_.setParameters(magnetic);
     RestDetectionParameters rest;
     rest.gyroscopeThreshold = p.restGyroscopeThreshold;
     rest.accelerometerThreshold = p.restAccelerometerThreshold;
@@ -89,11 +89,7 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.initialized = false;
     state_.flags = 0;
-    state_.fieldReferenceValid = false;
-    state_.fieldNormReference = S(0);
-    state_.fieldSinDipReference = S(0);
-    state_.fieldAlphaDt = S(-1);
-    state_.fieldAlpha = S(0);
+    magneticDisturbance_.reset();
     rest_.reset();
 }
 
@@ -182,40 +178,6 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
 }
 
 template <typename S>
-S AquaKalmanFilterT<S>::fieldDisturbanceFactor(const Vector3& acc, const Vector3& mag, S fieldNorm, S dt,
-                                               uint16_t& flags) {
-    if (coefficients_.inverseNormScaleSquared <= S(0) && coefficients_.inverseDipScaleSquared <= S(0)) return S(1);
-    // The dip is measured against the accelerometer, not the estimate, so a wrong estimate never
-    // makes a good field look disturbed: sin(dip) = −m·â/|m| (positive pointing down). A change of
-    // sin(dip) by δ is a dip change of about δ / cos(dip) rad, which spares an atan2 per sample.
-    const S sinDip = -mag.dot(acc) / (fieldNorm * acc.norm());
-    const S cosDip = std::sqrt(std::max(S(1) - sinDip * sinDip, S(1e-4)));
-    if (!state_.fieldReferenceValid) {
-        state_.fieldNormReference = fieldNorm;
-        state_.fieldSinDipReference = sinDip;
-        state_.fieldReferenceValid = true;
-        return S(1);
-    }
-    const S dn = fieldNorm - state_.fieldNormReference;
-    const S dSinDip = sinDip - state_.fieldSinDipReference;
-    const S dDip = dSinDip / cosDip;
-    // Squared, so that a field far off (a magnet) is all but ignored while small departures
-    // (a slightly wrong calibration, noise) keep most of their weight.
-    const S deviation = dn * dn * coefficients_.inverseNormScaleSquared + dDip * dDip * coefficients_.inverseDipScaleSquared;
-    const S factor = (S(1) + deviation) * (S(1) + deviation);
-    if (deviation > S(1)) flags |= kFlagMagnetometerDisturbed;  // beyond one deviation scale
-    // The reference follows the local field slowly, and disturbed samples more slowly still.
-    if (dt != state_.fieldAlphaDt) {
-        state_.fieldAlpha = S(1) - std::exp(-dt / coefficients_.fieldReferenceTimeConstant);
-        state_.fieldAlphaDt = dt;
-    }
-    const S alpha = state_.fieldAlpha / factor;
-    state_.fieldNormReference += alpha * dn;
-    state_.fieldSinDipReference += alpha * dSinDip;
-    return factor;
-}
-
-template <typename S>
 uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
     const Matrix3T<S> predicted = quat::toRotationMatrix<S>(state_.q);  // body → earth, at x⁻
@@ -228,7 +190,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S
         const Vector3 l = predicted * (*mag);  // the field in the predicted earth frame
         const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
         if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * fieldNorm) {
-            const S disturbance = fieldDisturbanceFactor(acc, *mag, fieldNorm, dt, flags);
+            bool disturbed = false;
+            const S disturbance = magneticDisturbance_.update(acc, *mag, dt, disturbed);
+            if (disturbed) flags |= kFlagMagnetometerDisturbed;
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal direction in the predicted earth frame, as a unit vector in
                 // the body frame: AQUA with it takes heading from the magnetometer and tilt from the

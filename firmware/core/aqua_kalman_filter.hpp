@@ -27,9 +27,8 @@
 //     heading pull; measuring it whenever the sensor is still removes most of it.
 //   * Disturbance weighting. Σ_a is inflated by (1 + (Δ/δ_a)²), Δ = | |a| − g | (linear
 //     acceleration, taps, vibration; a soft form of the adaptive gain of Valenti et al. 2015,
-//     Sensors 15(8), section 5.1). Σ_f is inflated by (1 + d)², d = (Δ|m|/δ_|m|)² + (Δdip/δ_dip)², against a
-//     reference norm and dip that follow the local field with time constant τ_ref (nearby steel,
-//     magnets); the dip is measured against the accelerometer, never against the estimate.
+//     Sensors 15(8), section 5.1). Σ_f is inflated by the magnetic disturbance factor of
+//     magnetic_disturbance.hpp (field norm and dip against a slowly learned reference).
 //
 // Without a magnetometer (6D), f is the predicted north direction in the body frame: the
 // correction levels the attitude and leaves the heading to the gyroscope, whose uncertainty grows.
@@ -43,6 +42,7 @@
 
 #include "core/aqua.hpp"
 #include "core/estimator_flags.hpp"
+#include "core/magnetic_disturbance.hpp"
 #include "core/quaternion.hpp"
 #include "core/rest_bias_estimator.hpp"
 
@@ -112,20 +112,12 @@ private:
         Scalar magnetometerVariance;
         Scalar inverseDeviationScaleSquared;  // 1/δ_a², 0 when off
         Scalar headingVariance6D;
-        Scalar inverseNormScaleSquared;  // 1/δ_|m|², 0 when off
-        Scalar inverseDipScaleSquared;   // 1/δ_dip², 0 when off
-        Scalar fieldReferenceTimeConstant;
     };
     struct State {
         Vector4 q;
         Matrix4 P;
         bool initialized;
         uint16_t flags;
-        bool fieldReferenceValid;
-        Scalar fieldNormReference;    // µT
-        Scalar fieldSinDipReference;  // sin of the dip angle
-        Scalar fieldAlphaDt;          // the Δt fieldAlpha was computed for
-        Scalar fieldAlpha;            // 1 − exp(−Δt/τ_ref)
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
@@ -133,13 +125,13 @@ private:
     bool magnetometerUsable(const Vector3& mag) const;
     void predict(const Vector3& gyr, Scalar dt);
     uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
-    Scalar fieldDisturbanceFactor(const Vector3& acc, const Vector3& mag, Scalar fieldNorm, Scalar dt, uint16_t& flags);
     bool initialise(const Vector3& acc, const Vector3* mag);
 
     AquaKalmanFilterParameters parameters_;
     Coefficients coefficients_;
     State state_;
     RestBiasEstimatorT<Scalar> rest_;
+    MagneticDisturbanceT<Scalar> magneticDisturbance_;
 };
 
 using AquaKalmanFilter = AquaKalmanFilterT<float>;

@@ -1,0 +1,56 @@
+// Magnetic disturbance weighting, shared by the estimators: how far the measured field departs
+// from the local earth field, as a factor on the magnetometer's measurement variance.
+//
+// The reference is the field's norm and dip angle, learned from the samples themselves: it starts
+// at the first sample and follows with time constant τ_ref, a disturbed sample moving it less the
+// more disturbed it is (so a passing magnet barely moves it, a new place is adopted in a few τ_ref).
+// The dip is measured against the accelerometer, sin(dip) = −m·â/|m| (positive down), never
+// against an attitude estimate, so a wrong estimate never makes a good field look disturbed.
+//
+//   d = (Δ|m| / δ_|m|)² + (Δdip / δ_dip)²,   factor = (1 + d)²
+//
+// Squared, so that a field far off (a magnet) is all but ignored while small departures (noise, a
+// slightly wrong calibration) keep most of their weight.
+#pragma once
+
+#include "core/quaternion.hpp"
+
+namespace strapdown {
+
+struct MagneticDisturbanceParameters {
+    float normDeviationScale = 2.0f;      // δ_|m|, µT; 0 = norm not checked
+    float dipDeviationScale = 0.6f;       // δ_dip, rad; 0 = dip not checked
+    float referenceTimeConstant = 30.0f;  // τ_ref, s
+};
+
+template <typename Scalar> class MagneticDisturbanceT {
+public:
+    using Vector3 = Vector3T<Scalar>;
+
+    explicit MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters = MagneticDisturbanceParameters());
+    void setParameters(const MagneticDisturbanceParameters& parameters);
+    void reset();
+
+    // Variance factor (≥ 1) for one finite sample: a [m/s²] and m [µT], both non-zero; Δt [s].
+    // Updates the reference. `disturbed` is set when d > 1 (beyond one deviation scale).
+    Scalar update(const Vector3& acc, const Vector3& mag, Scalar dt, bool& disturbed);
+
+    bool referenceValid() const { return referenceValid_; }
+    Scalar normReference() const { return normReference_; }  // µT
+    Scalar sinDipReference() const { return sinDipReference_; }
+
+private:
+    Scalar inverseNormScaleSquared_ = Scalar(0);
+    Scalar inverseDipScaleSquared_ = Scalar(0);
+    Scalar timeConstant_ = Scalar(1);
+    Scalar normReference_ = Scalar(0);
+    Scalar sinDipReference_ = Scalar(0);
+    Scalar alphaDt_ = Scalar(-1);  // the Δt alpha_ was computed for
+    Scalar alpha_ = Scalar(0);     // 1 − exp(−Δt/τ_ref)
+    bool referenceValid_ = false;
+};
+
+extern template class MagneticDisturbanceT<float>;
+extern template class MagneticDisturbanceT<double>;
+
+}  // namespace strapdown
