@@ -5,7 +5,8 @@ add_library(strapdown_core STATIC
   aqua.cpp
   rest_bias_estimator.cpp
   magnetic_disturbance.cpp
-  aqua_kalman_filter.cpp)
+  aqua_kalman_filter.cpp
+  multiplicative_kalman_filter.cpp)
 target_include_directories(strapdown_core PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
 target_link_libraries(strapdown_core PUBLIC Eigen3::Eigen)
 set_target_properties(strapdown_core PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -1,14 +1,12 @@
 #include "core/aqua.hpp"
 
+#include "core/sample_checks.hpp"
+
 #include <Eigen/Geometry>  // cross product
 #include <cmath>
 
 namespace strapdown {
 namespace {
-
-template <typename S> bool allFinite(const Vector3T<S>& v) {
-    return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
-}
 
 template <typename S> Matrix3T<S> skew(const Vector3T<S>& v) {
     Matrix3T<S> m;
@@ -99,7 +97,7 @@ Vector4T<S> headingQuaternion(S lx, S ly, Matrix42T<S>* jacobian) {
 
 template <typename S>
 AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) {
-    if (!allFinite(acc)) return AquaStatus::AccelerometerInvalid;
+    if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
     const S norm = acc.norm();
     if (!(norm > S(0)) || !std::isfinite(norm)) return AquaStatus::AccelerometerInvalid;
     const Vector3T<S> unit = acc / norm;
@@ -122,7 +120,7 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
     const AquaStatus accStatus = aqua6D<S>(acc, qAcc, wantJacobians ? &dqAccda : nullptr);
     if (accStatus != AquaStatus::Ok) return accStatus;
 
-    const S magNorm = allFinite(mag) ? mag.norm() : S(0);
+    const S magNorm = allFinite3(mag) ? mag.norm() : S(0);
     if (!(magNorm > S(0)) || !std::isfinite(magNorm)) {
         q = qAcc;
         if (dqdAcc) *dqdAcc = dqAccda;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/sample_checks.hpp"
+
 namespace strapdown {
 namespace {
 
@@ -10,12 +12,8 @@ namespace {
 // component along q, so P would become singular there. Small isotropic floors on Q_k and R_k keep
 // P and P + R_k positive definite (and well conditioned in float) without touching the tangent
 // directions noticeably: 1e-7 in R is an attitude noise of 0.04°.
-template <typename S> constexpr S processNoiseFloor() { return S(1e-10); }
+template <typename S> constexpr S processNoiseFloor() { return S(1e-14); }
 template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
-
-template <typename S> bool allFinite(const Vector3T<S>& v) {
-    return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
-}
 
 // Solves A X = B for symmetric positive definite 4×4 A by Cholesky, written out because Eigen's
 // general triangular solver is a quarter of the whole update's cost at this size. Returns false
@@ -111,17 +109,11 @@ template <typename S> uint16_t AquaKalmanFilterT<S>::update(const Vector3& gyr, 
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::accelerometerUsable(const Vector3& acc) const {
-    if (!allFinite(acc)) return false;
-    const S norm2 = acc.squaredNorm();
-    const S lo = S(parameters_.minimumAcceleration), hi = S(parameters_.maximumAcceleration);
-    return norm2 >= lo * lo && norm2 <= hi * hi;
+    return normWithin<S>(acc, parameters_.minimumAcceleration, parameters_.maximumAcceleration);
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::magnetometerUsable(const Vector3& mag) const {
-    if (!allFinite(mag)) return false;
-    const S norm2 = mag.squaredNorm();
-    const S lo = S(parameters_.minimumMagneticField), hi = S(parameters_.maximumMagneticField);
-    return norm2 >= lo * lo && norm2 <= hi * hi;
+    return normWithin<S>(mag, parameters_.minimumMagneticField, parameters_.maximumMagneticField);
 }
 
 template <typename S>
@@ -143,9 +135,8 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
         return flags;
     }
 
-    const bool dtOk = std::isfinite(dt) && dt > S(0) && dt <= S(parameters_.maximumTimeStep);
-    const S maxRate = S(parameters_.maximumAngularRate);
-    const bool gyrOk = allFinite(gyr) && gyr.squaredNorm() <= maxRate * maxRate;
+    const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
+    const bool gyrOk = normWithin<S>(gyr, 0.0f, parameters_.maximumAngularRate);
     if (!dtOk) flags |= kFlagTimeStepRejected;
     if (!gyrOk) flags |= kFlagGyroscopeRejected;
     if (dtOk && gyrOk) {

@@ -19,6 +19,8 @@ enum EstimatorFlag : uint16_t {
     kFlagNumericalReset = 1u << 9,         // state became non-finite and was re-initialised
     kFlagAtRest = 1u << 10,                // rest detected: the gyroscope bias is being measured
     kFlagMagnetometerDisturbed = 1u << 11, // field norm or dip beyond one deviation scale from the reference
+                                           // (MEKF: or its heading innovation was gated)
+    kFlagAccelerometerDisturbed = 1u << 12, // MEKF: tilt innovation beyond the gate, down-weighted
 };
 
 }  // namespace strapdown

@@ -22,11 +22,11 @@ template <typename S> void MagneticDisturbanceT<S>::reset() {
     sinDipReference_ = S(0);
 }
 
-template <typename S> S MagneticDisturbanceT<S>::update(const Vector3& acc, const Vector3& mag, S dt, bool& disturbed) {
+template <typename S> S MagneticDisturbanceT<S>::update(const Vector3& up, const Vector3& mag, S dt, bool& disturbed) {
     disturbed = false;
     if (inverseNormScaleSquared_ <= S(0) && inverseDipScaleSquared_ <= S(0)) return S(1);
     const S norm = mag.norm();
-    const S sinDip = -mag.dot(acc) / (norm * acc.norm());
+    const S sinDip = -mag.dot(up) / (norm * up.norm());
     if (!referenceValid_) {
         normReference_ = norm;
         sinDipReference_ = sinDip;

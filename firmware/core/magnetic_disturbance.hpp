@@ -4,8 +4,9 @@
 // The reference is the field's norm and dip angle, learned from the samples themselves: it starts
 // at the first sample and follows with time constant τ_ref, a disturbed sample moving it less the
 // more disturbed it is (so a passing magnet barely moves it, a new place is adopted in a few τ_ref).
-// The dip is measured against the accelerometer, sin(dip) = −m·â/|m| (positive down), never
-// against an attitude estimate, so a wrong estimate never makes a good field look disturbed.
+// The dip is measured against an "up" direction in the body frame, sin(dip) = −m·û/|m| (positive
+// down), which the caller chooses: the accelerometer (never fooled by a wrong estimate, but by
+// linear acceleration) or the estimate's own vertical (the reverse).
 //
 //   d = (Δ|m| / δ_|m|)² + (Δdip / δ_dip)²,   factor = (1 + d)²
 //
@@ -31,9 +32,9 @@ public:
     void setParameters(const MagneticDisturbanceParameters& parameters);
     void reset();
 
-    // Variance factor (≥ 1) for one finite sample: a [m/s²] and m [µT], both non-zero; Δt [s].
-    // Updates the reference. `disturbed` is set when d > 1 (beyond one deviation scale).
-    Scalar update(const Vector3& acc, const Vector3& mag, Scalar dt, bool& disturbed);
+    // Variance factor (≥ 1) for one finite sample: `up` (any length > 0) and m [µT] in the body
+    // frame; Δt [s]. Updates the reference. `disturbed` is set when d > 1 (one deviation scale).
+    Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
     Scalar normReference() const { return normReference_; }  // µT

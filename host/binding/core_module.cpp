@@ -11,11 +11,13 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "core/aqua.hpp"
 #include "core/aqua_kalman_filter.hpp"
 #include "core/compensation.hpp"
 #include "core/estimator_flags.hpp"
+#include "core/multiplicative_kalman_filter.hpp"
 
 namespace nb = nanobind;
 using namespace strapdown;
@@ -50,9 +52,9 @@ void checkSameLength(const InputN3& a, const InputN3& b, const char* what) {
 }
 
 // Whole recording through one filter: returns (N×4 quaternions, N flags).
-template <typename S>
-nb::tuple runAquaKalmanFilter(InputN3 gyr, InputN3 acc, std::optional<InputN3> mag, double dt,
-                              const AquaKalmanFilterParameters& parameters) {
+template <typename Filter, typename Parameters>
+nb::tuple runFilter(InputN3 gyr, InputN3 acc, std::optional<InputN3> mag, double dt, const Parameters& parameters) {
+    using S = typename Filter::Vector3::Scalar;
     checkSameLength(gyr, acc, "gyr and acc");
     if (mag) checkSameLength(gyr, *mag, "gyr and mag");
     const size_t n = gyr.shape(0);
@@ -65,7 +67,7 @@ nb::tuple runAquaKalmanFilter(InputN3 gyr, InputN3 acc, std::optional<InputN3> m
     const double* m = mag ? mag->data() : nullptr;
     {
         nb::gil_scoped_release release;
-        AquaKalmanFilterT<S> filter(parameters);
+        Filter filter(parameters);
         for (size_t i = 0; i < n; ++i) {
             flags[i] = m ? filter.update(vec3<S>(g + 3 * i), vec3<S>(a + 3 * i), vec3<S>(m + 3 * i), S(dt))
                          : filter.update(vec3<S>(g + 3 * i), vec3<S>(a + 3 * i), S(dt));
@@ -98,10 +100,10 @@ template <typename S> nb::tuple runAqua(InputN3 acc, std::optional<InputN3> mag)
     return nb::make_tuple(quaternions, statusArray);
 }
 
-template <typename S> void bindFilter(nb::module_& m, const char* name, const char* doc) {
-    using Filter = AquaKalmanFilterT<S>;
+template <typename Filter, typename Parameters> void bindFilter(nb::module_& m, const char* name, const char* doc) {
+    using S = typename Filter::Vector3::Scalar;
     nb::class_<Filter>(m, name, doc)
-        .def(nb::init<const AquaKalmanFilterParameters&>(), nb::arg("parameters") = AquaKalmanFilterParameters())
+        .def(nb::init<const Parameters&>(), nb::arg("parameters") = Parameters())
         .def(
             "update",
             [](Filter& f, Input3 gyr, Input3 acc, std::optional<Input3> mag, double dt) -> uint16_t {
@@ -128,10 +130,11 @@ template <typename S> void bindFilter(nb::module_& m, const char* name, const ch
             return out;
         }, nb::rv_policy::move, "(roll, pitch, yaw) [rad], intrinsic z-y'-x'' in ENU")
         .def_prop_ro("covariance", [](const Filter& f) {
+            constexpr size_t n = std::remove_reference_t<decltype(f.covariance())>::RowsAtCompileTime;
             double* d;
-            auto out = newArray<double, 4>(4, &d);
-            for (int r = 0; r < 4; ++r)
-                for (int c = 0; c < 4; ++c) d[4 * r + c] = double(f.covariance()(r, c));
+            auto out = newArray<double, n>(n, &d);
+            for (int r = 0; r < n; ++r)
+                for (int c = 0; c < n; ++c) d[n * r + c] = double(f.covariance()(r, c));
             return out;
         }, nb::rv_policy::move)
         .def_prop_ro("flags", &Filter::flags)
@@ -214,15 +217,60 @@ NB_MODULE(_core, m) {
         .def_rw("rest_minimum_time", &AquaKalmanFilterParameters::restMinimumTime, "s")
         .def_rw("maximum_gyroscope_bias", &AquaKalmanFilterParameters::maximumGyroscopeBias, "rad/s");
 
-    bindFilter<float>(m, "AquaKalmanFilter", "AQUA-KF in single precision, as on the devices.");
-    bindFilter<double>(m, "AquaKalmanFilterF64", "AQUA-KF in double precision (reference).");
+    nb::class_<MultiplicativeKalmanFilterParameters>(m, "MultiplicativeKalmanFilterParameters",
+                                                     "Settings of the MEKF (firmware/core/multiplicative_kalman_filter.hpp).")
+        .def(nb::init<>())
+#define STRAPDOWN_MEKF_FIELD(py, cpp, doc) .def_rw(py, &MultiplicativeKalmanFilterParameters::cpp, doc)
+        STRAPDOWN_MEKF_FIELD("gyroscope_noise", gyroscopeNoise, "σ_ω, rad/s")
+        STRAPDOWN_MEKF_FIELD("bias_random_walk", biasRandomWalk, "σ_b, rad/s/√s")
+        STRAPDOWN_MEKF_FIELD("initial_bias_sigma", initialBiasSigma, "rad/s")
+        STRAPDOWN_MEKF_FIELD("initial_tilt_sigma", initialTiltSigma, "rad")
+        STRAPDOWN_MEKF_FIELD("initial_heading_sigma", initialHeadingSigma, "rad")
+        STRAPDOWN_MEKF_FIELD("accelerometer_noise", accelerometerNoise, "σ_a, m/s²")
+        STRAPDOWN_MEKF_FIELD("acceleration_deviation_scale", accelerationDeviationScale, "δ_a, m/s² (0 = off)")
+        STRAPDOWN_MEKF_FIELD("accelerometer_robustness", accelerometerRobustness, "κ_a (0 = plain KF)")
+        STRAPDOWN_MEKF_FIELD("motion_bias_acceleration_threshold", motionBiasAccelerationThreshold, "m/s²")
+        STRAPDOWN_MEKF_FIELD("magnetometer_noise", magnetometerNoise, "σ_m, µT")
+        STRAPDOWN_MEKF_FIELD("magnetometer_robustness", magnetometerRobustness, "κ_m (0 = plain KF)")
+        STRAPDOWN_MEKF_FIELD("saturating_heading_innovation", saturatingHeadingInnovation, "sin ψ instead of ψ")
+        STRAPDOWN_MEKF_FIELD("magnetic_norm_deviation_scale", magneticNormDeviationScale, "µT (0 = off)")
+        STRAPDOWN_MEKF_FIELD("magnetic_dip_deviation_scale", magneticDipDeviationScale, "rad (0 = off)")
+        STRAPDOWN_MEKF_FIELD("magnetic_reference_time_constant", magneticReferenceTimeConstant, "s")
+        STRAPDOWN_MEKF_FIELD("rest_gyroscope_noise", restGyroscopeNoise, "rad/s")
+        STRAPDOWN_MEKF_FIELD("rest_gyroscope_threshold", restGyroscopeThreshold, "rad/s")
+        STRAPDOWN_MEKF_FIELD("rest_accelerometer_threshold", restAccelerometerThreshold, "m/s²")
+        STRAPDOWN_MEKF_FIELD("rest_minimum_time", restMinimumTime, "s")
+        STRAPDOWN_MEKF_FIELD("maximum_gyroscope_bias", maximumGyroscopeBias, "rad/s")
+        STRAPDOWN_MEKF_FIELD("gravity", gravity, "m/s²")
+        STRAPDOWN_MEKF_FIELD("maximum_angular_rate", maximumAngularRate, "rad/s")
+        STRAPDOWN_MEKF_FIELD("minimum_acceleration", minimumAcceleration, "m/s²")
+        STRAPDOWN_MEKF_FIELD("maximum_acceleration", maximumAcceleration, "m/s²")
+        STRAPDOWN_MEKF_FIELD("minimum_magnetic_field", minimumMagneticField, "µT")
+        STRAPDOWN_MEKF_FIELD("maximum_magnetic_field", maximumMagneticField, "µT")
+        STRAPDOWN_MEKF_FIELD("maximum_time_step", maximumTimeStep, "s");
+#undef STRAPDOWN_MEKF_FIELD
 
-    m.def("run_aqua_kf", &runAquaKalmanFilter<float>, nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(),
-          nb::arg("dt"), nb::arg("parameters") = AquaKalmanFilterParameters(),
+    using AKP = AquaKalmanFilterParameters;
+    using MKP = MultiplicativeKalmanFilterParameters;
+    bindFilter<AquaKalmanFilterT<float>, AKP>(m, "AquaKalmanFilter", "AQUA-KF in single precision, as on the devices.");
+    bindFilter<AquaKalmanFilterT<double>, AKP>(m, "AquaKalmanFilterF64", "AQUA-KF in double precision (reference).");
+    bindFilter<MultiplicativeKalmanFilterT<float>, MKP>(m, "MultiplicativeKalmanFilter",
+                                                        "MEKF with gyroscope bias, in single precision.");
+    bindFilter<MultiplicativeKalmanFilterT<double>, MKP>(m, "MultiplicativeKalmanFilterF64",
+                                                         "MEKF with gyroscope bias, in double precision.");
+
+    m.def("run_aqua_kf", &runFilter<AquaKalmanFilterT<float>, AKP>, nb::arg("gyr"), nb::arg("acc"),
+          nb::arg("mag").none(), nb::arg("dt"), nb::arg("parameters") = AKP(),
           "Runs AQUA-KF (float) over N samples; returns (N×4 quaternions, N flags).");
-    m.def("run_aqua_kf_f64", &runAquaKalmanFilter<double>, nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(),
-          nb::arg("dt"), nb::arg("parameters") = AquaKalmanFilterParameters(),
+    m.def("run_aqua_kf_f64", &runFilter<AquaKalmanFilterT<double>, AKP>, nb::arg("gyr"), nb::arg("acc"),
+          nb::arg("mag").none(), nb::arg("dt"), nb::arg("parameters") = AKP(),
           "Runs AQUA-KF (double) over N samples; returns (N×4 quaternions, N flags).");
+    m.def("run_mekf", &runFilter<MultiplicativeKalmanFilterT<float>, MKP>, nb::arg("gyr"), nb::arg("acc"),
+          nb::arg("mag").none(), nb::arg("dt"), nb::arg("parameters") = MKP(),
+          "Runs the MEKF (float) over N samples; returns (N×4 quaternions, N flags).");
+    m.def("run_mekf_f64", &runFilter<MultiplicativeKalmanFilterT<double>, MKP>, nb::arg("gyr"), nb::arg("acc"),
+          nb::arg("mag").none(), nb::arg("dt"), nb::arg("parameters") = MKP(),
+          "Runs the MEKF (double) over N samples; returns (N×4 quaternions, N flags).");
     m.def("aqua", &runAqua<double>, nb::arg("acc"), nb::arg("mag").none() = nb::none(),
           "AQUA per row (double): returns (N×4 quaternions, N status: 0 ok, 1 acc invalid, 2 no heading).");
     m.def("aqua_f32", &runAqua<float>, nb::arg("acc"), nb::arg("mag").none() = nb::none(),
@@ -255,4 +303,5 @@ NB_MODULE(_core, m) {
     flags.attr("NUMERICAL_RESET") = int(kFlagNumericalReset);
     flags.attr("AT_REST") = int(kFlagAtRest);
     flags.attr("MAGNETOMETER_DISTURBED") = int(kFlagMagnetometerDisturbed);
+    flags.attr("ACCELEROMETER_DISTURBED") = int(kFlagAccelerometerDisturbed);
 }

@@ -67,7 +67,7 @@ def build_parser() -> argparse.ArgumentParser:
     broad.add_argument("paths", nargs="*", metavar="DIR",
                        help="directories of BROAD .mat trials, or .mat files "
                             "(default: $STRAPDOWN_BROAD_DIR or ../shared/data/broad)")
-    broad.add_argument("--estimator", default="aqua-kf", help="aqua-kf (default), aqua, vqf, fusion")
+    broad.add_argument("--estimator", default="mekf", help="mekf (default), aqua-kf, aqua, vqf, fusion")
     broad.add_argument("--param", action="append", default=[], metavar="K=V",
                        help="estimator parameter, repeatable (e.g. --param mode=6d)")
     broad.add_argument("--json", action="store_true", help="print one JSON object")

@@ -42,43 +42,53 @@ def _core():
     return _core
 
 
-def aqua_kf_defaults() -> Dict[str, object]:
-    core = _core()
-    p = core.AquaKalmanFilterParameters()
-    names = [n for n in dir(p) if not n.startswith("_")]
-    values: Dict[str, object] = {
-        n: getattr(p, n) if isinstance(getattr(p, n), bool) else float(getattr(p, n)) for n in names
-    }
-    values["mode"] = "9d"
-    values["precision"] = "float"
+# The core's filters: parameter struct and batch calls (float as on the devices, double reference).
+_CORE_FILTERS = {
+    "aqua-kf": ("AquaKalmanFilterParameters", "run_aqua_kf", "run_aqua_kf_f64"),
+    "mekf": ("MultiplicativeKalmanFilterParameters", "run_mekf", "run_mekf_f64"),
+}
+_HOST_PARAMETERS = {"mode": "9d", "precision": "float"}  # chosen on the host, not filter settings
+
+
+def core_defaults(name: str) -> Dict[str, object]:
+    """The filter's parameter names and defaults, read from the C++ struct, plus mode and precision."""
+    p = getattr(_core(), _CORE_FILTERS[name][0])()
+    values: Dict[str, object] = {}
+    for n in (n for n in dir(p) if not n.startswith("_")):
+        v = getattr(p, n)
+        values[n] = v if isinstance(v, bool) else float(v)
+    values.update(_HOST_PARAMETERS)
     return values
 
 
-def aqua_kf_parameters(params: Dict[str, object]):
-    """The core's parameter struct from a dict of the names aqua_kf_defaults() lists."""
-    core = _core()
-    p = core.AquaKalmanFilterParameters()
-    for name, value in params.items():
-        if name in ("mode", "precision"):
+def core_parameters(name: str, params: Dict[str, object]):
+    """The core's parameter struct for filter `name` from a dict of core_defaults(name) names."""
+    p = getattr(_core(), _CORE_FILTERS[name][0])()
+    for key, value in params.items():
+        if key in _HOST_PARAMETERS:
             continue
-        current = getattr(p, name)
-        setattr(p, name, bool(value) if isinstance(current, bool) else float(value))
+        current = getattr(p, key)
+        setattr(p, key, bool(value) if isinstance(current, bool) else float(value))
     return p
 
 
-def _run_aqua_kf(gyr, acc, mag, rate, params) -> EstimatorOutput:
-    core = _core()
-    mode = str(params.get("mode", "9d")).lower()
-    precision = str(params.get("precision", "float")).lower()
-    if mode not in ("9d", "6d"):
-        raise StrapdownError(f"aqua-kf: mode must be 9d or 6d, not {mode!r}")
-    if precision not in ("float", "double"):
-        raise StrapdownError(f"aqua-kf: precision must be float or double, not {precision!r}")
-    run = core.run_aqua_kf if precision == "float" else core.run_aqua_kf_f64
-    start = time.perf_counter()
-    quaternions, flags = run(gyr, acc, mag if mode == "9d" else None, 1.0 / rate, aqua_kf_parameters(params))
-    seconds = time.perf_counter() - start
-    return EstimatorOutput(quaternions, seconds, flags)
+def _core_runner(name: str):
+    def run(gyr, acc, mag, rate, params) -> EstimatorOutput:
+        core = _core()
+        mode = str(params.get("mode", "9d")).lower()
+        precision = str(params.get("precision", "float")).lower()
+        if mode not in ("9d", "6d"):
+            raise StrapdownError(f"{name}: mode must be 9d or 6d, not {mode!r}")
+        if precision not in ("float", "double"):
+            raise StrapdownError(f"{name}: precision must be float or double, not {precision!r}")
+        _, run_float, run_double = _CORE_FILTERS[name]
+        batch = getattr(core, run_float if precision == "float" else run_double)
+        parameters = core_parameters(name, params)
+        start = time.perf_counter()
+        quaternions, flags = batch(gyr, acc, mag if mode == "9d" else None, 1.0 / rate, parameters)
+        return EstimatorOutput(quaternions, time.perf_counter() - start, flags)
+
+    return run
 
 
 def _run_aqua(gyr, acc, mag, rate, params) -> EstimatorOutput:
@@ -135,11 +145,18 @@ def _run_fusion(gyr, acc, mag, rate, params) -> EstimatorOutput:
 
 
 ESTIMATORS: Dict[str, Estimator] = {
+    "mekf": Estimator(
+        "mekf",
+        "multiplicative EKF with gyroscope bias and disturbance rejection, the C++ core (default); "
+        "mode=9d|6d, precision=float|double",
+        {},
+        _core_runner("mekf"),
+    ),
     "aqua-kf": Estimator(
         "aqua-kf",
         "AQUA Kalman filter (Valenti et al. 2016), the C++ core; mode=9d|6d, precision=float|double",
         {},
-        _run_aqua_kf,
+        _core_runner("aqua-kf"),
     ),
     "aqua": Estimator("aqua", "AQUA alone, no gyroscope (Valenti et al. 2015), the C++ core", {}, _run_aqua),
     "vqf": Estimator("vqf", "peer: VQF real-time (Laidig & Seel 2023), PyPI `vqf`, its own parameter names", {}, _run_vqf),
@@ -159,8 +176,8 @@ def get_estimator(name: str) -> Estimator:
         raise StrapdownError(
             f"unknown estimator {name!r}", "choose one of: " + ", ".join(sorted(ESTIMATORS))
         ) from None
-    if name == "aqua-kf" and not est.defaults:
-        est.defaults.update(aqua_kf_defaults())
+    if name in _CORE_FILTERS and not est.defaults:
+        est.defaults.update(core_defaults(name))
     return est
 
 

@@ -1,0 +1,146 @@
+// MEKF: error-state multiplicative Kalman filter with gyroscope-bias estimation and disturbance
+// rejection, the seed's "future work" (Markley, "Attitude Error Representations for Kalman
+// Filtering", J. Guidance 26(2), 2003; Markley & Crassidis, "Fundamentals of Spacecraft Attitude
+// Determination and Control", 2014, section 6.2).
+//
+//   nominal state  q = q_EB (Hamilton, w x y z, body → ENU earth), b = gyroscope bias [rad/s]
+//   error state    δx = (δθ, δb), q_true = exp(δθ/2) ⊗ q: δθ is a small rotation in the *earth*
+//                  frame, so δθ_z is the heading error and (δθ_x, δθ_y) the inclination error
+//   prediction     q ← q ⊗ exp((ω − b) Δt / 2);  Φ = [[I, −R(q) Δt], [0, I]]
+//                  P ← Φ P Φᵀ + diag(σ_ω² Δt² I, σ_b² Δt I)
+//   accelerometer  ν = the rotation (x, y) that turns R(q) â onto up; H = [I₂ 0];
+//                  R_a = (σ_a / g)² (1 + (Δ/δ_a)²), Δ = | |a| − g |   (tilt only, by construction)
+//   magnetometer   ν = the rotation about up that turns the horizontal part of R(q) m onto north;
+//                  H = e_z of δθ; R_m = σ_m² / |m_h|² × the disturbance factor of
+//                  magnetic_disturbance.hpp. The gain's inclination rows are set to zero, so a
+//                  disturbed field can only ever change heading (and the bias along the vertical);
+//                  the covariance update is then in Joseph form, valid for any gain.
+//   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest,
+//                  which learns the bias quickly whenever the sensor is still
+//   reset          q ← exp(δθ̂/2) ⊗ q, b ← b + δb̂ (clipped to ±b_max), δx̂ ← 0
+//
+// Outliers: each scalar innovation ν has variance r + κ ν² (a redescending weight): a tap, a swing
+// or a magnet moves the estimate by at most P/(κ ν) per sample, less the larger it is, and ν
+// beyond 3 σ is flagged and never teaches the bias. As the prediction's uncertainty grows while
+// a disturbance lasts, the measurement is trusted again.
+// Without a magnetometer (6D) the heading variance grows with the gyroscope noise, capped at π².
+//
+// Rules kept on every step (as AQUA-KF): no sample that is not finite, not positive or out of
+// range enters the state (skipped, with a flag, estimator_flags.hpp); |q| = 1; P symmetric
+// positive definite. No heap, no exceptions; Scalar = float on devices, double for reference.
+#pragma once
+
+#include <cstdint>
+
+#include "core/estimator_flags.hpp"
+#include "core/magnetic_disturbance.hpp"
+#include "core/quaternion.hpp"
+#include "core/rest_bias_estimator.hpp"
+
+namespace strapdown {
+
+// Settings, plain data so the firmware can store them and the host can set them one by one.
+struct MultiplicativeKalmanFilterParameters {
+    float gyroscopeNoise = 0.003f;            // σ_ω, rad/s: white noise of one gyroscope sample
+    float biasRandomWalk = 1e-4f;             // σ_b, rad/s/√s: how fast the bias may wander
+    float initialBiasSigma = 0.01f;           // rad/s: bias uncertainty at start (0.6 °/s)
+    float initialTiltSigma = 0.05f;           // rad: inclination uncertainty after AQUA initialisation
+    float initialHeadingSigma = 0.2f;         // rad: heading uncertainty after AQUA initialisation
+    float accelerometerNoise = 0.3f;          // σ_a, m/s²
+    float accelerationDeviationScale = 10.0f; // δ_a, m/s²: R_a grows by (1 + (Δ/δ_a)²); 0 = off
+    float accelerometerRobustness = 1.0f;     // κ_a: tilt variance r + κ ν² (see above); 0 = plain KF
+    float motionBiasAccelerationThreshold = 0.5f;  // m/s²: only | |a| − g | below this teaches the bias
+    float magnetometerNoise = 1.0f;           // σ_m, µT
+    float magnetometerRobustness = 1.0f;      // κ_m: heading variance r + κ ν²; 0 = plain KF
+    bool saturatingHeadingInnovation = false; // heading innovation sin ψ instead of ψ
+    float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT (magnetic_disturbance.hpp); 0 = off
+    float magneticDipDeviationScale = 0.6f;   // δ_dip, rad; 0 = off
+    float magneticReferenceTimeConstant = 30.0f;  // τ_ref, s
+    float restGyroscopeNoise = 0.003f;        // σ_rest, rad/s: gyroscope noise when still
+    float restGyroscopeThreshold = 0.035f;    // rad/s, see rest_bias_estimator.hpp
+    float restAccelerometerThreshold = 0.5f;  // m/s²
+    float restMinimumTime = 1.5f;             // s
+    float maximumGyroscopeBias = 0.1f;        // rad/s: the bias estimate is clipped to this
+    float gravity = 9.80665f;                 // g, m/s²
+    float maximumAngularRate = 40.0f;         // rad/s: faster ω is rejected
+    float minimumAcceleration = 0.5f;         // m/s²: a shorter a (free fall) gives no correction
+    float maximumAcceleration = 320.0f;       // m/s²
+    float minimumMagneticField = 1.0f;        // µT
+    float maximumMagneticField = 5000.0f;     // µT
+    float maximumTimeStep = 1.0f;             // s
+};
+
+template <typename Scalar> class MultiplicativeKalmanFilterT {
+public:
+    using Vector3 = Vector3T<Scalar>;
+    using Vector4 = Vector4T<Scalar>;
+    using Matrix6 = Eigen::Matrix<Scalar, 6, 6>;
+    using Vector6 = Eigen::Matrix<Scalar, 6, 1>;
+
+    explicit MultiplicativeKalmanFilterT(
+        const MultiplicativeKalmanFilterParameters& parameters = MultiplicativeKalmanFilterParameters());
+
+    // Takes effect from the next step; the state is kept.
+    void setParameters(const MultiplicativeKalmanFilterParameters& parameters);
+    const MultiplicativeKalmanFilterParameters& parameters() const { return parameters_; }
+
+    // 9D step: ω [rad/s], a [m/s²], m [µT], Δt [s]. Returns the step's flags.
+    uint16_t update(const Vector3& gyr, const Vector3& acc, const Vector3& mag, Scalar dt);
+    // 6D step (no magnetometer).
+    uint16_t update(const Vector3& gyr, const Vector3& acc, Scalar dt);
+
+    // Forget attitude and bias; the next valid accelerometer (and magnetometer) sample re-initialises.
+    void reset();
+    // Sets the attitude (normalised), keeps bias and P. Refused when q is not finite or zero.
+    bool setQuaternion(const Vector4& q);
+
+    bool initialized() const { return state_.initialized; }
+    const Vector4& quaternion() const { return state_.q; }
+    Vector3 eulerAngles() const { return quat::toEulerZYX<Scalar>(state_.q); }  // (roll, pitch, yaw), rad
+    const Vector3& gyroscopeBias() const { return state_.b; }                   // rad/s
+    const Matrix6& covariance() const { return state_.P; }  // of (δθ_E [rad], δb [rad/s])
+    uint16_t flags() const { return state_.flags; }
+    bool atRest() const { return rest_.atRest(); }
+
+private:
+    struct Coefficients {  // derived from the parameters once
+        Scalar gyroscopeVariance;
+        Scalar biasVariancePerSecond;
+        Scalar accelerometerVariance;  // rad² (σ_a / g)²
+        Scalar inverseDeviationScaleSquared;
+        Scalar accelerometerRobustness;
+        Scalar magnetometerVariance;  // µT²
+        Scalar magnetometerRobustness;
+        Scalar restVariance;
+    };
+    struct State {
+        Vector4 q;
+        Vector3 b;
+        Matrix6 P;
+        Vector6 dx;  // error-state estimate of the current step, injected at its end
+        bool initialized;
+        uint16_t flags;
+    };
+
+    uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
+    bool initialise(const Vector3& acc, const Vector3* mag);
+    void predict(const Vector3& gyr, Scalar dt);
+    uint16_t correctTilt(const Vector3& acc);
+    uint16_t correctHeading(const Vector3& acc, const Vector3& mag, Scalar dt);
+    void correctBiasAtRest(const Vector3& gyr);
+    bool scalarUpdate(int index, Scalar innovation, Scalar variance, Scalar robustness, bool headingOnly, bool keepBias);
+    void inject();
+
+    MultiplicativeKalmanFilterParameters parameters_;
+    Coefficients coefficients_;
+    State state_;
+    RestBiasEstimatorT<Scalar> rest_;
+    MagneticDisturbanceT<Scalar> magneticDisturbance_;
+};
+
+using MultiplicativeKalmanFilter = MultiplicativeKalmanFilterT<float>;
+
+extern template class MultiplicativeKalmanFilterT<float>;
+extern template class MultiplicativeKalmanFilterT<double>;
+
+}  // namespace strapdown
