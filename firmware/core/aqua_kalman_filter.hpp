@@ -50,7 +50,7 @@ namespace strapdown {
 
 // Settings, plain data so the firmware can store them and the host can set them one by one.
 struct AquaKalmanFilterParameters {
-    float gyroscopeNoise = 0.003f;            // σ_ω, rad/s: white noise of one gyroscope sample
+    float gyroscopeNoise = 0.007f;            // σ_ω, rad/s: white noise (and unmodelled drift) of one sample
     float accelerometerNoise = 0.3f;          // σ_a, m/s²: noise (and small motion) of one sample
     float magnetometerNoise = 1.0f;           // σ_m, µT: noise (and local field error) of one sample
     float accelerationDeviationScale = 10.0f; // δ_a, m/s²: Σ_a grows by (1 + (Δ/δ_a)²); 0 = off

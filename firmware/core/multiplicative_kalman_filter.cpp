@@ -10,16 +10,6 @@ namespace {
 
 template <typename S> constexpr S pi() { return S(3.14159265358979323846); }
 
-// atan2(y, x) for x > 0 and |y| ≤ 0.1 x by its series (error < 2e-9), else std::atan2: almost every
-// innovation is small, and this is the hottest transcendental of the update.
-template <typename S> S angleOf(S y, S x) {
-    if (x > S(0) && std::abs(y) <= S(0.1) * x) {
-        const S t = y / x, t2 = t * t;
-        return t * (S(1) - t2 * (S(1) / S(3) - t2 * (S(1) / S(5) - t2 / S(7))));
-    }
-    return std::atan2(y, x);
-}
-
 }  // namespace
 
 template <typename S>
@@ -36,9 +26,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.accelerometerVariance = tiltSigma * tiltSigma;
     coefficients_.inverseDeviationScaleSquared =
         p.accelerationDeviationScale > 0.0f ? S(1) / (S(p.accelerationDeviationScale) * S(p.accelerationDeviationScale)) : S(0);
-    coefficients_.accelerometerRobustness = S(p.accelerometerRobustness);
+    coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
+    state_.accAlphaDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
-    coefficients_.magnetometerRobustness = S(p.magnetometerRobustness);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
     RestDetectionParameters rest;
@@ -60,6 +50,10 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
     state_.b.setZero();
     state_.P.setZero();
     state_.dx.setZero();
+    state_.accLowPassValid = false;
+    state_.accAlphaDt = S(-1);
+    state_.accAlpha = S(0);
+    state_.accLowPass.setZero();
     state_.initialized = false;
     state_.flags = 0;
     rest_.reset();
@@ -127,7 +121,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     if (dtOk && gyrOk) predict(gyr, dt);
 
     if (accOk) {
-        flags |= correctTilt(acc);
+        flags |= correctTilt(acc, dtOk ? dt : S(0), usableMag == nullptr);
         if (usableMag != nullptr) flags |= correctHeading(acc, *usableMag, dtOk ? dt : S(0));
         if (dtOk && gyrOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
@@ -175,44 +169,63 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predict(const Vector3
 }
 
 template <typename S>
-bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, S robustness, bool headingOnly,
-                                                  bool keepBias) {
+bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, bool headingOnly, bool keepBias,
+                                                  bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first.
     const S nu = innovation - state_.dx(index);
     const S prior = state_.P(index, index);
-    // Redescending weight: the variance grows with the squared innovation, r + κ ν², so a large
-    // innovation (an acceleration, a magnet) moves the estimate by P/(κ ν) and less the larger it
-    // is. (κ = 1 is what AQUA-KF does implicitly: there the unit variance along the measured
-    // quaternion has a tangent part of sin(θ/2) at the prediction.)
-    S r = variance + robustness * nu * nu;
-    const bool gated = nu * nu > S(9) * (prior + variance);  // beyond 3 σ: an outlier
+    const S r = variance;
+    const bool outlier = outlierTest && nu * nu > S(9) * (prior + r);  // beyond 3 σ
     const S s = prior + r;
-    if (!(s > S(0))) return gated;
+    if (!(s > S(0))) return outlier;
     Vector6 k = state_.P.col(index) / s;
     // A field sample may only turn heading: zero inclination rows, and zero bias rows too, since a
     // bias learned from a disturbed field would tilt the attitude once the body turns (the bias is
-    // observable from the accelerometer and at rest). A gated sample is an outlier whose error is
-    // not white: it may nudge the attitude, never the bias, which would keep it.
-    const bool zeroTilt = headingOnly, zeroBias = headingOnly || gated || keepBias;
-    if (!zeroTilt && !zeroBias) {
+    // observable from the accelerometer and at rest). An outlier's error is not white: it may
+    // nudge the attitude, never the bias, which would keep it.
+    const bool zeroTilt = headingOnly, zeroBias = outlier || keepBias;
+    if (!zeroTilt && !zeroBias && fixedBiasDirection == nullptr) {
         state_.dx += k * nu;
-        state_.P -= (state_.P.col(index) * state_.P.row(index)) / s;  // optimal gain: P − P h hᵀ P / s
+        // Optimal gain: P − P h hᵀ P / s, with P h copied first (P is symmetric, and written to).
+        const Vector6 column = state_.P.col(index);
+        state_.P -= (column * column.transpose()) / s;
     } else {
         if (zeroTilt) k(0) = k(1) = S(0);
-        if (zeroBias) k(3) = k(4) = k(5) = S(0);
+        if (zeroBias) k.template tail<3>().setZero();
+        if (fixedBiasDirection != nullptr) {
+            k(2) = S(0);  // no heading information: the heading stays the gyroscope's
+            const Vector3& v = *fixedBiasDirection;
+            const Vector3 kb = k.template tail<3>();
+            k.template tail<3>() = kb - v * v.dot(kb);
+        }
         state_.dx += k * nu;
         // Any gain: the Joseph form (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ.
         const Matrix6 X = state_.P - k * state_.P.row(index);
         state_.P = X - X.col(index) * k.transpose() + r * (k * k.transpose());
     }
-    state_.P = (state_.P + state_.P.transpose()) * S(0.5);
-    return gated;
+    const Matrix6 unsymmetric = state_.P;  // a copy: P = (P + Pᵀ)/2 in place would alias
+    state_.P = (unsymmetric + unsymmetric.transpose()) * S(0.5);
+    return outlier;
 }
 
-template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Vector3& acc) {
+template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Vector3& acc, S dt, bool withoutHeading) {
     const S norm = acc.norm();
-    const Vector3 up = quat::toRotationMatrix<S>(state_.q) * (acc / norm);  // measured up, earth frame
+    const Vector3 accEarth = quat::toRotationMatrix<S>(state_.q) * acc;  // specific force, earth frame (x⁻)
+    // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
+    // accelerations that come and go average out there while gravity stays (the idea of VQF's
+    // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
+    if (!state_.accLowPassValid || !(dt > S(0)) || coefficients_.accelerometerTimeConstant <= S(0)) {
+        state_.accLowPass = accEarth;
+        state_.accLowPassValid = true;
+    } else {
+        if (dt != state_.accAlphaDt) {
+            state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
+            state_.accAlphaDt = dt;
+        }
+        state_.accLowPass += state_.accAlpha * (accEarth - state_.accLowPass);
+    }
+    const Vector3 up = state_.accLowPass.normalized();  // measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
@@ -222,12 +235,16 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         const S deviation = norm - S(parameters_.gravity);
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
     }
-    const S robustness = coefficients_.accelerometerRobustness;
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
     const bool keepBias = std::abs(norm - S(parameters_.gravity)) > S(parameters_.motionBiasAccelerationThreshold);
-    const bool gx = scalarUpdate(0, up(1), variance, robustness, false, keepBias);
-    const bool gy = scalarUpdate(1, -up(0), variance, robustness, false, keepBias);
+    // Without heading information the heading and the bias along the vertical are unobservable;
+    // small correlations would still let tilt noise walk them. Keep both fixed.
+    const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
+    const Vector3 verticalInBody = R.row(2).transpose();
+    const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
+    const bool gx = scalarUpdate(0, up(1), variance, false, keepBias, true, fixed);
+    const bool gy = scalarUpdate(1, -up(0), variance, false, keepBias, true, fixed);
     return (gx || gy) ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
 
@@ -243,22 +260,27 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Vector3& acc, cons
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
     const S factor = magneticDisturbance_.update(Vector3(R.row(2).transpose()), mag, dt, disturbed);
     (void)acc;
-    // Rotation about up turning (l_x, l_y) onto north (+y): ψ = atan2(l_x, l_y), or sin ψ.
-    const S psi = parameters_.saturatingHeadingInnovation ? l(0) / std::sqrt(horizontal2) : angleOf<S>(l(0), l(1));
-    const bool gated = scalarUpdate(2, psi, coefficients_.magnetometerVariance * factor / horizontal2,
-                                    coefficients_.magnetometerRobustness, true, true);
-    return (disturbed || gated) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
+    // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
+    // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
+    const S sinPsi = l(0) / std::sqrt(horizontal2);
+    const bool outlier = scalarUpdate(2, sinPsi, coefficients_.magnetometerVariance * factor / horizontal2, true, disturbed, true, nullptr);
+    return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(const Vector3& gyr) {
-    // Still: the gyroscope reads its bias. ν = ω − b for each axis (no gate: rest is already a test).
-    for (int i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, S(0), false, false);
+    // Still: the gyroscope reads its bias. ν = ω − b for each axis; rest detection has already
+    // vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
+    for (int i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, false, false, false, nullptr);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    if (dtheta.squaredNorm() > S(0))
-        state_.q = quat::multiply<S>(quat::fromRotationVector<S>(dtheta), state_.q).normalized();
+    if (dtheta.squaredNorm() > S(0)) {
+        const Vector4 correction = quat::fromRotationVector<S>(dtheta);
+        state_.q = quat::multiply<S>(correction, state_.q).normalized();
+        // The low-passed specific force was expressed with the old estimate: turn it alike.
+        state_.accLowPass = quat::rotate<S>(correction, state_.accLowPass);
+    }
     state_.b += state_.dx.template tail<3>();
     const S limit = S(parameters_.maximumGyroscopeBias);
     for (int i = 0; i < 3; ++i) state_.b(i) = state_.b(i) > limit ? limit : (state_.b(i) < -limit ? -limit : state_.b(i));

@@ -41,18 +41,16 @@ namespace strapdown {
 
 // Settings, plain data so the firmware can store them and the host can set them one by one.
 struct MultiplicativeKalmanFilterParameters {
-    float gyroscopeNoise = 0.003f;            // σ_ω, rad/s: white noise of one gyroscope sample
-    float biasRandomWalk = 1e-4f;             // σ_b, rad/s/√s: how fast the bias may wander
+    float gyroscopeNoise = 0.007f;            // σ_ω, rad/s: white noise (and unmodelled drift) of one sample
+    float biasRandomWalk = 1e-6f;             // σ_b, rad/s/√s: how fast the bias may wander
     float initialBiasSigma = 0.01f;           // rad/s: bias uncertainty at start (0.6 °/s)
     float initialTiltSigma = 0.05f;           // rad: inclination uncertainty after AQUA initialisation
     float initialHeadingSigma = 0.2f;         // rad: heading uncertainty after AQUA initialisation
-    float accelerometerNoise = 0.3f;          // σ_a, m/s²
+    float accelerometerNoise = 0.1f;          // σ_a, m/s²: of the low-passed specific force
+    float accelerometerTimeConstant = 3.0f;   // τ_a, s: low-pass of the earth-frame specific force; 0 = off
     float accelerationDeviationScale = 10.0f; // δ_a, m/s²: R_a grows by (1 + (Δ/δ_a)²); 0 = off
-    float accelerometerRobustness = 1.0f;     // κ_a: tilt variance r + κ ν² (see above); 0 = plain KF
     float motionBiasAccelerationThreshold = 0.5f;  // m/s²: only | |a| − g | below this teaches the bias
-    float magnetometerNoise = 1.0f;           // σ_m, µT
-    float magnetometerRobustness = 1.0f;      // κ_m: heading variance r + κ ν²; 0 = plain KF
-    bool saturatingHeadingInnovation = false; // heading innovation sin ψ instead of ψ
+    float magnetometerNoise = 1.5f;           // σ_m, µT
     float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT (magnetic_disturbance.hpp); 0 = off
     float magneticDipDeviationScale = 0.6f;   // δ_dip, rad; 0 = off
     float magneticReferenceTimeConstant = 30.0f;  // τ_ref, s
@@ -108,9 +106,8 @@ private:
         Scalar biasVariancePerSecond;
         Scalar accelerometerVariance;  // rad² (σ_a / g)²
         Scalar inverseDeviationScaleSquared;
-        Scalar accelerometerRobustness;
+        Scalar accelerometerTimeConstant;
         Scalar magnetometerVariance;  // µT²
-        Scalar magnetometerRobustness;
         Scalar restVariance;
     };
     struct State {
@@ -118,6 +115,10 @@ private:
         Vector3 b;
         Matrix6 P;
         Vector6 dx;  // error-state estimate of the current step, injected at its end
+        Vector3 accLowPass;  // low-passed specific force in the earth frame, m/s²
+        Scalar accAlphaDt;   // the Δt accAlpha was computed for
+        Scalar accAlpha;     // 1 − exp(−Δt/τ_a)
+        bool accLowPassValid;
         bool initialized;
         uint16_t flags;
     };
@@ -125,10 +126,11 @@ private:
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
     void predict(const Vector3& gyr, Scalar dt);
-    uint16_t correctTilt(const Vector3& acc);
+    uint16_t correctTilt(const Vector3& acc, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Vector3& acc, const Vector3& mag, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
-    bool scalarUpdate(int index, Scalar innovation, Scalar variance, Scalar robustness, bool headingOnly, bool keepBias);
+    bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
+                      const Vector3* fixedBiasDirection);
     void inject();
 
     MultiplicativeKalmanFilterParameters parameters_;

@@ -7,7 +7,8 @@ add_executable(core_tests
   test_compensation.cpp
   test_aqua.cpp
   test_rest_bias_estimator.cpp
-  test_aqua_kalman_filter.cpp)
+  test_aqua_kalman_filter.cpp
+  test_multiplicative_kalman_filter.cpp)
 target_link_libraries(core_tests PRIVATE strapdown_core doctest::doctest)
 target_compile_definitions(core_tests PRIVATE EIGEN_NO_MALLOC DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
 target_compile_options(core_tests PRIVATE -Wall -Wextra -Werror -fno-exceptions -fno-rtti)

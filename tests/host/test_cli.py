@@ -24,7 +24,7 @@ def test_eval_broad_json_on_one_trial(broad_dir):
     out = run("eval", "broad", str(trial), "--json", "--param", "gyroscope_noise=0.004")
     assert out.returncode == 0, out.stderr
     result = json.loads(out.stdout)
-    assert result["estimator"] == "aqua-kf"
+    assert result["estimator"] == "mekf"  # the default
     assert result["params"]["gyroscope_noise"] == pytest.approx(0.004)
     assert [t["name"] for t in result["trials"]] == [trial.stem]
     for key in ("total_rmse_deg", "heading_rmse_deg", "inclination_rmse_deg"):

@@ -1,0 +1,217 @@
+#include <doctest/doctest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "allocation_counter.hpp"
+#include "core/multiplicative_kalman_filter.hpp"
+#include "test_support.hpp"
+
+using namespace strapdown;
+using namespace strapdown_test;
+
+namespace {
+
+using MekfD = MultiplicativeKalmanFilterT<double>;
+using MekfF = MultiplicativeKalmanFilterT<float>;
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Noise {
+    std::mt19937 rng{4242};
+    std::normal_distribution<double> n{0.0, 1.0};
+    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
+};
+
+template <typename M> double smallestEigenvalue(const M& p) {
+    const Eigen::Matrix<double, 6, 6> pd = p.template cast<double>();
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> solver(pd);
+    return solver.eigenvalues().minCoeff();
+}
+
+// A tumbling motion at time t (rad/s, body frame).
+Vec3 tumble(double t) { return Vec3(1.5 * std::sin(0.7 * t), std::cos(0.4 * t), 0.8 * std::sin(0.3 * t + 1.0)); }
+
+}  // namespace
+
+TEST_CASE("MEKF initialises from AQUA and tracks consistent data exactly") {
+    MekfD f;
+    const Vec4 q0 = quat::fromEulerZYX<double>(-0.5, 0.3, 1.0);
+    const Vec3 omega(0.8, 0.2, -0.5);
+    const double dt = 1.0 / 285.7;
+    const uint16_t first = f.update(omega, bodyAccelerometer(q0), bodyMagnetometer(q0), dt);
+    CHECK((first & kFlagInitializedNow) != 0);
+    CHECK(attitudeError(f.quaternion(), q0) < 1e-9);
+    double worst = 0;
+    for (int i = 1; i <= 3000; ++i) {
+        const Vec4 truth = quat::multiply<double>(q0, quat::fromRotationVector<double>(omega * (i * dt)));
+        f.update(omega, bodyAccelerometer(truth), bodyMagnetometer(truth), dt);
+        worst = std::max(worst, attitudeError(f.quaternion(), truth));
+    }
+    CHECK(worst < 1e-6);
+    CHECK(f.gyroscopeBias().norm() < 1e-6);
+}
+
+TEST_CASE("a constant gyroscope bias is learned at rest within seconds") {
+    Noise noise;
+    const Vec3 bias(0.0087, -0.005, 0.006);  // 0.5, −0.29, 0.34 °/s
+    const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.3, 1.1);
+    MekfD f;
+    const double dt = 0.005;
+    for (int i = 0; i < 1000; ++i)  // 5 s still
+        f.update(bias + noise.vec(0.003), bodyAccelerometer(truth) + noise.vec(0.05), bodyMagnetometer(truth) + noise.vec(0.5), dt);
+    CHECK(f.atRest());
+    CHECK((f.gyroscopeBias() - bias).norm() < 0.02 * kDeg);  // 0.02 °/s after 3.5 s of detected rest
+    CHECK(attitudeError(f.quaternion(), truth) < 0.5 * kDeg);  // the 1.5 s before rest, at 0.6 °/s
+}
+
+TEST_CASE("a long rest converges the bias to the noise floor") {
+    Noise noise;
+    const Vec3 bias(-0.004, 0.007, 0.002);
+    const Vec4 truth = quat::fromEulerZYX<double>(0.0, 0.1, -2.0);
+    MekfD f;
+    const double dt = 0.005;
+    for (int i = 0; i < 120000; ++i)  // 10 minutes
+        f.update(bias + noise.vec(0.003), bodyAccelerometer(truth) + noise.vec(0.05), bodyMagnetometer(truth) + noise.vec(0.5), dt);
+    // σ/√N for N ≈ 1.2e5 samples of σ = 0.003 rad/s is 9e-6 rad/s: allow five times that.
+    CHECK((f.gyroscopeBias() - bias).norm() < 5e-5);
+}
+
+TEST_CASE("the bias is also learned during motion, without any rest") {
+    Noise noise;
+    const Vec3 bias(0.006, -0.004, 0.008);
+    MekfD f;
+    const double dt = 0.005;
+    Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.1, 0.5);
+    for (int i = 0; i < 36000; ++i) {  // 3 minutes of tumbling
+        const Vec3 omega = tumble(i * dt);
+        truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+        f.update(omega + bias + noise.vec(0.003), bodyAccelerometer(truth) + noise.vec(0.05),
+                 bodyMagnetometer(truth) + noise.vec(0.5), dt);
+        REQUIRE_FALSE(f.atRest());
+    }
+    const double initial = bias.norm();
+    CHECK((f.gyroscopeBias() - bias).norm() < 0.25 * initial);
+    CHECK(attitudeError(f.quaternion(), truth) < 1.0 * kDeg);
+}
+
+TEST_CASE("a magnet near the sensor never changes inclination, and heading recovers") {
+    Noise noise;
+    MekfD f;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.1, 0.8);
+    const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
+    const Vec3 upInBody = acc.normalized();
+    const double dt = 0.005;
+    for (int i = 0; i < 4000; ++i) f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + noise.vec(0.5), dt);
+    REQUIRE(attitudeError(f.quaternion(), truth) < 0.5 * kDeg);
+    const Vec3 biasBefore = f.gyroscopeBias();
+
+    const Vec3 magnet(40.0, -25.0, 30.0);  // µT in the body frame
+    double worstTilt = 0, worstHeading = 0;
+    int disturbed = 0;
+    for (int i = 0; i < 4000; ++i) {  // 20 s with the magnet
+        const uint16_t flags = f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + magnet + noise.vec(0.5), dt);
+        if (flags & kFlagMagnetometerDisturbed) ++disturbed;
+        const Vec3 up = quat::rotate<double>(f.quaternion(), upInBody);
+        worstTilt = std::max(worstTilt, std::acos(std::min(1.0, up(2))));
+        worstHeading = std::max(worstHeading, attitudeError(f.quaternion(), truth));
+    }
+    CHECK(worstTilt < 0.2 * kDeg);
+    CHECK(disturbed > 3900);
+    CHECK(worstHeading < 10.0 * kDeg);  // AQUA on the disturbed field alone: 57°
+    CHECK((f.gyroscopeBias() - biasBefore).norm() < 0.01 * kDeg);  // the magnet taught nothing
+    for (int i = 0; i < 8000; ++i) f.update(noise.vec(0.003), acc + noise.vec(0.05), mag + noise.vec(0.5), dt);
+    CHECK(attitudeError(f.quaternion(), truth) < 1.0 * kDeg);
+}
+
+TEST_CASE("bad inputs never enter the MEKF and are flagged") {
+    MekfD f;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.1, 0.2, 0.3);
+    const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
+    CHECK((f.update(Vec3::Zero(), Vec3(kNaN, 0, 0), mag, 0.01) & kFlagAccelerometerRejected) != 0);
+    CHECK_FALSE(f.initialized());
+    f.update(Vec3::Zero(), acc, mag, 0.01);
+    REQUIRE(f.initialized());
+    const Vec4 before = f.quaternion();
+    CHECK((f.update(Vec3(kNaN, 0, 0), acc, mag, 0.01) & kFlagGyroscopeRejected) != 0);
+    CHECK((f.update(Vec3(100, 0, 0), acc, mag, 0.01) & kFlagGyroscopeRejected) != 0);
+    CHECK((f.update(Vec3(0.5, 0, 0), acc, mag, -1.0) & kFlagTimeStepRejected) != 0);
+    CHECK((f.update(Vec3(0.5, 0, 0), acc, mag, kNaN) & kFlagTimeStepRejected) != 0);
+    CHECK((f.update(Vec3::Zero(), Vec3(0, 0, 0), mag, 0.01) & kFlagAccelerometerRejected) != 0);
+    CHECK((f.update(Vec3::Zero(), acc, Vec3(kNaN, 0, 0), 0.01) & kFlagMagnetometerRejected) != 0);
+    CHECK((f.update(Vec3::Zero(), acc, acc * 5.0, 0.01) & kFlagMagnetometerDegenerate) != 0);
+    CHECK(attitudeError(f.quaternion(), before) < 1e-6);
+    CHECK(f.gyroscopeBias().allFinite());
+    CHECK(smallestEigenvalue(f.covariance()) > 0);
+    f.reset();
+    CHECK_FALSE(f.initialized());
+    CHECK((f.update(Vec3::Zero(), acc, mag, 0.01) & kFlagInitializedNow) != 0);
+}
+
+TEST_CASE("6D: heading follows the gyroscope, its variance is capped, inclination is corrected") {
+    Noise noise;
+    MekfD f;
+    const Vec4 start = quat::fromEulerZYX<double>(0.0, 0.0, 1.0);
+    f.update(Vec3::Zero(), bodyAccelerometer(start), 0.005);
+    f.setQuaternion(start);
+    for (int i = 0; i < 2000; ++i) f.update(Vec3(0, 0, 0.5), bodyAccelerometer(start) + noise.vec(0.02), 0.005);
+    // 10 s at 0.5 rad/s about the vertical: 5 rad more. The vertical bias is unobservable without
+    // a magnetometer, so the estimate must not invent one and the heading follows the gyroscope.
+    const double yaw = quat::toEulerZYX<double>(f.quaternion())(2);
+    CHECK(std::abs(std::remainder(yaw - (1.0 + 5.0), 2 * kPi)) < 1.0 * kDeg);
+    CHECK(std::abs(f.gyroscopeBias()(2)) < 0.05 * kDeg);
+    CHECK((f.flags() & kFlagMagnetometerAbsent) != 0);
+    for (int i = 0; i < 200000; ++i) f.update(noise.vec(0.003), bodyAccelerometer(start) + noise.vec(0.02), 0.005);
+    CHECK(f.covariance()(2, 2) <= kPi * kPi * 1.0001);
+    CHECK(smallestEigenvalue(f.covariance()) > 0);
+}
+
+TEST_CASE("10^7 noisy float MEKF steps keep |q| = 1 and P SPD, with no allocation") {
+    Noise noise;
+    MekfF f;
+    const double dt = 0.0035;
+    Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);
+    Vec3 omega(0.5, -0.3, 0.8);
+    double worstNorm = 0, worstEigen = 1e30;
+    strapdown_test::AllocationScope allocations;
+    for (long i = 0; i < 10000000L; ++i) {
+        if (i % 20000 == 0) omega = noise.vec(1.5);
+        truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+        const Vec3 gyr = omega + Vec3(0.003, -0.002, 0.004) + noise.vec(0.01);
+        const Vec3 acc = bodyAccelerometer(truth) + noise.vec(0.3);
+        const Vec3 mag = bodyMagnetometer(truth) + noise.vec(1.0);
+        if (i % 3 == 0)
+            f.update(gyr.cast<float>(), acc.cast<float>(), float(dt));
+        else
+            f.update(gyr.cast<float>(), acc.cast<float>(), mag.cast<float>(), float(dt));
+        if (i % 100000 == 0) {
+            truth.normalize();
+            worstNorm = std::max(worstNorm, std::abs(double(f.quaternion().norm()) - 1.0));
+            worstEigen = std::min(worstEigen, smallestEigenvalue(f.covariance()));
+        }
+    }
+    CHECK(allocations.count() == 0);
+    CHECK(worstNorm < 1e-6);
+    CHECK(worstEigen > 0);
+    CHECK(attitudeError(f.quaternion().cast<double>(), truth.normalized()) < 5 * kDeg);
+}
+
+TEST_CASE("MEKF in float and double agree") {
+    Noise noise;
+    MekfF ff;
+    MekfD fd;
+    Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);
+    const double dt = 0.0035;
+    double worst = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 omega = tumble(i * dt);
+        truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+        const Vec3 gyr = omega + noise.vec(0.01), acc = bodyAccelerometer(truth) + noise.vec(0.2),
+                   mag = bodyMagnetometer(truth) + noise.vec(0.8);
+        ff.update(gyr.cast<float>(), acc.cast<float>(), mag.cast<float>(), float(dt));
+        fd.update(gyr, acc, mag, dt);
+        worst = std::max(worst, attitudeError(ff.quaternion().cast<double>(), fd.quaternion()));
+    }
+    CHECK(worst < 0.01 * kDeg);
+}
