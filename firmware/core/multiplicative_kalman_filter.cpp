@@ -185,27 +185,24 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // observable from the accelerometer and at rest). An outlier's error is not white: it may
     // nudge the attitude, never the bias, which would keep it.
     const bool zeroTilt = headingOnly, zeroBias = outlier || keepBias;
+    const Vector6 c = state_.P.col(index);  // P h (a copy: P is written below)
     if (!zeroTilt && !zeroBias && fixedBiasDirection == nullptr) {
         state_.dx += k * nu;
-        // Optimal gain: P − P h hᵀ P / s, with P h copied first (P is symmetric, and written to).
-        const Vector6 column = state_.P.col(index);
-        state_.P -= (column * column.transpose()) / s;
-    } else {
-        if (zeroTilt) k(0) = k(1) = S(0);
-        if (zeroBias) k.template tail<3>().setZero();
-        if (fixedBiasDirection != nullptr) {
-            k(2) = S(0);  // no heading information: the heading stays the gyroscope's
-            const Vector3& v = *fixedBiasDirection;
-            const Vector3 kb = k.template tail<3>();
-            k.template tail<3>() = kb - v * v.dot(kb);
-        }
-        state_.dx += k * nu;
-        // Any gain: the Joseph form (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ.
-        const Matrix6 X = state_.P - k * state_.P.row(index);
-        state_.P = X - X.col(index) * k.transpose() + r * (k * k.transpose());
+        state_.P -= (c * c.transpose()) / s;  // optimal gain: P − P h hᵀ P / s
+        return outlier;
     }
-    const Matrix6 unsymmetric = state_.P;  // a copy: P = (P + Pᵀ)/2 in place would alias
-    state_.P = (unsymmetric + unsymmetric.transpose()) * S(0.5);
+    if (zeroTilt) k(0) = k(1) = S(0);
+    if (zeroBias) k.template tail<3>().setZero();
+    if (fixedBiasDirection != nullptr) {
+        k(2) = S(0);  // no heading information: the heading stays the gyroscope's
+        const Vector3& v = *fixedBiasDirection;
+        const Vector3 kb = k.template tail<3>();
+        k.template tail<3>() = kb - v * v.dot(kb);
+    }
+    state_.dx += k * nu;
+    // Any gain: the Joseph form (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ,
+    // which is symmetric term by term, so P stays exactly symmetric without a correction.
+    state_.P += s * (k * k.transpose()) - k * c.transpose() - c * k.transpose();
     return outlier;
 }
 

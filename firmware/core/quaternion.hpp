@@ -82,12 +82,15 @@ template <typename S> inline Vector4T<S> fromAxisAngle(const Vector3T<S>& axis, 
 
 // exp of the pure quaternion (0, θ/2): the rotation by the rotation vector θ [rad].
 template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& theta) {
-    const S angle = theta.norm();
-    if (angle < S(1e-6)) {
-        // Second-order series keeps |q| = 1 to rounding for tiny angles.
-        const Vector3T<S> h = theta / S(2);
-        return Vector4T<S>(S(1) - h.squaredNorm() / S(2), h(0), h(1), h(2)).normalized();
+    const S angle2 = theta.squaredNorm();
+    if (angle2 < S(1e-4)) {
+        // |θ| < 0.01 rad (every estimator step): cos and sin(|θ|/2)/|θ| by their series, exact
+        // to 1e-12, then normalised; no trigonometric call and no square root of a tiny number.
+        const S c = S(1) - angle2 / S(8) + angle2 * angle2 / S(384);
+        const S k = S(0.5) - angle2 / S(48);
+        return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2)).normalized();
     }
+    const S angle = std::sqrt(angle2);
     return fromAxisAngle<S>(theta / angle, angle);
 }
 
