@@ -1,7 +1,7 @@
 # Strapdown: every build, test and benchmark entry point. `make test` works on a fresh Debian
 # machine: it installs what is missing (system packages with apt, Python packages in .venv).
 #
-#   make run     the main job (for now: AQUA-KF on the BROAD trials in ../shared/data/broad)
+#   make run     the main job (for now: the MEKF on the BROAD trials in ../shared/data/broad)
 #   make test    install what is missing, then every test (ctest + pytest)
 #   make bench   every benchmark, one JSON object per line
 
@@ -20,19 +20,21 @@ setup: system-packages python-env
 system-packages:
 	@missing=""; for p in $(APT_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
-	  echo "installing system packages:$$missing"; \
+	  echo "installing system packages:$$missing" >&2; \
 	  if [ "$$(id -u)" = 0 ]; then SUDO=""; else SUDO="sudo"; fi; \
-	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null \
+	  $$SUDO apt-get update -qq >&2 && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing >/dev/null \
 	    || { echo "strapdown: could not install$$missing (hint: run as root or install them by hand)"; exit 1; }; \
 	fi
 
 python-env: $(VENV)/.installed
 
+# Progress goes to stderr, so that `make bench` prints nothing but its JSON lines on stdout.
 $(VENV)/.installed: $(CORE_SRC)
-	@test -x $(PY) || python3 -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmeel-eigen>=3.4"
-	$(PY) -m pip install -q --no-build-isolation -e ".[test]"
+	@echo "setting up $(VENV) and building the C++ core's Python binding" >&2
+	@test -x $(PY) || python3 -m venv $(VENV) >&2
+	@$(PY) -m pip install -q --upgrade pip >&2
+	@$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmeel-eigen>=3.4" >&2
+	@$(PY) -m pip install -q --no-build-isolation -e ".[test]" >&2
 	@touch $@
 
 test: setup test-native test-python

@@ -8,22 +8,26 @@
 //                  frame, so δθ_z is the heading error and (δθ_x, δθ_y) the inclination error
 //   prediction     q ← q ⊗ exp((ω − b) Δt / 2);  Φ = [[I, −R(q) Δt], [0, I]]
 //                  P ← Φ P Φᵀ + diag(σ_ω² Δt² I, σ_b² Δt I)
-//   accelerometer  ν = the rotation (x, y) that turns R(q) â onto up; H = [I₂ 0];
-//                  R_a = (σ_a / g)² (1 + (Δ/δ_a)²), Δ = | |a| − g |   (tilt only, by construction)
-//   magnetometer   ν = the rotation about up that turns the horizontal part of R(q) m onto north;
-//                  H = e_z of δθ; R_m = σ_m² / |m_h|² × the disturbance factor of
-//                  magnetic_disturbance.hpp. The gain's inclination rows are set to zero, so a
-//                  disturbed field can only ever change heading (and the bias along the vertical);
-//                  the covariance update is then in Joseph form, valid for any gain.
-//   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest,
-//                  which learns the bias quickly whenever the sensor is still
+//   accelerometer  f = low-pass (τ_a) of R(q) a, the specific force in the earth frame, so that
+//                  linear accelerations that come and go average out while gravity stays (VQF's
+//                  idea, Laidig & Seel, Information Fusion 91, 2023); when a correction turns the
+//                  estimate, f is turned with it. ν = f̂ × e_z = (f̂_y, −f̂_x): the tilt error,
+//                  saturating as sin θ; H = [I₂ 0]; R_a = σ_a² / |a|² (1 + (Δ/δ_a)²),
+//                  Δ = | |a| − g | (a direction is as uncertain as its disturbance over its length)
+//   magnetometer   ν = sin ψ = l_x / |l_h|, l = R(q) m: the rotation about up that turns the
+//                  field's horizontal part onto north; H = e_z of δθ; R_m = σ_m² / |l_h|² × the
+//                  disturbance factor of magnetic_disturbance.hpp. The gain's inclination rows
+//                  are zero, so the field can only ever change heading (and, when undisturbed, the
+//                  bias); the covariance update is then the Joseph form, valid for any gain
+//   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest
 //   reset          q ← exp(δθ̂/2) ⊗ q, b ← b + δb̂ (clipped to ±b_max), δx̂ ← 0
 //
-// Outliers: each scalar innovation ν has variance r + κ ν² (a redescending weight): a tap, a swing
-// or a magnet moves the estimate by at most P/(κ ν) per sample, less the larger it is, and ν
-// beyond 3 σ is flagged and never teaches the bias. As the prediction's uncertainty grows while
-// a disturbance lasts, the measurement is trusted again.
-// Without a magnetometer (6D) the heading variance grows with the gyroscope noise, capped at π².
+// Measurements are processed as scalars (their noises are independent), so no matrix is
+// inverted. The bias is protected from what would corrupt it: an innovation beyond 3 σ (an
+// outlier: a tap, a swing, a magnet) and any accelerometer sample whose norm is off g by more
+// than a threshold may still correct the attitude, never the bias; and without a magnetometer,
+// heading and the bias along the vertical are unobservable, so the tilt corrections leave both
+// alone. The heading variance is capped at π².
 //
 // Rules kept on every step (as AQUA-KF): no sample that is not finite, not positive or out of
 // range enters the state (skipped, with a flag, estimator_flags.hpp); |q| = 1; P symmetric

@@ -7,6 +7,7 @@
 
 #include "core/aqua.hpp"
 #include "core/aqua_kalman_filter.hpp"
+#include "core/multiplicative_kalman_filter.hpp"
 
 using namespace strapdown;
 
@@ -59,6 +60,11 @@ int main() {
         for (const Sample& s : samples) f.update(s.gyr, s.acc, dt);
         sink = sink + f.quaternion()(0);
     }, n, 3);
+    const double mekf9 = bestUpdatesPerSecond([&] {
+        MultiplicativeKalmanFilter f;
+        for (const Sample& s : samples) f.update(s.gyr, s.acc, s.mag, dt);
+        sink = sink + f.quaternion()(0);
+    }, n, 3);
     const double aqua = bestUpdatesPerSecond([&] {
         Vector4T<float> q;
         for (const Sample& s : samples) {
@@ -69,11 +75,15 @@ int main() {
 
     std::printf("{\"bench\": \"core_native\", \"what\": \"AQUA-KF 9D updates per second, native C++ float, no Python\", "
                 "\"value\": %.4g, \"unit\": \"updates/s\", \"peer\": null}\n", kf9);
+    std::printf("{\"bench\": \"core_native\", \"what\": \"MEKF 9D updates per second, native C++ float, no Python\", "
+                "\"value\": %.4g, \"unit\": \"updates/s\", \"peer\": \"aqua-kf 9D\", \"peer_value\": %.4g}\n", mekf9, kf9);
     std::printf("{\"bench\": \"core_native\", \"what\": \"AQUA-KF 6D updates per second, native C++ float, no Python\", "
                 "\"value\": %.4g, \"unit\": \"updates/s\", \"peer\": null}\n", kf6);
     std::printf("{\"bench\": \"core_native\", \"what\": \"AQUA (algebraic, 9D) solutions per second, native C++ float\", "
                 "\"value\": %.4g, \"unit\": \"solutions/s\", \"peer\": null}\n", aqua);
     std::printf("{\"bench\": \"core_native\", \"what\": \"AquaKalmanFilter<float> object size (all state, no heap)\", "
                 "\"value\": %zu, \"unit\": \"bytes\", \"peer\": null}\n", sizeof(AquaKalmanFilter));
+    std::printf("{\"bench\": \"core_native\", \"what\": \"MultiplicativeKalmanFilter<float> object size (all state, no heap)\", "
+                "\"value\": %zu, \"unit\": \"bytes\", \"peer\": null}\n", sizeof(MultiplicativeKalmanFilter));
     return sink == 12345.0f ? 1 : 0;
 }

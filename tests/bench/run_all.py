@@ -2,7 +2,8 @@
 
 Every figure says what it is, its value and unit, and the peer it is compared with, all measured in
 this one run on this machine:
-  * BROAD dev-set accuracy of AQUA-KF (9D and 6D), with VQF (real-time, defaults) beside it.
+  * BROAD dev-set accuracy of the MEKF and AQUA-KF (9D and 6D), with VQF real-time beside them,
+    at its defaults and at its best real-time tuning (tauAcc 3 s, tauMag 18 s).
     Data: Laidig, Caruso, Cereatti & Seel, Data 6(7):72, 2021 (CC-BY-4.0).
   * Updates per second of our C++ core through its batch call, next to VQF's C++ batch call
     (`vqf` on PyPI) on the same samples; and through the per-sample Python object, next to
@@ -41,21 +42,32 @@ def best_rate(fn, samples: int, repeats: int = 5) -> float:
 
 
 def accuracy(trials):
+    runs = {
+        "mekf": ("mekf", {}),
+        "mekf-6d": ("mekf", {"mode": "6d"}),
+        "aqua-kf": ("aqua-kf", {}),
+        "aqua-kf-6d": ("aqua-kf", {"mode": "6d"}),
+        "vqf": ("vqf", {}),
+        "vqf-tuned": ("vqf", {"tauAcc": "3", "tauMag": "18"}),
+        "fusion": ("fusion", {}),
+    }
     results = {}
-    for name, params in (("aqua-kf", {}), ("aqua-kf-6d", {"mode": "6d"}), ("vqf", {})):
-        est = get_estimator("vqf" if name == "vqf" else "aqua-kf")
-        results[name] = broad.evaluate(trials, est, resolve_parameters(est, params))
-    peer = results["vqf"]
-    for name in ("aqua-kf", "aqua-kf-6d"):
-        r = results[name]
+    for label, (name, overrides) in runs.items():
+        est = get_estimator(name)
+        results[label] = broad.evaluate(trials, est, resolve_parameters(est, overrides))
+    peers = (("vqf", "vqf (real-time 9D, defaults)"), ("vqf-tuned", "vqf (real-time 9D, tauAcc=3 tauMag=18)"))
+    for label in ("mekf", "mekf-6d", "aqua-kf", "aqua-kf-6d", "fusion"):
+        r = results[label]
         for metric in ("total_rmse_deg", "heading_rmse_deg", "inclination_rmse_deg"):
-            emit(bench="broad", estimator=name, set="dev", trials=len(trials), metric=metric,
-                 what=f"{name} BROAD mean {metric.split('_')[0]} RMSE", value=round(r["mean"][metric], 3),
-                 unit="deg", peer="vqf (real-time 9D, defaults)", peer_value=round(peer["mean"][metric], 3))
+            for peer_label, peer_name in peers:
+                emit(bench="broad", estimator=label, set="dev", trials=len(trials), metric=metric,
+                     what=f"{label} BROAD mean {metric.split('_')[0]} RMSE", value=round(r["mean"][metric], 3),
+                     unit="deg", peer=peer_name, peer_value=round(results[peer_label]["mean"][metric], 3))
         for group, g in r.get("groups", {}).items():
-            emit(bench="broad", estimator=name, set=f"dev/{group}", trials=g["trials"], metric="total_rmse_deg",
-                 what=f"{name} BROAD {group} mean total RMSE", value=round(g["total_rmse_deg"], 3), unit="deg",
-                 peer="vqf (real-time 9D, defaults)", peer_value=round(peer["groups"][group]["total_rmse_deg"], 3))
+            for peer_label, peer_name in peers:
+                emit(bench="broad", estimator=label, set=f"dev/{group}", trials=g["trials"], metric="total_rmse_deg",
+                     what=f"{label} BROAD {group} mean total RMSE", value=round(g["total_rmse_deg"], 3), unit="deg",
+                     peer=peer_name, peer_value=round(results[peer_label]["groups"][group]["total_rmse_deg"], 3))
 
 
 def emit_ratio(what, value, peer, peer_value, missing):
@@ -73,22 +85,26 @@ def throughput(gyr, acc, mag, rate):
         from vqf import VQF
     except ImportError:
         VQF = None
-    ours = []
-    peer = []
-    for _ in range(3):  # interleave so both sides see the same machine load
-        ours.append(best_rate(lambda: _core.run_aqua_kf(gyr, acc, mag, dt), n, repeats=2))
+    mekf, aqua_kf, peer = [], [], []
+    for _ in range(3):  # interleave so every side sees the same machine load
+        mekf.append(best_rate(lambda: _core.run_mekf(gyr, acc, mag, dt), n, repeats=2))
+        aqua_kf.append(best_rate(lambda: _core.run_aqua_kf(gyr, acc, mag, dt), n, repeats=2))
         if VQF is not None:
             peer.append(best_rate(lambda: VQF(dt).updateBatch(gyr, acc, mag), n, repeats=2))
-    ours_rate = max(ours)
-    emit_ratio("AQUA-KF 9D updates/s, C++ core via its batch call (float)", ours_rate,
-               "vqf VQF.updateBatch 9D (C++)", max(peer) if peer else None, "vqf not installed")
+    peer_rate = max(peer) if peer else None
+    emit_ratio("MEKF 9D updates/s, C++ core via its batch call (float)", max(mekf),
+               "vqf VQF.updateBatch 9D (C++)", peer_rate, "vqf not installed")
+    emit_ratio("AQUA-KF 9D updates/s, C++ core via its batch call (float)", max(aqua_kf),
+               "vqf VQF.updateBatch 9D (C++)", peer_rate, "vqf not installed")
+    emit(bench="throughput", what="MEKF update cost relative to AQUA-KF (time per update)",
+         value=round(max(aqua_kf) / max(mekf), 3), unit="x", peer="aqua-kf", peer_value=1.0)
 
     try:
         import imufusion
     except ImportError:
         imufusion = None
     m = min(n, 100000)
-    f = _core.AquaKalmanFilter()
+    f = _core.MultiplicativeKalmanFilter()
 
     def ours_per_sample():
         for i in range(m):
@@ -108,7 +124,7 @@ def throughput(gyr, acc, mag, rate):
         peer_ps = best_rate(fusion_per_sample, m, repeats=3)
     else:
         peer_ps = None
-    emit_ratio("AQUA-KF 9D updates/s, per-sample Python call of the C++ object", ours_ps,
+    emit_ratio("MEKF 9D updates/s, per-sample Python call of the C++ object", ours_ps,
                "imufusion Ahrs.update (C, per-sample Python call)", peer_ps, "imufusion not installed")
 
 

@@ -89,3 +89,14 @@ def test_missing_paths_and_empty_directories(tmp_path):
         broad.find_trials([str(tmp_path / "nowhere")])
     with pytest.raises(StrapdownError, match="no .mat trials in"):
         broad.find_trials([str(tmp_path)])
+
+
+def test_mekf_is_more_accurate_than_aqua_kf_on_the_dev_set(broad_dir):
+    """Regression guard: the default estimator must stay ahead of the seed's filter (bench reports both)."""
+    trials = [broad.load_trial(p) for p in broad.find_trials([str(broad_dir)])]
+    means = {}
+    for name in ("mekf", "aqua-kf"):
+        est = get_estimator(name)
+        means[name] = broad.evaluate(trials, est, resolve_parameters(est, {}))["mean"]["total_rmse_deg"]
+    assert means["mekf"] < means["aqua-kf"]
+    assert means["mekf"] < 3.0
