@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/sample_checks.hpp"
+#include "core/estimator_common.hpp"
 
 namespace strapdown {
 namespace {
@@ -68,18 +68,8 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
             ? S(1) / (S(p.accelerationDeviationScale) * S(p.accelerationDeviationScale))
             : S(0);
     coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
-    MagneticDisturbanceParameters magnetic;
-    magnetic.normDeviationScale = p.magneticNormDeviationScale;
-    magnetic.dipDeviationScale = p.magneticDipDeviationScale;
-    magnetic.referenceTimeConstant = p.magneticReferenceTimeConstant;
-    magneticDisturbance_.setParameters(magnetic);
-    RestDetectionParameters rest;
-    rest.gyroscopeThreshold = p.restGyroscopeThreshold;
-    rest.accelerometerThreshold = p.restAccelerometerThreshold;
-    rest.minimumTime = p.restMinimumTime;
-    rest.maximumBias = p.maximumGyroscopeBias;
-    rest.gravity = p.gravity;
-    rest_.setParameters(rest);
+    magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
+    rest_.setParameters(restDetectionParameters(p));
 }
 
 template <typename S> void AquaKalmanFilterT<S>::reset() {
@@ -108,26 +98,11 @@ template <typename S> uint16_t AquaKalmanFilterT<S>::update(const Vector3& gyr, 
     return step(gyr, acc, nullptr, dt);
 }
 
-template <typename S> bool AquaKalmanFilterT<S>::accelerometerUsable(const Vector3& acc) const {
-    return normWithin<S>(acc, parameters_.minimumAcceleration, parameters_.maximumAcceleration);
-}
-
-template <typename S> bool AquaKalmanFilterT<S>::magnetometerUsable(const Vector3& mag) const {
-    return normWithin<S>(mag, parameters_.minimumMagneticField, parameters_.maximumMagneticField);
-}
-
 template <typename S>
 uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
-    const bool accOk = accelerometerUsable(acc);
-    if (!accOk) flags |= kFlagAccelerometerRejected;
-    const Vector3* usableMag = mag;
-    if (mag == nullptr) {
-        flags |= kFlagMagnetometerAbsent;
-    } else if (!magnetometerUsable(*mag)) {
-        flags |= kFlagMagnetometerRejected;
-        usableMag = nullptr;
-    }
+    bool accOk = false;
+    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags);
 
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
@@ -136,10 +111,7 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     }
 
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
-    const bool gyrOk = normWithin<S>(gyr, 0.0f, parameters_.maximumAngularRate);
-    if (!dtOk) flags |= kFlagTimeStepRejected;
-    if (!gyrOk) flags |= kFlagGyroscopeRejected;
-    if (dtOk && gyrOk) {
+    if (screenMotionSamples(parameters_, gyr, dt, flags)) {
         if (parameters_.restBiasEstimation && accOk && rest_.update(gyr, acc, dt)) flags |= kFlagAtRest;
         predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
     }

@@ -121,8 +121,6 @@ private:
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
-    bool accelerometerUsable(const Vector3& acc) const;
-    bool magnetometerUsable(const Vector3& mag) const;
     void predict(const Vector3& gyr, Scalar dt);
     uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core/aqua.hpp"
-#include "core/sample_checks.hpp"
+#include "core/estimator_common.hpp"
 
 namespace strapdown {
 namespace {
@@ -31,18 +31,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
-    RestDetectionParameters rest;
-    rest.gyroscopeThreshold = p.restGyroscopeThreshold;
-    rest.accelerometerThreshold = p.restAccelerometerThreshold;
-    rest.minimumTime = p.restMinimumTime;
-    rest.maximumBias = p.maximumGyroscopeBias;
-    rest.gravity = p.gravity;
-    rest_.setParameters(rest);
-    MagneticDisturbanceParameters magnetic;
-    magnetic.normDeviationScale = p.magneticNormDeviationScale;
-    magnetic.dipDeviationScale = p.magneticDipDeviationScale;
-    magnetic.referenceTimeConstant = p.magneticReferenceTimeConstant;
-    magneticDisturbance_.setParameters(magnetic);
+    rest_.setParameters(restDetectionParameters(p));
+    magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
@@ -99,15 +89,8 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
 template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
-    const bool accOk = normWithin<S>(acc, parameters_.minimumAcceleration, parameters_.maximumAcceleration);
-    if (!accOk) flags |= kFlagAccelerometerRejected;
-    const Vector3* usableMag = mag;
-    if (mag == nullptr) {
-        flags |= kFlagMagnetometerAbsent;
-    } else if (!normWithin<S>(*mag, parameters_.minimumMagneticField, parameters_.maximumMagneticField)) {
-        flags |= kFlagMagnetometerRejected;
-        usableMag = nullptr;
-    }
+    bool accOk = false;
+    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags);
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
         state_.flags = flags;
@@ -115,15 +98,13 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     }
 
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
-    const bool gyrOk = normWithin<S>(gyr, 0.0f, parameters_.maximumAngularRate);
-    if (!dtOk) flags |= kFlagTimeStepRejected;
-    if (!gyrOk) flags |= kFlagGyroscopeRejected;
-    if (dtOk && gyrOk) predict(gyr, dt);
+    const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
+    if (motionOk) predict(gyr, dt);
 
     if (accOk) {
         flags |= correctTilt(acc, dtOk ? dt : S(0), usableMag == nullptr);
         if (usableMag != nullptr) flags |= correctHeading(acc, *usableMag, dtOk ? dt : S(0));
-        if (dtOk && gyrOk && rest_.update(gyr, acc, dt)) {
+        if (motionOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
         }

@@ -20,18 +20,6 @@ using FilterF = AquaKalmanFilterT<float>;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
 
-template <typename M> double smallestEigenvalue(const M& p) {
-    const Eigen::Matrix4d pd = p.template cast<double>();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(pd);
-    return solver.eigenvalues().minCoeff();
-}
-
-struct Noise {
-    std::mt19937 rng{12345};
-    std::normal_distribution<double> n{0.0, 1.0};
-    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
-};
-
 }  // namespace
 
 TEST_CASE("initialises from the first valid AQUA solution") {

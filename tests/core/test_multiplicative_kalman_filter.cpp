@@ -18,18 +18,6 @@ using MekfD = MultiplicativeKalmanFilterT<double>;
 using MekfF = MultiplicativeKalmanFilterT<float>;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-struct Noise {
-    std::mt19937 rng{4242};
-    std::normal_distribution<double> n{0.0, 1.0};
-    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
-};
-
-template <typename M> double smallestEigenvalue(const M& p) {
-    const Eigen::Matrix<double, 6, 6> pd = p.template cast<double>();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> solver(pd);
-    return solver.eigenvalues().minCoeff();
-}
-
 // A tumbling motion at time t (rad/s, body frame).
 Vec3 tumble(double t) { return Vec3(1.5 * std::sin(0.7 * t), std::cos(0.4 * t), 0.8 * std::sin(0.3 * t + 1.0)); }
 
@@ -54,7 +42,7 @@ TEST_CASE("MEKF initialises from AQUA and tracks consistent data exactly") {
 }
 
 TEST_CASE("a constant gyroscope bias is learned at rest within seconds") {
-    Noise noise;
+    Noise noise(4242);
     const Vec3 bias(0.0087, -0.005, 0.006);  // 0.5, −0.29, 0.34 °/s
     const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.3, 1.1);
     MekfD f;
@@ -67,7 +55,7 @@ TEST_CASE("a constant gyroscope bias is learned at rest within seconds") {
 }
 
 TEST_CASE("a long rest converges the bias to the noise floor") {
-    Noise noise;
+    Noise noise(4242);
     const Vec3 bias(-0.004, 0.007, 0.002);
     const Vec4 truth = quat::fromEulerZYX<double>(0.0, 0.1, -2.0);
     MekfD f;
@@ -79,7 +67,7 @@ TEST_CASE("a long rest converges the bias to the noise floor") {
 }
 
 TEST_CASE("the bias is also learned during motion, without any rest") {
-    Noise noise;
+    Noise noise(4242);
     const Vec3 bias(0.006, -0.004, 0.008);
     MekfD f;
     const double dt = 0.005;
@@ -97,7 +85,7 @@ TEST_CASE("the bias is also learned during motion, without any rest") {
 }
 
 TEST_CASE("a magnet near the sensor never changes inclination, and heading recovers") {
-    Noise noise;
+    Noise noise(4242);
     MekfD f;
     const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.1, 0.8);
     const Vec3 acc = bodyAccelerometer(truth), mag = bodyMagnetometer(truth);
@@ -150,7 +138,7 @@ TEST_CASE("bad inputs never enter the MEKF and are flagged") {
 }
 
 TEST_CASE("6D: heading follows the gyroscope, its variance is capped, inclination is corrected") {
-    Noise noise;
+    Noise noise(4242);
     MekfD f;
     const Vec4 start = quat::fromEulerZYX<double>(0.0, 0.0, 1.0);
     f.update(Vec3::Zero(), bodyAccelerometer(start), 0.005);
@@ -168,7 +156,7 @@ TEST_CASE("6D: heading follows the gyroscope, its variance is capped, inclinatio
 }
 
 TEST_CASE("10^7 noisy float MEKF steps keep |q| = 1 and P SPD, with no allocation") {
-    Noise noise;
+    Noise noise(4242);
     MekfF f;
     const double dt = 0.0035;
     Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);
@@ -198,7 +186,7 @@ TEST_CASE("10^7 noisy float MEKF steps keep |q| = 1 and P SPD, with no allocatio
 }
 
 TEST_CASE("MEKF in float and double agree") {
-    Noise noise;
+    Noise noise(4242);
     MekfF ff;
     MekfD fd;
     Vec4 truth = quat::fromEulerZYX<double>(0.3, 0.2, 0.1);

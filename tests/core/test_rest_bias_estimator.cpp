@@ -9,17 +9,12 @@ using namespace strapdown;
 using namespace strapdown_test;
 
 namespace {
-struct Noise {
-    std::mt19937 rng{777};
-    std::normal_distribution<double> n{0.0, 1.0};
-    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
-};
 const Vec3 kBias(0.01, -0.005, 0.008);  // rad/s (0.57, −0.29, 0.46 °/s)
 const Vec3 kLevel(0.0, 0.0, kGravity);
 }  // namespace
 
 TEST_CASE("a still sensor is at rest after the minimum time and its bias is the mean (eq. 3)") {
-    Noise noise;
+    Noise noise(777);
     RestBiasEstimatorT<double> estimator;
     const double dt = 0.005;
     int firstRest = -1;
@@ -35,7 +30,7 @@ TEST_CASE("a still sensor is at rest after the minimum time and its bias is the 
 }
 
 TEST_CASE("motion, turns and taps are not rest, and the last bias is kept through them") {
-    Noise noise;
+    Noise noise(777);
     RestBiasEstimatorT<double> estimator;
     const double dt = 0.005;
     for (int i = 0; i < 1000; ++i) estimator.update(kBias + noise.vec(0.003), kLevel + noise.vec(0.03), dt);

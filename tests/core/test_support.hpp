@@ -1,6 +1,9 @@
 // Shared helpers of the core tests: synthetic sensor readings for a known attitude.
 #pragma once
 
+#include <Eigen/Eigenvalues>
+#include <random>
+
 #include "core/quaternion.hpp"
 
 namespace strapdown_test {
@@ -26,6 +29,21 @@ inline Vec3 bodyMagnetometer(const Vec4& q) {
 // Rotation angle between two attitudes, rad (q and −q are the same attitude).
 inline double attitudeError(const Vec4& a, const Vec4& b) {
     return strapdown::quat::angle<double>(strapdown::quat::multiply<double>(a, strapdown::quat::conjugate<double>(b)));
+}
+
+// Deterministic Gaussian noise for the tests.
+struct Noise {
+    explicit Noise(unsigned seed = 12345) : rng(seed) {}
+    std::mt19937 rng;
+    std::normal_distribution<double> n{0.0, 1.0};
+    Vec3 vec(double sigma) { return Vec3(n(rng), n(rng), n(rng)) * sigma; }
+};
+
+// Smallest eigenvalue of a (float or double) covariance, computed in double.
+template <typename M> double smallestEigenvalue(const M& p) {
+    using MatrixD = Eigen::Matrix<double, M::RowsAtCompileTime, M::ColsAtCompileTime>;
+    Eigen::SelfAdjointEigenSolver<MatrixD> solver(MatrixD(p.template cast<double>()));
+    return solver.eigenvalues().minCoeff();
 }
 
 }  // namespace strapdown_test

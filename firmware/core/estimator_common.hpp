@@ -1,0 +1,61 @@
+// What the estimators share around their filters: screening a step's samples (with the flags
+// that say why one was refused) and deriving the settings of the shared detectors. Templates on
+// the estimator's parameter struct, which names the same limits in every estimator.
+#pragma once
+
+#include <cstdint>
+
+#include "core/estimator_flags.hpp"
+#include "core/magnetic_disturbance.hpp"
+#include "core/rest_bias_estimator.hpp"
+#include "core/sample_checks.hpp"
+
+namespace strapdown {
+
+// Screens the accelerometer and magnetometer of one step: sets `accOk`, adds the flags and returns
+// the magnetometer to use (nullptr when absent or refused).
+template <typename Parameters, typename S>
+const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
+                                      bool& accOk, uint16_t& flags) {
+    accOk = normWithin<S>(acc, p.minimumAcceleration, p.maximumAcceleration);
+    if (!accOk) flags |= kFlagAccelerometerRejected;
+    if (mag == nullptr) {
+        flags |= kFlagMagnetometerAbsent;
+        return nullptr;
+    }
+    if (!normWithin<S>(*mag, p.minimumMagneticField, p.maximumMagneticField)) {
+        flags |= kFlagMagnetometerRejected;
+        return nullptr;
+    }
+    return mag;
+}
+
+// Screens the gyroscope and the time step of one step; returns whether a prediction may run.
+template <typename Parameters, typename S>
+bool screenMotionSamples(const Parameters& p, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
+    const bool dtOk = timeStepValid<S>(dt, p.maximumTimeStep);
+    const bool gyrOk = normWithin<S>(gyr, 0.0f, p.maximumAngularRate);
+    if (!dtOk) flags |= kFlagTimeStepRejected;
+    if (!gyrOk) flags |= kFlagGyroscopeRejected;
+    return dtOk && gyrOk;
+}
+
+template <typename Parameters> RestDetectionParameters restDetectionParameters(const Parameters& p) {
+    RestDetectionParameters rest;
+    rest.gyroscopeThreshold = p.restGyroscopeThreshold;
+    rest.accelerometerThreshold = p.restAccelerometerThreshold;
+    rest.minimumTime = p.restMinimumTime;
+    rest.maximumBias = p.maximumGyroscopeBias;
+    rest.gravity = p.gravity;
+    return rest;
+}
+
+template <typename Parameters> MagneticDisturbanceParameters magneticDisturbanceParameters(const Parameters& p) {
+    MagneticDisturbanceParameters magnetic;
+    magnetic.normDeviationScale = p.magneticNormDeviationScale;
+    magnetic.dipDeviationScale = p.magneticDipDeviationScale;
+    magnetic.referenceTimeConstant = p.magneticReferenceTimeConstant;
+    return magnetic;
+}
+
+}  // namespace strapdown
