@@ -15,6 +15,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(cmake/FindEigenFromCmeel.cmake)
 
 add_subdirectory(firmware/core)
+add_subdirectory(firmware/protocol)
 
 if(STRAPDOWN_BUILD_TESTS)
   enable_testing()

@@ -9,7 +9,8 @@ VENV      ?= .venv
 PY        := $(VENV)/bin/python
 NATIVE    := build/native
 APT_PKGS  := cmake g++ make doctest-dev python3-venv
-CORE_SRC  := $(wildcard firmware/core/*) $(wildcard host/binding/*) CMakeLists.txt $(wildcard cmake/*) pyproject.toml
+CORE_SRC  := $(wildcard firmware/core/*) $(wildcard firmware/protocol/*) $(wildcard host/binding/*) CMakeLists.txt \
+             $(wildcard cmake/*) pyproject.toml $(shell find host/strapdown -name "*.py")
 
 .PHONY: all setup system-packages python-env test test-native test-python run bench clean
 
@@ -33,7 +34,7 @@ $(VENV)/.installed: $(CORE_SRC)
 	@echo "setting up $(VENV) and building the C++ core's Python binding" >&2
 	@test -x $(PY) || python3 -m venv $(VENV) >&2
 	@$(PY) -m pip install -q --upgrade pip >&2
-	@$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmeel-eigen>=3.4" >&2
+	@$(PY) -m pip install -q "scikit-build-core>=0.10" "nanobind>=2.0" "cmeel-eigen>=3.4" "pymavlink>=2.4.40" >&2
 	@$(PY) -m pip install -q --no-build-isolation -e ".[test]" >&2
 	@touch $@
 

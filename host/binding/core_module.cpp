@@ -18,6 +18,7 @@
 #include "core/compensation.hpp"
 #include "core/estimator_flags.hpp"
 #include "core/multiplicative_kalman_filter.hpp"
+#include "protocol/telemetry_frames.hpp"
 
 namespace nb = nanobind;
 using namespace strapdown;
@@ -183,6 +184,39 @@ nb::ndarray<nb::numpy, double> compensateRows(InputN3 raw, Input33 matrixA, std:
     return result;
 }
 
+// MAVLink frames exactly as the firmware packs them: one HEARTBEAT, then per sample
+// ATTITUDE_QUATERNION, ATTITUDE and STRAPDOWN_ESTIMATOR_STATUS. For tests and for replays.
+nb::bytes encodeAttitudeFrames(nb::ndarray<const uint64_t, nb::shape<-1>, nb::c_contig, nb::device::cpu> timeUsec,
+                               InputN3 rates, nb::ndarray<const double, nb::shape<-1, 4>, nb::c_contig, nb::device::cpu> q,
+                               InputN3 bias, uint16_t flags, uint8_t estimator, uint8_t systemId, uint8_t channel) {
+    const size_t n = timeUsec.shape(0);
+    if (rates.shape(0) != n || q.shape(0) != n || bias.shape(0) != n)
+        throw nb::value_error("time_usec, rates, quaternions and bias must have the same number of rows");
+    TelemetryFrames frames(systemId, 1, channel);
+    std::string out;
+    out.reserve((n * 3 + 1) * 64);
+    uint8_t buffer[kMaximumFrameLength];
+    size_t length = frames.heartbeat(buffer, sizeof buffer, 4 /* MAV_STATE_ACTIVE */);
+    out.append(reinterpret_cast<const char*>(buffer), length);
+    for (size_t i = 0; i < n; ++i) {
+        AttitudeSample sample{};
+        sample.timeUsec = timeUsec.data()[i];
+        const double* qi = q.data() + 4 * i;
+        sample.quaternion = Vector4T<float>(float(qi[0]), float(qi[1]), float(qi[2]), float(qi[3]));
+        sample.angularRate = vec3<float>(rates.data() + 3 * i);
+        sample.gyroscopeBias = vec3<float>(bias.data() + 3 * i);
+        sample.flags = flags;
+        sample.estimator = estimator;
+        length = frames.attitudeQuaternion(sample, buffer, sizeof buffer);
+        out.append(reinterpret_cast<const char*>(buffer), length);
+        length = frames.attitude(sample, buffer, sizeof buffer);
+        out.append(reinterpret_cast<const char*>(buffer), length);
+        length = frames.estimatorStatus(sample, buffer, sizeof buffer);
+        out.append(reinterpret_cast<const char*>(buffer), length);
+    }
+    return nb::bytes(out.data(), out.size());
+}
+
 }  // namespace
 
 NB_MODULE(_core, m) {
@@ -287,6 +321,12 @@ NB_MODULE(_core, m) {
     m.def("compensate_gyroscope",
           [](InputN3 raw, Input33 scale, Input3 bias) { return compensateRows(raw, scale, std::nullopt, bias, 2); },
           nb::arg("raw"), nb::arg("scale"), nb::arg("bias"), "Eq. 4 per row.");
+
+    m.def("encode_attitude_frames", &encodeAttitudeFrames, nb::arg("time_usec"), nb::arg("rates"),
+          nb::arg("quaternions"), nb::arg("bias"), nb::arg("flags") = 1, nb::arg("estimator") = 0,
+          nb::arg("system_id") = 1, nb::arg("channel") = 0,
+          "MAVLink 2 bytes as the firmware packs them (HEARTBEAT, then ATTITUDE_QUATERNION, ATTITUDE, "
+          "STRAPDOWN_ESTIMATOR_STATUS per sample); quaternions q_EB in ENU/FLU, converted to NED/FRD.");
 
     nb::module_ flags = m.def_submodule("flags", "Estimator step flags (firmware/core/estimator_flags.hpp).");
     flags.attr("INITIALIZED") = int(kFlagInitialized);

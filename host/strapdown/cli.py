@@ -56,6 +56,22 @@ def _cmd_eval_broad(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from .protocol.export import export_csv
+
+    if not args.csv:
+        raise StrapdownError("say where to write", "e.g. strapdown export LOG.tlog --csv out/")
+    types = [t for t in args.messages.split(",") if t.strip()] if args.messages else None
+    result = export_csv(args.log, args.csv, types)
+    _, truncated = result.pop("")
+    if truncated:
+        print(f"strapdown: warning: {args.log} ends inside a record (cut short?); every complete one was exported",
+              file=sys.stderr)
+    for kind, (path, rows) in sorted(result.items()):
+        print(f"{kind:<32} {rows:>8} rows  {path}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -72,6 +88,12 @@ def build_parser() -> argparse.ArgumentParser:
                        help="estimator parameter, repeatable (e.g. --param mode=6d)")
     broad.add_argument("--json", action="store_true", help="print one JSON object")
     broad.set_defaults(handler=_cmd_eval_broad)
+
+    export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
+    export.add_argument("log", metavar="LOG.tlog")
+    export.add_argument("--csv", metavar="OUT_DIR", help="directory for the CSV files")
+    export.add_argument("--messages", metavar="TYPE,...", help="only these message types, e.g. ATTITUDE,HEARTBEAT")
+    export.set_defaults(handler=_cmd_export)
     return parser
 
 

@@ -1,0 +1,77 @@
+"""Stream decoding under bad input: everything good is decoded, everything bad is counted."""
+
+import numpy as np
+from synthetic import random_attitudes
+
+from strapdown import _core
+from strapdown.protocol.session import Session
+from strapdown.protocol.tlog import frame_length
+
+
+def stream(n=200, seed=0):
+    q = random_attitudes(n, seed=seed)
+    return _core.encode_attitude_frames(np.arange(n, dtype=np.uint64) * 5000, np.zeros((n, 3)), q, np.zeros((n, 3)))
+
+
+def split_frames(data):
+    frames, i = [], 0
+    while i < len(data):
+        length = frame_length(data, i)
+        frames.append(data[i : i + length])
+        i += length
+    return frames
+
+
+def test_any_chunking_decodes_every_frame():
+    data = stream()
+    rng = np.random.default_rng(1)
+    session = Session()
+    total, i = 0, 0
+    while i < len(data):
+        step = int(rng.integers(1, 40))
+        total += len(session.feed(data[i : i + step]))
+        i += step
+    assert total == 1 + 3 * 200
+    assert session.stats.bad_frames == 0 and session.stats.frames_lost == 0
+    assert session.stats.bytes_received == len(data)
+    assert set(session.devices) == {1}
+    assert session.devices[1].last["ATTITUDE"].get_type() == "ATTITUDE"
+
+
+def test_garbage_corruption_and_gaps_are_counted_and_good_frames_kept():
+    frames = split_frames(stream())
+    rng = np.random.default_rng(2)
+    corrupted = bytearray(frames[10])
+    corrupted[-1] ^= 0xFF  # wrong CRC
+    unknown = bytearray(frames[20])
+    unknown[7] = 0x77  # message id no dialect knows (CRC then fails too)
+    pieces = (
+        frames[:10]
+        + [bytes(rng.integers(0, 256, 300, dtype=np.uint8))]  # random bytes
+        + [bytes(corrupted)]
+        + frames[11:20]
+        + [bytes(unknown)]
+        + frames[21:30]
+        + frames[35:]  # five frames dropped on the way
+        + [frames[-1][:7]]  # a frame cut short at the end
+    )
+    session = Session()
+    decoded = session.feed(b"".join(pieces))
+    good_expected = len(frames) - 1 - 1 - 5  # minus corrupted, unknown, dropped
+    assert len(decoded) >= good_expected - 1  # random bytes may swallow at most the next frame
+    assert session.stats.bad_frames >= 2
+    # Lost: the corrupted, the unknown and the five dropped frames (the random bytes may also
+    # have hidden one frame start).
+    assert 7 <= session.stats.frames_lost <= 8
+    tail = Session()
+    assert len(tail.feed(b"".join(frames[-5:]))) == 5  # and a fresh stream after all that decodes
+
+
+def test_devices_are_told_apart_by_system_id():
+    a = _core.encode_attitude_frames(np.zeros(3, dtype=np.uint64), np.zeros((3, 3)), random_attitudes(3), np.zeros((3, 3)), system_id=7)
+    b = _core.encode_attitude_frames(np.zeros(3, dtype=np.uint64), np.zeros((3, 3)), random_attitudes(3), np.zeros((3, 3)), system_id=9)
+    session = Session()
+    session.feed(a + b)
+    assert sorted(session.devices) == [7, 9]
+    assert session.devices[7].messages == session.devices[9].messages == 10
+    assert session.stats.frames_lost == 0
