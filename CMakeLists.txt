@@ -16,6 +16,10 @@ include(cmake/FindEigenFromCmeel.cmake)
 
 add_subdirectory(firmware/core)
 add_subdirectory(firmware/protocol)
+add_subdirectory(firmware/app)
+if(UNIX)
+  add_subdirectory(firmware/platform/posix)
+endif()
 
 if(STRAPDOWN_BUILD_TESTS)
   enable_testing()

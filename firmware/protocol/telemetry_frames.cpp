@@ -53,4 +53,50 @@ size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer
     return finish(message, buffer, capacity);
 }
 
+size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
+                                   const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity) const {
+    const Vector3T<float> a = toFrd<float>(acc), w = toFrd<float>(gyr);
+    const Vector3T<float> m = toFrd<float>(mag) * 0.01f;  // µT → gauss
+    // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
+    const uint16_t updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0));
+    mavlink_message_t message;
+    mavlink_msg_highres_imu_pack_chan(systemId_, componentId_, channel_, &message, timeUsec, a(0), a(1), a(2), w(0),
+                                      w(1), w(2), m(0), m(1), m(2), 0.0f, 0.0f, 0.0f, 0.0f, updated, 0);
+    return finish(message, buffer, capacity);
+}
+
+size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
+                               uint8_t* buffer, size_t capacity) const {
+    mavlink_message_t message;
+    mavlink_msg_raw_imu_pack_chan(systemId_, componentId_, channel_, &message, timeUsec, acc[0], acc[1], acc[2], gyr[0],
+                                  gyr[1], gyr[2], mag[0], mag[1], mag[2], 0, 0);
+    return finish(message, buffer, capacity);
+}
+
+size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
+                                  uint8_t* buffer, size_t capacity) const {
+    uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
+    if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
+    const uint32_t health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
+    mavlink_message_t message;
+    mavlink_msg_sys_status_pack_chan(systemId_, componentId_, channel_, &message, present, present, health, loadPerMille,
+                                     0, -1, -1, static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10),
+                                     0, 0, 0, 0, 0, 0, 0, 0);
+    return finish(message, buffer, capacity);
+}
+
+size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
+                                   uint8_t* buffer, size_t capacity) const {
+    mavlink_message_t message;
+    mavlink_msg_command_ack_pack_chan(systemId_, componentId_, channel_, &message, command, result, 0, 0, targetSystem,
+                                      targetComponent);
+    return finish(message, buffer, capacity);
+}
+
+size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
+    mavlink_message_t message;
+    mavlink_msg_timesync_pack_chan(systemId_, componentId_, channel_, &message, tc1, ts1);
+    return finish(message, buffer, capacity);
+}
+
 }  // namespace strapdown

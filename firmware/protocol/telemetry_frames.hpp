@@ -33,6 +33,18 @@ public:
     size_t attitudeQuaternion(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
     size_t attitude(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
     size_t estimatorStatus(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
+    // Calibrated sensors (a [m/s²], ω [rad/s], m [µT], board frame) as HIGHRES_IMU (FRD, gauss).
+    size_t highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
+                      const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity) const;
+    // Raw counts as RAW_IMU, in the board's own axes (for calibration, which works in those).
+    size_t rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
+                  uint8_t* buffer, size_t capacity) const;
+    // SYS_STATUS: load in per mille of the loop's time budget; IMU health.
+    size_t sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille, uint8_t* buffer,
+                     size_t capacity) const;
+    size_t commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
+                      uint8_t* buffer, size_t capacity) const;
+    size_t timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const;
 
 private:
     uint8_t systemId_;

@@ -72,6 +72,65 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def _virtual_board_executable() -> str:
+    import shutil
+    from pathlib import Path
+
+    beside = Path(sys.executable).parent / "strapdown-virtual-board"
+    found = str(beside) if beside.exists() else shutil.which("strapdown-virtual-board")
+    if not found:
+        raise StrapdownError("the virtual board is not built", "run `make setup` (or `pip install .`) in the repository")
+    return found
+
+
+def _cmd_sim(args: argparse.Namespace) -> int:
+    import subprocess
+
+    command = [_virtual_board_executable(), "--udp", args.udp, "--rate", str(args.rate),
+               "--duration", str(args.duration), "--seed", str(args.seed), "--motion", args.motion,
+               "--estimator", args.estimator]
+    if args.fast:
+        command.append("--fast")
+    if args.no_mag:
+        command.append("--no-mag")
+    try:
+        return subprocess.call(command)
+    except KeyboardInterrupt:
+        return 130
+
+
+def _cmd_record(args: argparse.Namespace) -> int:
+    import time
+
+    from .links.udp import UdpLink, parse_listen_address
+    from .recorder import Recorder
+
+    if not args.udp:
+        raise StrapdownError("choose the link to record", "e.g. strapdown record --udp 14550 --out flight.tlog")
+    host, port = parse_listen_address(args.udp)
+    recorder = Recorder(args.out)
+    link = UdpLink(host, port, recorder.on_bytes).start()
+    print(f"recording UDP {host}:{port} to {args.out}" + (f" for {args.duration:g} s" if args.duration else
+                                                         " (Ctrl-C to stop)"), file=sys.stderr)
+    start = time.monotonic()
+    try:
+        while not args.duration or time.monotonic() - start < args.duration:
+            time.sleep(0.05)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        link.close()
+        recorder.close()
+    stats = recorder.session.stats
+    seconds = time.monotonic() - start
+    if stats.messages == 0:
+        raise StrapdownError(f"nothing received on UDP {host}:{port} in {seconds:.1f} s",
+                             "is the board on and sending to this port? (try `strapdown sim` for a virtual board)")
+    print(f"{stats.messages} messages, {stats.bytes_received} bytes in {seconds:.1f} s; "
+          f"{stats.frames_lost} frames lost, {stats.bad_frames} bad frames; devices {sorted(recorder.session.devices)}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -88,6 +147,23 @@ def build_parser() -> argparse.ArgumentParser:
                        help="estimator parameter, repeatable (e.g. --param mode=6d)")
     broad.add_argument("--json", action="store_true", help="print one JSON object")
     broad.set_defaults(handler=_cmd_eval_broad)
+
+    sim = commands.add_parser("sim", help="run the virtual board: the real firmware with a simulated IMU")
+    sim.add_argument("--udp", default="127.0.0.1:14550", metavar="HOST:PORT", help="where to send (default 127.0.0.1:14550)")
+    sim.add_argument("--rate", type=float, default=200.0, metavar="HZ", help="estimator rate (default 200)")
+    sim.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds of device time")
+    sim.add_argument("--fast", action="store_true", help="as fast as possible instead of real time")
+    sim.add_argument("--motion", choices=["tumble", "still", "turn"], default="tumble")
+    sim.add_argument("--seed", type=int, default=1)
+    sim.add_argument("--no-mag", action="store_true", help="an IMU without magnetometer (6D)")
+    sim.add_argument("--estimator", choices=["mekf", "aqua-kf"], default="mekf")
+    sim.set_defaults(handler=_cmd_sim)
+
+    record = commands.add_parser("record", help="record a device's MAVLink stream to a .tlog")
+    record.add_argument("--udp", metavar="[HOST:]PORT", help="listen there (e.g. 14550)")
+    record.add_argument("--out", required=True, metavar="LOG.tlog")
+    record.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds")
+    record.set_defaults(handler=_cmd_record)
 
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")

@@ -1,0 +1,88 @@
+// The device application, the same on every board and on the virtual board:
+//   sample the IMU → compensate (seed eqs. 1-4) → estimate (MEKF or AQUA-KF) → publish MAVLink,
+// and answer the host: SET_MESSAGE_INTERVAL for stream rates, TIMESYNC for latency.
+// Portable: no board header, no heap; the board comes in through platform_interfaces.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "app/platform_interfaces.hpp"
+#include "core/aqua_kalman_filter.hpp"
+#include "core/compensation.hpp"
+#include "core/multiplicative_kalman_filter.hpp"
+#include "protocol/telemetry_frames.hpp"
+
+namespace strapdown {
+
+enum class EstimatorKind : uint8_t { Mekf = 0, AquaKalmanFilter = 1 };  // = STRAPDOWN_ESTIMATOR
+
+struct DeviceConfig {
+    uint8_t systemId = 1;
+    uint8_t componentId = 1;
+    uint8_t channel = 0;  // MAVLink channel of the link
+    EstimatorKind estimator = EstimatorKind::Mekf;
+    SensorCalibration calibration;  // raw counts → SI; set by the platform from the IMU's ranges
+    float nominalSamplePeriod = 0.005f;  // s: Δt of the first sample
+};
+
+// The streams the application publishes, in the order of StreamId.
+enum StreamId : uint8_t {
+    kStreamHeartbeat = 0,
+    kStreamSysStatus,
+    kStreamAttitudeQuaternion,
+    kStreamAttitude,
+    kStreamHighresImu,
+    kStreamRawImu,
+    kStreamEstimatorStatus,
+    kStreamCount
+};
+
+class DeviceApplication {
+public:
+    DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config);
+
+    // One pass of the main loop: handles what the host sent, processes a new IMU sample if there is
+    // one and publishes what is due. Returns true when a sample was processed.
+    bool step();
+
+    // Stream control (what MAV_CMD_SET_MESSAGE_INTERVAL does): interval in µs, 0 = every
+    // estimator step, negative = off. Returns false for a message id that is not a stream.
+    bool setMessageInterval(uint32_t messageId, int64_t intervalUs);
+
+    uint32_t samplesProcessed() const { return samples_; }
+    uint32_t bytesDropped() const { return bytesDropped_; }  // the link refused them (congestion)
+    float lastExecutionTimeUs() const { return lastExecutionTimeUs_; }
+
+private:
+    struct Stream {
+        uint32_t messageId;
+        int64_t intervalUs;   // 0: every estimator step; < 0: off
+        uint64_t nextDueUs;
+    };
+
+    void handleIncoming();
+    void handleMessage(const void* message);  // a mavlink_message_t (kept out of this header)
+    void processSample(const RawImuSample& raw);
+    bool due(Stream& stream, uint64_t nowUs, bool sampleStep);
+    void send(const uint8_t* frame, size_t length);
+
+    Imu& imu_;
+    Link& link_;
+    const Clock& clock_;
+    DeviceConfig config_;
+    TelemetryFrames frames_;
+    MultiplicativeKalmanFilter mekf_;
+    AquaKalmanFilter aquaKf_;
+    Stream streams_[kStreamCount];
+    AttitudeSample lastOutput_;
+    RawImuSample lastRaw_;
+    Vector3T<float> lastAcc_, lastGyr_, lastMag_;
+    uint64_t lastSampleUs_ = 0;
+    uint32_t samples_ = 0;
+    uint32_t bytesDropped_ = 0;
+    float lastExecutionTimeUs_ = 0.0f;
+    bool haveSample_ = false;
+};
+
+}  // namespace strapdown

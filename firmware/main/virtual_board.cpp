@@ -1,0 +1,151 @@
+// The virtual board: the device application compiled for Linux, with a simulated IMU and the
+// UDP link of a WiFi board. `strapdown sim` starts it; the host cannot tell it from a board.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "app/device_application.hpp"
+#include "platform/posix/posix_clock.hpp"
+#include "platform/posix/simulated_imu.hpp"
+#include "platform/posix/udp_link.hpp"
+
+using namespace strapdown;
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+struct Options {
+    std::string host = "127.0.0.1";
+    uint16_t port = 14550;
+    uint16_t listenPort = 0;
+    double rate = 200.0;
+    double duration = 0.0;  // s of device time; 0 = until stopped
+    bool fast = false;
+    uint32_t seed = 1;
+    Motion motion = Motion::Tumble;
+    bool magnetometer = true;
+    EstimatorKind estimator = EstimatorKind::Mekf;
+    uint8_t systemId = 1;
+};
+
+int usage(const char* message) {
+    std::fprintf(stderr,
+                 "virtual-board: %s\n"
+                 "usage: strapdown-virtual-board [--udp HOST:PORT] [--listen PORT] [--rate HZ] [--duration S]\n"
+                 "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
+                 "       [--system-id N]\n",
+                 message);
+    return 2;
+}
+
+bool parseNumber(const char* text, double& out) {
+    char* end = nullptr;
+    out = std::strtod(text, &end);
+    return end != text && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const bool hasValue = i + 1 < argc;
+        double number = 0;
+        if (a == "--fast") {
+            o.fast = true;
+        } else if (a == "--no-mag") {
+            o.magnetometer = false;
+        } else if (!hasValue) {
+            return usage(("unknown or incomplete option " + a).c_str());
+        } else if (a == "--udp") {
+            const std::string v = argv[++i];
+            const size_t colon = v.rfind(':');
+            if (colon == std::string::npos || !parseNumber(v.c_str() + colon + 1, number) || number < 1 || number > 65535)
+                return usage("--udp wants HOST:PORT, e.g. 127.0.0.1:14550");
+            o.host = v.substr(0, colon);
+            o.port = uint16_t(number);
+        } else if (a == "--listen") {
+            if (!parseNumber(argv[++i], number) || number < 0 || number > 65535) return usage("--listen wants a port");
+            o.listenPort = uint16_t(number);
+        } else if (a == "--rate") {
+            if (!parseNumber(argv[++i], number) || number < 1 || number > 5000) return usage("--rate wants 1..5000 Hz");
+            o.rate = number;
+        } else if (a == "--duration") {
+            if (!parseNumber(argv[++i], number) || number < 0) return usage("--duration wants seconds ≥ 0");
+            o.duration = number;
+        } else if (a == "--seed") {
+            if (!parseNumber(argv[++i], number) || number < 0) return usage("--seed wants a number");
+            o.seed = uint32_t(number);
+        } else if (a == "--system-id") {
+            if (!parseNumber(argv[++i], number) || number < 1 || number > 255) return usage("--system-id wants 1..255");
+            o.systemId = uint8_t(number);
+        } else if (a == "--motion") {
+            const std::string v = argv[++i];
+            if (v == "tumble") o.motion = Motion::Tumble;
+            else if (v == "still") o.motion = Motion::Still;
+            else if (v == "turn") o.motion = Motion::Turn;
+            else return usage("--motion is tumble, still or turn");
+        } else if (a == "--estimator") {
+            const std::string v = argv[++i];
+            if (v == "mekf") o.estimator = EstimatorKind::Mekf;
+            else if (v == "aqua-kf") o.estimator = EstimatorKind::AquaKalmanFilter;
+            else return usage("--estimator is mekf or aqua-kf");
+        } else {
+            return usage(("unknown option " + a).c_str());
+        }
+    }
+
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+
+    UdpLink link(o.host, o.port, o.listenPort);
+    if (!link.ok()) {
+        std::fprintf(stderr, "virtual-board: %s\n", link.error().c_str());
+        return 1;
+    }
+    SteadyClock realClock;
+    SimulatedClock simulatedClock;
+    const Clock& clock = o.fast ? static_cast<const Clock&>(simulatedClock) : static_cast<const Clock&>(realClock);
+
+    SimulationSettings simulation;
+    simulation.rateHz = o.rate;
+    simulation.seed = o.seed;
+    simulation.motion = o.motion;
+    simulation.magnetometer = o.magnetometer;
+    SimulatedImu imu(simulation, clock);
+
+    DeviceConfig config;
+    config.systemId = o.systemId;
+    config.estimator = o.estimator;
+    config.nominalSamplePeriod = float(1.0 / o.rate);
+    config.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
+    config.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
+    config.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    DeviceApplication app(imu, link, clock, config);
+
+    std::fprintf(stderr, "virtual-board: MAVLink over UDP to %s:%u from port %u, %g Hz%s\n", o.host.c_str(),
+                 unsigned(o.port), unsigned(link.localPort()), o.rate, o.fast ? ", as fast as possible" : "");
+    std::fflush(stderr);
+
+    const uint64_t endUs = o.duration > 0 ? uint64_t(o.duration * 1e6) : UINT64_MAX;
+    while (!g_stop) {
+        const uint64_t next = imu.nextSampleUs();
+        if (next > endUs) break;
+        if (o.fast) {
+            simulatedClock.set(next);
+        } else {
+            const uint64_t now = clock.microseconds();
+            if (now + 200 < next) std::this_thread::sleep_for(std::chrono::microseconds(next - now - 100));
+        }
+        app.step();
+    }
+    std::fprintf(stderr, "virtual-board: stopped after %u samples (%u bytes the link refused)\n",
+                 app.samplesProcessed(), app.bytesDropped());
+    return 0;
+}

@@ -1,0 +1,17 @@
+# The POSIX platform (virtual board): simulated IMU, clocks, UDP link.
+add_library(strapdown_platform_posix STATIC simulated_imu.cpp udp_link.cpp)
+target_include_directories(strapdown_platform_posix PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
+target_link_libraries(strapdown_platform_posix PUBLIC strapdown_core)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(strapdown_platform_posix PRIVATE -Wall -Wextra -Werror)
+endif()
+
+add_executable(strapdown-virtual-board "${PROJECT_SOURCE_DIR}/firmware/main/virtual_board.cpp")
+target_link_libraries(strapdown-virtual-board PRIVATE strapdown_app strapdown_platform_posix)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(strapdown-virtual-board PRIVATE -Wall -Wextra -Werror)
+endif()
+if(SKBUILD)
+  # Installed beside the `strapdown` command (the environment's scripts directory).
+  install(TARGETS strapdown-virtual-board RUNTIME DESTINATION "${SKBUILD_SCRIPTS_DIR}")
+endif()

@@ -1,0 +1,56 @@
+#include "platform/posix/simulated_imu.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace strapdown {
+namespace {
+int16_t toCounts(double value, double sensitivity) {
+    const double counts = std::round(value / sensitivity);
+    return int16_t(std::max(-32768.0, std::min(32767.0, counts)));
+}
+const Vector3T<double> kGravity(0.0, 0.0, 9.80665);
+const Vector3T<double> kField(0.0, 20.0, -45.0);  // µT, ENU: a mid-latitude northern field
+}  // namespace
+
+SimulatedImu::SimulatedImu(const SimulationSettings& settings, const Clock& clock)
+    : settings_(settings), clock_(clock), rng_(settings.seed), q_(quat::fromEulerZYX<double>(0.2, -0.1, 0.5)),
+      periodUs_(uint64_t(std::llround(1e6 / settings.rateHz))) {
+    nextUs_ = periodUs_;
+}
+
+Vector3T<double> SimulatedImu::angularRate(double t) const {
+    switch (settings_.motion) {
+        case Motion::Still: return Vector3T<double>::Zero();
+        case Motion::Turn: return Vector3T<double>(0.0, 0.0, 0.5);
+        case Motion::Tumble:
+        default: return Vector3T<double>(1.5 * std::sin(0.7 * t), std::cos(0.4 * t), 0.8 * std::sin(0.3 * t + 1.0));
+    }
+}
+
+bool SimulatedImu::read(RawImuSample& sample) {
+    if (clock_.microseconds() < nextUs_) return false;
+    const double dt = double(periodUs_) * 1e-6;
+    const double t = double(nextUs_) * 1e-6;
+    const Vector3T<double> omega = angularRate(t);
+    q_ = quat::multiply<double>(q_, quat::fromRotationVector<double>(omega * dt)).normalized();
+    const Matrix3T<double> toBody = quat::toRotationMatrix<double>(q_).transpose();
+    const auto noise = [&](double sigma) -> Vector3T<double> {  // a value, not an expression on a temporary
+        return Vector3T<double>(normal_(rng_), normal_(rng_), normal_(rng_)) * sigma;
+    };
+    const Vector3T<double> gyr = omega + settings_.gyroscopeBias + noise(settings_.gyroscopeNoise);
+    const Vector3T<double> acc = toBody * kGravity + noise(settings_.accelerometerNoise);
+    const Vector3T<double> mag = toBody * kField + noise(settings_.magnetometerNoise);
+    sample.timeUsec = nextUs_;
+    for (int i = 0; i < 3; ++i) {
+        sample.gyroscope[i] = toCounts(gyr(i), kSimGyroscopeSensitivity);
+        sample.accelerometer[i] = toCounts(acc(i), kSimAccelerometerSensitivity);
+        sample.magnetometer[i] = settings_.magnetometer ? toCounts(mag(i), kSimMagnetometerSensitivity) : int16_t(0);
+    }
+    sample.hasMagnetometer = settings_.magnetometer;
+    nextUs_ += periodUs_;
+    ++count_;
+    return true;
+}
+
+}  // namespace strapdown

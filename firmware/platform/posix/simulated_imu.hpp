@@ -1,0 +1,53 @@
+// A simulated IMU for the virtual board: a known motion, sensor noise, a gyroscope bias, and raw
+// counts at the sensitivities of a typical MPU-9250 setup (±8 g, ±1000 °/s, 0.15 µT/LSB), so the
+// application's compensation and estimator see what they would on a board.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include "app/platform_interfaces.hpp"
+#include "core/quaternion.hpp"
+
+namespace strapdown {
+
+enum class Motion { Tumble, Still, Turn };
+
+struct SimulationSettings {
+    double rateHz = 200.0;
+    uint32_t seed = 1;
+    Motion motion = Motion::Tumble;
+    bool magnetometer = true;
+    double gyroscopeNoise = 0.003;  // rad/s
+    double accelerometerNoise = 0.05;  // m/s²
+    double magnetometerNoise = 0.5;  // µT
+    Vector3T<double> gyroscopeBias = Vector3T<double>(0.005, -0.003, 0.004);  // rad/s
+};
+
+constexpr float kSimAccelerometerSensitivity = 9.80665f / 4096.0f;  // (m/s²)/LSB, ±8 g
+constexpr float kSimGyroscopeSensitivity = 3.14159265358979f / 180.0f / 32.8f;  // (rad/s)/LSB, ±1000 °/s
+constexpr float kSimMagnetometerSensitivity = 0.15f;  // µT/LSB
+
+class SimulatedImu : public Imu {
+public:
+    SimulatedImu(const SimulationSettings& settings, const Clock& clock);
+    bool read(RawImuSample& sample) override;
+    bool healthy() const override { return true; }
+
+    uint64_t nextSampleUs() const { return nextUs_; }
+    const Vector4T<double>& truth() const { return q_; }  // attitude of the last sample, q_EB
+
+private:
+    Vector3T<double> angularRate(double t) const;
+
+    SimulationSettings settings_;
+    const Clock& clock_;
+    std::mt19937 rng_;
+    std::normal_distribution<double> normal_{0.0, 1.0};
+    Vector4T<double> q_;
+    uint64_t nextUs_;
+    uint64_t periodUs_;
+    uint64_t count_ = 0;
+};
+
+}  // namespace strapdown

@@ -1,0 +1,68 @@
+#include "platform/posix/udp_link.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace strapdown {
+
+UdpLink::UdpLink(const std::string& host, uint16_t port, uint16_t localPort) {
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    hints.ai_socktype = SOCK_DGRAM;
+    addrinfo* found = nullptr;
+    if (getaddrinfo(host.c_str(), nullptr, &hints, &found) != 0 || found == nullptr) {
+        error_ = "cannot resolve host '" + host + "'";
+        return;
+    }
+    destination_ = *reinterpret_cast<sockaddr_in*>(found->ai_addr);
+    destination_.sin_port = htons(port);
+    freeaddrinfo(found);
+
+    fd_ = socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd_ < 0) {
+        error_ = std::string("cannot open a UDP socket: ") + std::strerror(errno);
+        return;
+    }
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    local.sin_addr.s_addr = htonl(INADDR_ANY);
+    local.sin_port = htons(localPort);
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
+        error_ = "cannot use UDP port " + std::to_string(localPort) + ": " + std::strerror(errno);
+        close(fd_);
+        fd_ = -1;
+        return;
+    }
+    socklen_t length = sizeof local;
+    getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &length);
+    localPort_ = ntohs(local.sin_port);
+    fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL, 0) | O_NONBLOCK);
+}
+
+UdpLink::~UdpLink() {
+    if (fd_ >= 0) close(fd_);
+}
+
+size_t UdpLink::write(const uint8_t* data, size_t length) {
+    if (fd_ < 0) return 0;
+    const ssize_t sent = sendto(fd_, data, length, 0, reinterpret_cast<const sockaddr*>(&destination_), sizeof destination_);
+    return sent < 0 ? 0 : size_t(sent);  // EAGAIN or nobody listening: the frame is dropped, as on WiFi
+}
+
+size_t UdpLink::read(uint8_t* buffer, size_t capacity) {
+    if (fd_ < 0) return 0;
+    sockaddr_in from{};
+    socklen_t length = sizeof from;
+    const ssize_t n = recvfrom(fd_, buffer, capacity, 0, reinterpret_cast<sockaddr*>(&from), &length);
+    if (n <= 0) return 0;
+    destination_ = from;  // answer whoever talks to us
+    return size_t(n);
+}
+
+}  // namespace strapdown
