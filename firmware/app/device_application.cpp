@@ -2,14 +2,20 @@
 
 #include <strapdown/mavlink.h>
 
+#include <cstring>
+
+#include "app/parameter_table.hpp"
+
 namespace strapdown {
 namespace {
 constexpr int64_t kEveryStep = 0;
 constexpr int64_t kOff = -1;
 }  // namespace
 
-DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config)
-    : imu_(imu), link_(link), clock_(clock), config_(config),
+DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
+                                     Storage* storage)
+    : imu_(imu), link_(link), clock_(clock), config_(config), storage_(storage), settings_(config.defaults),
+      settingsLoad_(loadSettings(storage, settings_)),
       frames_(config.systemId, config.componentId, config.channel),
       streams_{
           {MAVLINK_MSG_ID_HEARTBEAT, 1000000, 0},
@@ -24,6 +30,16 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     lastAcc_.setZero();
     lastGyr_.setZero();
     lastMag_.setZero();
+    applySettings(settings_.estimator);
+}
+
+void DeviceApplication::applySettings(uint8_t previousEstimator) {
+    mekf_.setParameters(settings_.mekf);
+    aquaKf_.setParameters(settings_.aquaKf);
+    if (settings_.estimator != previousEstimator) {  // the other filter starts afresh from AQUA
+        mekf_.reset();
+        aquaKf_.reset();
+    }
 }
 
 bool DeviceApplication::setMessageInterval(uint32_t messageId, int64_t intervalUs) {
@@ -57,16 +73,16 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     const Vector3T<float> rawAcc(raw.accelerometer[0], raw.accelerometer[1], raw.accelerometer[2]);
     const Vector3T<float> rawGyr(raw.gyroscope[0], raw.gyroscope[1], raw.gyroscope[2]);
     const Vector3T<float> rawMag(raw.magnetometer[0], raw.magnetometer[1], raw.magnetometer[2]);
-    lastAcc_ = compensateAccelerometer<float>(config_.calibration.accelerometer, rawAcc);
-    lastGyr_ = compensateGyroscope<float>(config_.calibration.gyroscope, rawGyr);
-    lastMag_ = compensateMagnetometer<float>(config_.calibration.magnetometer, rawMag);
+    lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
+    lastGyr_ = compensateGyroscope<float>(settings_.calibration.gyroscope, rawGyr);
+    lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
     const float dt = haveSample_ ? float(raw.timeUsec - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
 
     const uint64_t start = clock_.nanoseconds();
     uint16_t flags;
     Vector4T<float> q;
     Vector3T<float> bias;
-    if (config_.estimator == EstimatorKind::Mekf) {
+    if (settings_.estimator == uint8_t(EstimatorKind::Mekf)) {
         flags = raw.hasMagnetometer ? mekf_.update(lastGyr_, lastAcc_, lastMag_, dt) : mekf_.update(lastGyr_, lastAcc_, dt);
         q = mekf_.quaternion();
         bias = mekf_.gyroscopeBias();
@@ -83,7 +99,7 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     lastOutput_.gyroscopeBias = bias;
     lastOutput_.executionTimeUs = lastExecutionTimeUs_;
     lastOutput_.flags = flags;
-    lastOutput_.estimator = uint8_t(config_.estimator);
+    lastOutput_.estimator = settings_.estimator;
     lastRaw_ = raw;
     lastSampleUs_ = raw.timeUsec;
     haveSample_ = true;
@@ -91,7 +107,17 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
 }
 
 bool DeviceApplication::step() {
+    if (!settingsReported_) {
+        settingsReported_ = true;
+        const bool bad = settingsLoad_ == SettingsLoad::Corrupt || settingsLoad_ == SettingsLoad::OtherVersion;
+        sendStatusText(bad ? MAV_SEVERITY_WARNING : MAV_SEVERITY_INFO, describe(settingsLoad_));
+    }
     handleIncoming();
+    // A PARAM_REQUEST_LIST is answered a few parameters per pass, so the stream keeps its rate.
+    for (int k = 0; k < 8 && parameterStreamIndex_ >= 0; ++k) {
+        sendParameter(size_t(parameterStreamIndex_));
+        if (++parameterStreamIndex_ >= int(parameterCount())) parameterStreamIndex_ = -1;
+    }
     RawImuSample raw;
     const bool sampled = imu_.read(raw);
     if (sampled) processSample(raw);
@@ -136,6 +162,160 @@ void DeviceApplication::handleIncoming() {
     }
 }
 
+namespace {
+
+// "12.3456" or "-0.000123" style, without printf's float support (absent on small targets).
+size_t formatNumber(char* out, size_t capacity, float value) {
+    char buffer[24];
+    size_t n = 0;
+    if (value < 0) {
+        buffer[n++] = '-';
+        value = -value;
+    }
+    if (!(value < 1e9f)) {
+        const char* big = "huge";
+        while (*big) buffer[n++] = *big++;
+    } else {
+        uint32_t whole = uint32_t(value);
+        uint32_t fraction = uint32_t((value - float(whole)) * 1e6f + 0.5f);
+        if (fraction >= 1000000u) {
+            fraction -= 1000000u;
+            ++whole;
+        }
+        char digits[12];
+        size_t d = 0;
+        do {
+            digits[d++] = char('0' + whole % 10);
+            whole /= 10;
+        } while (whole);
+        while (d) buffer[n++] = digits[--d];
+        if (fraction) {
+            buffer[n++] = '.';
+            char f[6];
+            for (int i = 5; i >= 0; --i) {
+                f[i] = char('0' + fraction % 10);
+                fraction /= 10;
+            }
+            int last = 5;
+            while (last > 0 && f[last] == '0') --last;
+            for (int i = 0; i <= last; ++i) buffer[n++] = f[i];
+        }
+    }
+    const size_t length = n < capacity - 1 ? n : capacity - 1;
+    std::memcpy(out, buffer, length);
+    out[length] = '\0';
+    return length;
+}
+
+void append(char* text, size_t capacity, const char* part) {
+    const size_t used = std::strlen(text);
+    std::strncat(text, part, capacity - used - 1);
+}
+
+void appendNumber(char* text, size_t capacity, float value) {
+    char number[24];
+    formatNumber(number, sizeof number, value);
+    append(text, capacity, number);
+}
+
+}  // namespace
+
+void DeviceApplication::sendStatusText(uint8_t severity, const char* text) {
+    mavlink_message_t message;
+    char chunk[MAVLINK_MSG_STATUSTEXT_FIELD_TEXT_LEN + 1] = {};
+    std::strncpy(chunk, text, MAVLINK_MSG_STATUSTEXT_FIELD_TEXT_LEN);
+    mavlink_msg_statustext_pack_chan(config_.systemId, config_.componentId, config_.channel, &message, severity, chunk, 0, 0);
+    uint8_t frame[kMaximumFrameLength];
+    send(frame, mavlink_msg_to_send_buffer(frame, &message));
+}
+
+void DeviceApplication::sendParameter(size_t index) {
+    const ParameterInfo& info = parameterInfo(index);
+    char id[17] = {};
+    std::strncpy(id, info.name, 16);
+    mavlink_message_t message;
+    mavlink_msg_param_value_pack_chan(config_.systemId, config_.componentId, config_.channel, &message, id,
+                                      getParameter(settings_, index), mavParameterType(info.type),
+                                      uint16_t(parameterCount()), uint16_t(index));
+    uint8_t frame[kMaximumFrameLength];
+    send(frame, mavlink_msg_to_send_buffer(frame, &message));
+}
+
+void DeviceApplication::handleParameterSet(const void* raw) {
+    const mavlink_message_t& message = *static_cast<const mavlink_message_t*>(raw);
+    mavlink_param_set_t set;
+    mavlink_msg_param_set_decode(&message, &set);
+    if (set.target_system != config_.systemId && set.target_system != 0) return;
+    char id[17] = {};
+    std::memcpy(id, set.param_id, 16);
+    const int index = findParameter(id);
+    if (index < 0) {
+        char text[51] = "unknown parameter ";
+        append(text, sizeof text, id);
+        sendStatusText(MAV_SEVERITY_WARNING, text);
+        return;
+    }
+    const uint8_t previousEstimator = settings_.estimator;
+    const ParameterSet result = setParameter(settings_, size_t(index), set.param_value, set.param_type);
+    if (result != ParameterSet::Ok) {
+        // "<name> <value> refused: <reason>", then the unchanged value, as the protocol asks.
+        const ParameterInfo& info = parameterInfo(size_t(index));
+        char text[51] = {};
+        append(text, sizeof text, id);
+        append(text, sizeof text, " ");
+        appendNumber(text, sizeof text, set.param_value);
+        switch (result) {
+            case ParameterSet::WrongType: append(text, sizeof text, ": wrong type"); break;
+            case ParameterSet::NotFinite: append(text, sizeof text, ": not a number"); break;
+            case ParameterSet::NotInteger: append(text, sizeof text, ": not an integer"); break;
+            default:
+                append(text, sizeof text, " not in ");
+                appendNumber(text, sizeof text, info.minimum);
+                append(text, sizeof text, "..");
+                appendNumber(text, sizeof text, info.maximum);
+                break;
+        }
+        sendStatusText(MAV_SEVERITY_WARNING, text);
+    } else {
+        applySettings(previousEstimator);
+    }
+    sendParameter(size_t(index));
+}
+
+uint8_t DeviceApplication::handleCommand(uint16_t command, float param1) {
+    switch (command) {
+        case MAV_CMD_PREFLIGHT_STORAGE:
+            if (param1 == 0.0f) {  // read from storage
+                const uint8_t previousEstimator = settings_.estimator;
+                const SettingsLoad result = loadSettings(storage_, settings_);
+                sendStatusText(result == SettingsLoad::Loaded ? MAV_SEVERITY_INFO : MAV_SEVERITY_WARNING, describe(result));
+                applySettings(previousEstimator);
+                return result == SettingsLoad::Loaded ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
+            }
+            if (param1 == 1.0f) {  // write to storage
+                const bool ok = saveSettings(storage_, settings_);
+                sendStatusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? "settings saved" : "settings NOT saved: no storage");
+                return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
+            }
+            if (param1 == 2.0f) {  // reset to defaults (not stored until written)
+                const uint8_t previousEstimator = settings_.estimator;
+                settings_ = config_.defaults;
+                applySettings(previousEstimator);
+                sendStatusText(MAV_SEVERITY_INFO, "settings reset to defaults (not yet saved)");
+                return MAV_RESULT_ACCEPTED;
+            }
+            return MAV_RESULT_DENIED;
+        case MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN:
+            if (param1 == 1.0f) {
+                rebootRequested_ = true;
+                return MAV_RESULT_ACCEPTED;
+            }
+            return MAV_RESULT_DENIED;
+        default:
+            return MAV_RESULT_UNSUPPORTED;
+    }
+}
+
 void DeviceApplication::handleMessage(const void* raw) {
     const mavlink_message_t& message = *static_cast<const mavlink_message_t*>(raw);
     uint8_t frame[kMaximumFrameLength];
@@ -144,15 +324,36 @@ void DeviceApplication::handleMessage(const void* raw) {
             mavlink_command_long_t command;
             mavlink_msg_command_long_decode(&message, &command);
             if (command.target_system != config_.systemId && command.target_system != 0) return;
-            uint8_t result = MAV_RESULT_UNSUPPORTED;
+            uint8_t result;
             if (command.command == MAV_CMD_SET_MESSAGE_INTERVAL) {
                 const float interval = command.param2;  // µs; −1 off; 0 default
                 const int64_t us = interval < 0.0f ? kOff : int64_t(interval);
                 result = setMessageInterval(uint32_t(command.param1), us) ? MAV_RESULT_ACCEPTED : MAV_RESULT_DENIED;
+            } else {
+                result = handleCommand(command.command, command.param1);
             }
             send(frame, frames_.commandAck(command.command, result, message.sysid, message.compid, frame, sizeof frame));
             break;
         }
+        case MAVLINK_MSG_ID_PARAM_REQUEST_LIST: {
+            mavlink_param_request_list_t request;
+            mavlink_msg_param_request_list_decode(&message, &request);
+            if (request.target_system == config_.systemId || request.target_system == 0) parameterStreamIndex_ = 0;
+            break;
+        }
+        case MAVLINK_MSG_ID_PARAM_REQUEST_READ: {
+            mavlink_param_request_read_t request;
+            mavlink_msg_param_request_read_decode(&message, &request);
+            if (request.target_system != config_.systemId && request.target_system != 0) return;
+            char id[17] = {};
+            std::memcpy(id, request.param_id, 16);
+            const int index = request.param_index >= 0 ? int(request.param_index) : findParameter(id);
+            if (index >= 0 && size_t(index) < parameterCount()) sendParameter(size_t(index));
+            break;
+        }
+        case MAVLINK_MSG_ID_PARAM_SET:
+            handleParameterSet(&message);
+            break;
         case MAVLINK_MSG_ID_TIMESYNC: {
             mavlink_timesync_t sync;
             mavlink_msg_timesync_decode(&message, &sync);

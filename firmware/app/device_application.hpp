@@ -1,13 +1,17 @@
 // The device application, the same on every board and on the virtual board:
 //   sample the IMU → compensate (seed eqs. 1-4) → estimate (MEKF or AQUA-KF) → publish MAVLink,
-// and answer the host: SET_MESSAGE_INTERVAL for stream rates, TIMESYNC for latency.
+// and answer the host: SET_MESSAGE_INTERVAL for stream rates, TIMESYNC for latency, the parameter
+// protocol (PARAM_REQUEST_LIST/READ, PARAM_SET validated, PARAM_VALUE) for every setting, and
+// MAV_CMD_PREFLIGHT_STORAGE / MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN to keep them and restart.
 // Portable: no board header, no heap; the board comes in through platform_interfaces.hpp.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
+#include "app/device_settings.hpp"
 #include "app/platform_interfaces.hpp"
+#include "app/settings_store.hpp"
 #include "core/aqua_kalman_filter.hpp"
 #include "core/compensation.hpp"
 #include "core/multiplicative_kalman_filter.hpp"
@@ -21,9 +25,10 @@ struct DeviceConfig {
     uint8_t systemId = 1;
     uint8_t componentId = 1;
     uint8_t channel = 0;  // MAVLink channel of the link
-    EstimatorKind estimator = EstimatorKind::Mekf;
-    SensorCalibration calibration;  // raw counts → SI; set by the platform from the IMU's ranges
     float nominalSamplePeriod = 0.005f;  // s: Δt of the first sample
+    // Defaults of every setting, before storage: the platform fills the calibration with the
+    // nominal sensitivities of its IMU's ranges.
+    DeviceSettings defaults;
 };
 
 // The streams the application publishes, in the order of StreamId.
@@ -40,7 +45,8 @@ enum StreamId : uint8_t {
 
 class DeviceApplication {
 public:
-    DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config);
+    // `storage` may be null (no persistence). Stored settings, if valid, replace the defaults.
+    DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config, Storage* storage);
 
     // One pass of the main loop: handles what the host sent, processes a new IMU sample if there is
     // one and publishes what is due. Returns true when a sample was processed.
@@ -49,6 +55,10 @@ public:
     // Stream control (what MAV_CMD_SET_MESSAGE_INTERVAL does): interval in µs, 0 = every
     // estimator step, negative = off. Returns false for a message id that is not a stream.
     bool setMessageInterval(uint32_t messageId, int64_t intervalUs);
+
+    const DeviceSettings& settings() const { return settings_; }
+    SettingsLoad settingsLoad() const { return settingsLoad_; }
+    bool rebootRequested() const { return rebootRequested_; }  // the platform restarts the application
 
     uint32_t samplesProcessed() const { return samples_; }
     uint32_t bytesDropped() const { return bytesDropped_; }  // the link refused them (congestion)
@@ -66,11 +76,22 @@ private:
     void processSample(const RawImuSample& raw);
     bool due(Stream& stream, uint64_t nowUs, bool sampleStep);
     void send(const uint8_t* frame, size_t length);
+    void sendParameter(size_t index);
+    void sendStatusText(uint8_t severity, const char* text);
+    void handleParameterSet(const void* message);
+    uint8_t handleCommand(uint16_t command, float param1);
+    void applySettings(uint8_t previousEstimator);
 
     Imu& imu_;
     Link& link_;
     const Clock& clock_;
     DeviceConfig config_;
+    Storage* storage_;
+    DeviceSettings settings_;
+    SettingsLoad settingsLoad_;
+    bool settingsReported_ = false;
+    bool rebootRequested_ = false;
+    int parameterStreamIndex_ = -1;  // next parameter of a PARAM_REQUEST_LIST answer, −1 when none
     TelemetryFrames frames_;
     MultiplicativeKalmanFilter mekf_;
     AquaKalmanFilter aquaKf_;

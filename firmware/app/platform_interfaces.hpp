@@ -44,4 +44,13 @@ public:
     virtual uint64_t nanoseconds() const { return microseconds() * 1000u; }
 };
 
+// Non-volatile storage for the settings record (EEPROM, flash page, a file on the virtual board).
+class Storage {
+public:
+    virtual ~Storage() = default;
+    virtual size_t capacity() const = 0;  // bytes
+    virtual bool read(size_t offset, uint8_t* data, size_t length) = 0;
+    virtual bool write(size_t offset, const uint8_t* data, size_t length) = 0;
+};
+
 }  // namespace strapdown

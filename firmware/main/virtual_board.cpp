@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "app/device_application.hpp"
+#include "platform/posix/file_storage.hpp"
 #include "platform/posix/posix_clock.hpp"
 #include "platform/posix/simulated_imu.hpp"
 #include "platform/posix/udp_link.hpp"
@@ -31,6 +32,7 @@ struct Options {
     bool magnetometer = true;
     EstimatorKind estimator = EstimatorKind::Mekf;
     uint8_t systemId = 1;
+    std::string storage;  // settings file; empty: in memory
 };
 
 int usage(const char* message) {
@@ -38,7 +40,7 @@ int usage(const char* message) {
                  "virtual-board: %s\n"
                  "usage: strapdown-virtual-board [--udp HOST:PORT] [--listen PORT] [--rate HZ] [--duration S]\n"
                  "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
-                 "       [--system-id N]\n",
+                 "       [--system-id N] [--storage FILE]\n",
                  message);
     return 2;
 }
@@ -85,6 +87,8 @@ int main(int argc, char** argv) {
         } else if (a == "--system-id") {
             if (!parseNumber(argv[++i], number) || number < 1 || number > 255) return usage("--system-id wants 1..255");
             o.systemId = uint8_t(number);
+        } else if (a == "--storage") {
+            o.storage = argv[++i];
         } else if (a == "--motion") {
             const std::string v = argv[++i];
             if (v == "tumble") o.motion = Motion::Tumble;
@@ -122,30 +126,42 @@ int main(int argc, char** argv) {
 
     DeviceConfig config;
     config.systemId = o.systemId;
-    config.estimator = o.estimator;
     config.nominalSamplePeriod = float(1.0 / o.rate);
-    config.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
-    config.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
-    config.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
-    DeviceApplication app(imu, link, clock, config);
+    config.defaults.estimator = uint8_t(o.estimator);
+    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
+    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
+    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    FileStorage storage(o.storage);
 
     std::fprintf(stderr, "virtual-board: MAVLink over UDP to %s:%u from port %u, %g Hz%s\n", o.host.c_str(),
                  unsigned(o.port), unsigned(link.localPort()), o.rate, o.fast ? ", as fast as possible" : "");
     std::fflush(stderr);
 
     const uint64_t endUs = o.duration > 0 ? uint64_t(o.duration * 1e6) : UINT64_MAX;
-    while (!g_stop) {
-        const uint64_t next = imu.nextSampleUs();
-        if (next > endUs) break;
-        if (o.fast) {
-            simulatedClock.set(next);
-        } else {
-            const uint64_t now = clock.microseconds();
-            if (now + 200 < next) std::this_thread::sleep_for(std::chrono::microseconds(next - now - 100));
+    uint32_t samples = 0, dropped = 0;
+    bool running = true;
+    while (running && !g_stop) {
+        // One "power cycle": the application starts from storage, as a board does after reset.
+        DeviceApplication app(imu, link, clock, config, &storage);
+        std::fprintf(stderr, "virtual-board: %s\n", describe(app.settingsLoad()));
+        while (!g_stop && !app.rebootRequested()) {
+            const uint64_t next = imu.nextSampleUs();
+            if (next > endUs) {
+                running = false;
+                break;
+            }
+            if (o.fast) {
+                simulatedClock.set(next);
+            } else {
+                const uint64_t now = clock.microseconds();
+                if (now + 200 < next) std::this_thread::sleep_for(std::chrono::microseconds(next - now - 100));
+            }
+            app.step();
         }
-        app.step();
+        samples += app.samplesProcessed();
+        dropped += app.bytesDropped();
+        if (app.rebootRequested()) std::fprintf(stderr, "virtual-board: rebooting\n");
     }
-    std::fprintf(stderr, "virtual-board: stopped after %u samples (%u bytes the link refused)\n",
-                 app.samplesProcessed(), app.bytesDropped());
+    std::fprintf(stderr, "virtual-board: stopped after %u samples (%u bytes the link refused)\n", samples, dropped);
     return 0;
 }

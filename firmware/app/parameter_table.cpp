@@ -1,0 +1,102 @@
+#include "app/parameter_table.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+namespace strapdown {
+namespace {
+
+#define SD_FLOAT(name, member, lo, hi) {name, ParameterType::Real32, uint16_t(offsetof(DeviceSettings, member)), lo, hi}
+#define SD_BOOL(name, member) {name, ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, member)), 0.0f, 1.0f}
+#define SD_MATRIX(prefix, member, lo, hi)                                                                   \
+    SD_FLOAT(prefix "00", member[0], lo, hi), SD_FLOAT(prefix "01", member[1], lo, hi),                    \
+        SD_FLOAT(prefix "02", member[2], lo, hi), SD_FLOAT(prefix "10", member[3], lo, hi),                \
+        SD_FLOAT(prefix "11", member[4], lo, hi), SD_FLOAT(prefix "12", member[5], lo, hi),                \
+        SD_FLOAT(prefix "20", member[6], lo, hi), SD_FLOAT(prefix "21", member[7], lo, hi),                \
+        SD_FLOAT(prefix "22", member[8], lo, hi)
+#define SD_VECTOR(prefix, member, lo, hi) \
+    SD_FLOAT(prefix "X", member[0], lo, hi), SD_FLOAT(prefix "Y", member[1], lo, hi), SD_FLOAT(prefix "Z", member[2], lo, hi)
+
+const ParameterInfo kParameters[] = {
+    {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
+    // MEKF (multiplicative_kalman_filter.hpp): units as there.
+    SD_FLOAT("MEKF_GYR_NOISE", mekf.gyroscopeNoise, 1e-5f, 1.0f),
+    SD_FLOAT("MEKF_BIAS_RW", mekf.biasRandomWalk, 0.0f, 0.01f),
+    SD_FLOAT("MEKF_BIAS_INIT", mekf.initialBiasSigma, 0.0f, 0.5f),
+    SD_FLOAT("MEKF_ACC_NOISE", mekf.accelerometerNoise, 1e-4f, 50.0f),
+    SD_FLOAT("MEKF_ACC_TAU", mekf.accelerometerTimeConstant, 0.0f, 60.0f),
+    SD_FLOAT("MEKF_ACC_DEV", mekf.accelerationDeviationScale, 0.0f, 100.0f),
+    SD_FLOAT("MEKF_BIAS_ACCTH", mekf.motionBiasAccelerationThreshold, -1.0f, 100.0f),
+    SD_FLOAT("MEKF_MAG_NOISE", mekf.magnetometerNoise, 1e-3f, 100.0f),
+    SD_FLOAT("MEKF_MAG_NORM", mekf.magneticNormDeviationScale, 0.0f, 100.0f),
+    SD_FLOAT("MEKF_MAG_DIP", mekf.magneticDipDeviationScale, 0.0f, 3.2f),
+    SD_FLOAT("MEKF_MAG_TAU", mekf.magneticReferenceTimeConstant, 0.1f, 3600.0f),
+    SD_FLOAT("MEKF_REST_GYR", mekf.restGyroscopeThreshold, 1e-4f, 1.0f),
+    SD_FLOAT("MEKF_REST_ACC", mekf.restAccelerometerThreshold, 1e-3f, 10.0f),
+    SD_FLOAT("MEKF_REST_TIME", mekf.restMinimumTime, 0.1f, 60.0f),
+    // AQUA-KF (aqua_kalman_filter.hpp).
+    SD_FLOAT("AKF_GYR_NOISE", aquaKf.gyroscopeNoise, 1e-5f, 1.0f),
+    SD_FLOAT("AKF_ACC_NOISE", aquaKf.accelerometerNoise, 1e-4f, 50.0f),
+    SD_FLOAT("AKF_MAG_NOISE", aquaKf.magnetometerNoise, 1e-3f, 100.0f),
+    SD_FLOAT("AKF_ACC_DEV", aquaKf.accelerationDeviationScale, 0.0f, 100.0f),
+    SD_BOOL("AKF_LEVEL_PRED", aquaKf.levelFieldWithPrediction),
+    SD_BOOL("AKF_REST_BIAS", aquaKf.restBiasEstimation),
+    // Calibration (compensation.hpp, seed eqs. 1-4): raw counts in, SI out.
+    SD_MATRIX("CAL_ACC_MIS", calibration.accelerometer.misalignment, -10.0f, 10.0f),
+    SD_MATRIX("CAL_ACC_SCL", calibration.accelerometer.scale, -1.0f, 1.0f),
+    SD_VECTOR("CAL_ACC_B", calibration.accelerometer.bias, -32768.0f, 32767.0f),
+    SD_MATRIX("CAL_MAG_SI", calibration.magnetometer.softIronInverse, -100.0f, 100.0f),
+    SD_VECTOR("CAL_MAG_B", calibration.magnetometer.bias, -32768.0f, 32767.0f),
+    SD_MATRIX("CAL_GYR_SCL", calibration.gyroscope.scale, -1.0f, 1.0f),
+    SD_VECTOR("CAL_GYR_B", calibration.gyroscope.bias, -32768.0f, 32767.0f),
+};
+
+#undef SD_FLOAT
+#undef SD_BOOL
+#undef SD_MATRIX
+#undef SD_VECTOR
+
+constexpr size_t kCount = sizeof kParameters / sizeof kParameters[0];
+
+}  // namespace
+
+size_t parameterCount() { return kCount; }
+const ParameterInfo& parameterInfo(size_t index) { return kParameters[index < kCount ? index : 0]; }
+
+int findParameter(const char* name) {
+    for (size_t i = 0; i < kCount; ++i)
+        if (std::strncmp(kParameters[i].name, name, 16) == 0) return int(i);
+    return -1;
+}
+
+uint8_t mavParameterType(ParameterType type) { return type == ParameterType::Real32 ? 9 : 1; }
+
+float getParameter(const DeviceSettings& settings, size_t index) {
+    const ParameterInfo& p = parameterInfo(index);
+    const uint8_t* base = reinterpret_cast<const uint8_t*>(&settings) + p.offset;
+    if (p.type == ParameterType::Real32) {
+        float v;
+        std::memcpy(&v, base, sizeof v);
+        return v;
+    }
+    return float(*base);
+}
+
+ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType) {
+    if (index >= kCount) return ParameterSet::UnknownName;
+    const ParameterInfo& p = kParameters[index];
+    if (mavType != 0 && mavType != mavParameterType(p.type)) return ParameterSet::WrongType;
+    if (!std::isfinite(value)) return ParameterSet::NotFinite;
+    if (value < p.minimum || value > p.maximum) return ParameterSet::OutOfRange;
+    uint8_t* base = reinterpret_cast<uint8_t*>(&settings) + p.offset;
+    if (p.type == ParameterType::Real32) {
+        std::memcpy(base, &value, sizeof value);
+    } else {
+        if (value != std::floor(value)) return ParameterSet::NotInteger;
+        *base = uint8_t(value);  // bool members are one byte holding 0 or 1
+    }
+    return ParameterSet::Ok;
+}
+
+}  // namespace strapdown

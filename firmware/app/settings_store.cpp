@@ -1,0 +1,64 @@
+#include "app/settings_store.hpp"
+
+#include <cstring>
+
+namespace strapdown {
+namespace {
+
+constexpr uint32_t kMagic = 0x52505344u;  // "DSPR"
+
+struct RecordHeader {
+    uint32_t magic;
+    uint16_t version;
+    uint16_t size;
+    uint32_t crc;
+};
+
+}  // namespace
+
+uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
+    // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
+    crc = ~crc;
+    for (size_t i = 0; i < length; ++i) {
+        crc ^= data[i];
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+SettingsLoad loadSettings(Storage* storage, DeviceSettings& settings) {
+    if (storage == nullptr) return SettingsLoad::NoStorage;
+    RecordHeader header;
+    if (storage->capacity() < sizeof header + sizeof settings ||
+        !storage->read(0, reinterpret_cast<uint8_t*>(&header), sizeof header))
+        return SettingsLoad::Empty;
+    if (header.magic != kMagic) return SettingsLoad::Empty;
+    if (header.version != kSettingsVersion || header.size != sizeof(DeviceSettings)) return SettingsLoad::OtherVersion;
+    DeviceSettings candidate;
+    if (!storage->read(sizeof header, reinterpret_cast<uint8_t*>(&candidate), sizeof candidate)) return SettingsLoad::Corrupt;
+    if (crc32(reinterpret_cast<const uint8_t*>(&candidate), sizeof candidate) != header.crc) return SettingsLoad::Corrupt;
+    std::memcpy(&settings, &candidate, sizeof settings);
+    return SettingsLoad::Loaded;
+}
+
+bool saveSettings(Storage* storage, const DeviceSettings& settings) {
+    if (storage == nullptr || storage->capacity() < sizeof(RecordHeader) + sizeof settings) return false;
+    RecordHeader header{kMagic, kSettingsVersion, uint16_t(sizeof settings),
+                        crc32(reinterpret_cast<const uint8_t*>(&settings), sizeof settings)};
+    // Payload first, header last: a power cut in between leaves the old header's CRC failing.
+    return storage->write(sizeof header, reinterpret_cast<const uint8_t*>(&settings), sizeof settings) &&
+           storage->write(0, reinterpret_cast<const uint8_t*>(&header), sizeof header);
+}
+
+const char* describe(SettingsLoad result) {
+    switch (result) {
+        case SettingsLoad::Loaded: return "settings loaded";
+        case SettingsLoad::Empty: return "no stored settings: defaults";
+        case SettingsLoad::Corrupt: return "stored settings corrupt (CRC): defaults";
+        case SettingsLoad::OtherVersion: return "stored settings of another version: defaults";
+        case SettingsLoad::NoStorage:
+        default: return "no storage: defaults";
+    }
+}
+
+}  // namespace strapdown

@@ -1,0 +1,24 @@
+// The settings record in non-volatile storage: a header (magic, version, size, CRC-32 of the
+// payload) and the DeviceSettings bytes. A record that is absent, corrupt or of another version
+// is detected, never loaded; the caller then keeps its defaults and says why.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "app/device_settings.hpp"
+#include "app/platform_interfaces.hpp"
+
+namespace strapdown {
+
+constexpr uint16_t kSettingsVersion = 1;  // bump when DeviceSettings changes meaning
+
+enum class SettingsLoad : uint8_t { Loaded, Empty, Corrupt, OtherVersion, NoStorage };
+
+uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc = 0);
+
+SettingsLoad loadSettings(Storage* storage, DeviceSettings& settings);  // leaves `settings` alone unless Loaded
+bool saveSettings(Storage* storage, const DeviceSettings& settings);
+const char* describe(SettingsLoad result);
+
+}  // namespace strapdown

@@ -1,0 +1,135 @@
+"""The parameter protocol of the device application, against the real virtual board over UDP,
+spoken by pymavlink (what ground stations use): list, validated set, storage, reboot, corruption."""
+
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+mavutil = pytest.importorskip("pymavlink.mavutil")
+BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
+
+
+def free_udp_port():
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Board:
+    """The virtual board with a pymavlink connection; STATUSTEXTs are kept as they pass."""
+
+    def __init__(self, storage):
+        self.port = free_udp_port()
+        self.texts = []
+        self.conn = mavutil.mavlink_connection(f"udpin:127.0.0.1:{self.port}", source_system=255)
+        self.process = subprocess.Popen([str(BOARD), "--udp", f"127.0.0.1:{self.port}", "--duration", "60",
+                                         "--storage", str(storage)], stderr=subprocess.DEVNULL)
+        assert self.wait("HEARTBEAT", timeout=10) is not None
+
+    def wait(self, kind, timeout=5):
+        import time
+
+        end = time.monotonic() + timeout
+        while time.monotonic() < end:
+            msg = self.conn.recv_match(blocking=True, timeout=0.5)
+            if msg is None:
+                continue
+            if msg.get_type() == "STATUSTEXT":
+                self.texts.append(msg.text)
+            if msg.get_type() == kind:
+                return msg
+        return None
+
+    def param(self, name):
+        self.conn.mav.param_request_read_send(1, 1, name.encode(), -1)
+        return self.wait("PARAM_VALUE")
+
+    def set(self, name, value, mav_type=mavutil.mavlink.MAV_PARAM_TYPE_REAL32):
+        self.conn.mav.param_set_send(1, 1, name.encode(), value, mav_type)
+        return self.wait("PARAM_VALUE")
+
+    def command(self, command, param1):
+        self.conn.mav.command_long_send(1, 1, command, 0, param1, 0, 0, 0, 0, 0, 0)
+        return self.wait("COMMAND_ACK")
+
+    def status_text(self, contains, timeout=5):
+        import time
+
+        end = time.monotonic() + timeout
+        while True:
+            for text in self.texts:
+                if contains in text:
+                    self.texts.remove(text)
+                    return text
+            if time.monotonic() > end:
+                return None
+            self.wait("STATUSTEXT", timeout=0.5)
+
+    def close(self):
+        self.process.terminate()
+        self.process.wait(timeout=10)
+        self.conn.close()
+
+
+@pytest.fixture
+def board(tmp_path):
+    b = Board(tmp_path / "settings.bin")
+    yield b
+    b.close()
+
+
+def test_list_returns_every_parameter_once(board):
+    board.conn.mav.param_request_list_send(1, 1)
+    seen = {}
+    while True:
+        msg = board.wait("PARAM_VALUE", timeout=3)
+        if msg is None:
+            break
+        seen[msg.param_id] = msg
+        if len(seen) == msg.param_count:
+            break
+    count = next(iter(seen.values())).param_count
+    assert len(seen) == count > 60
+    assert {m.param_index for m in seen.values()} == set(range(count))
+    assert seen["MEKF_GYR_NOISE"].param_value == pytest.approx(0.007)
+    assert seen["SD_ESTIMATOR"].param_type == mavutil.mavlink.MAV_PARAM_TYPE_UINT8
+
+
+def test_a_valid_set_is_applied_and_an_invalid_one_refused_with_a_message(board):
+    assert board.set("MEKF_ACC_TAU", 2.5).param_value == pytest.approx(2.5)
+    assert board.param("MEKF_ACC_TAU").param_value == pytest.approx(2.5)
+    echo = board.set("MEKF_ACC_TAU", 500.0)  # out of range 0..60
+    assert echo.param_value == pytest.approx(2.5)  # the old value, kept
+    assert board.status_text("MEKF_ACC_TAU") == "MEKF_ACC_TAU 500 not in 0..60"
+    echo = board.set("SD_ESTIMATOR", 1.0)  # REAL32 claimed for a UINT8 parameter
+    assert echo.param_value == 0
+    assert "wrong type" in board.status_text("SD_ESTIMATOR")
+    assert board.set("SD_ESTIMATOR", 1.0, mavutil.mavlink.MAV_PARAM_TYPE_UINT8).param_value == 1
+    board.conn.mav.param_set_send(1, 1, b"NO_SUCH_PARAM", 1.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+    assert board.status_text("unknown parameter NO_SUCH_PARAM") is not None
+
+
+def test_saved_settings_survive_a_reboot_and_corruption_is_detected(tmp_path):
+    storage = tmp_path / "settings.bin"
+    b = Board(storage)
+    try:
+        assert b.set("MEKF_MAG_NOISE", 2.25).param_value == pytest.approx(2.25)
+        ack = b.command(mavutil.mavlink.MAV_CMD_PREFLIGHT_STORAGE, 1)
+        assert ack.result == mavutil.mavlink.MAV_RESULT_ACCEPTED
+        assert b.command(mavutil.mavlink.MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN, 1).result == mavutil.mavlink.MAV_RESULT_ACCEPTED
+        assert b.status_text("settings loaded") is not None
+        assert b.param("MEKF_MAG_NOISE").param_value == pytest.approx(2.25)
+    finally:
+        b.close()
+    data = bytearray(storage.read_bytes())
+    data[40] ^= 0x5A  # one byte of the payload flipped
+    storage.write_bytes(bytes(data))
+    b = Board(storage)
+    try:
+        assert b.status_text("corrupt (CRC)") is not None
+        assert b.param("MEKF_MAG_NOISE").param_value == pytest.approx(1.5)  # the default
+    finally:
+        b.close()
