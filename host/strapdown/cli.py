@@ -131,6 +131,46 @@ def _cmd_record(args: argparse.Namespace) -> int:
     return 0
 
 
+def _open_client(args: argparse.Namespace):
+    from .device_client import DeviceClient
+    from .links.udp import UdpLink, parse_listen_address
+
+    if not getattr(args, "udp", None):
+        raise StrapdownError("choose the link", "e.g. --udp 14550")
+    host, port = parse_listen_address(args.udp)
+    return DeviceClient(lambda on_bytes: UdpLink(host, port, on_bytes).start(), f"UDP {host}:{port}")
+
+
+def _cmd_params(args: argparse.Namespace) -> int:
+    client = _open_client(args)
+    try:
+        system = client.wait_for_device(args.timeout)
+        if args.action == "list":
+            for name, (value, _type, _index) in sorted(client.parameters(system).items()):
+                print(f"{name:<16} {value:.7g}")  # float32: seven significant digits
+        elif args.action == "get":
+            if not args.name:
+                raise StrapdownError("params get needs a NAME", "e.g. strapdown params get MEKF_ACC_TAU --udp 14550")
+            print(f"{args.name} {client.get(system, args.name).param_value:.7g}")
+        elif args.action == "set":
+            if not args.name or args.value is None:
+                raise StrapdownError("params set needs NAME VALUE", "e.g. strapdown params set MEKF_ACC_TAU 2 --udp 14550")
+            try:
+                value = float(args.value)
+            except ValueError:
+                raise StrapdownError(f"{args.value!r} is not a number") from None
+            echo = client.set(system, args.name, value)
+            print(f"{args.name} {echo.param_value:.7g} (on the device; `strapdown params save` keeps it)")
+        elif args.action == "save":
+            ack = client.command(system, 245, 1.0)  # MAV_CMD_PREFLIGHT_STORAGE, write
+            if ack.result != 0:
+                raise StrapdownError("the device could not save its settings", "does it have storage?")
+            print("saved on the device")
+    finally:
+        client.close()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -165,6 +205,14 @@ def build_parser() -> argparse.ArgumentParser:
     record.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds")
     record.set_defaults(handler=_cmd_record)
 
+    params = commands.add_parser("params", help="list, read, set and save the device's parameters")
+    params.add_argument("action", choices=["list", "get", "set", "save"])
+    params.add_argument("name", nargs="?")
+    params.add_argument("value", nargs="?")
+    params.add_argument("--udp", metavar="[HOST:]PORT", help="listen there for the device (e.g. 14550)")
+    params.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for the device")
+    params.set_defaults(handler=_cmd_params)
+
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")
     export.add_argument("--csv", metavar="OUT_DIR", help="directory for the CSV files")
@@ -188,6 +236,11 @@ def main(argv: Optional[List[str]] = None) -> int:
     except KeyboardInterrupt:
         print("strapdown: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (`| head`): not an error of ours
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
 
 
 if __name__ == "__main__":

@@ -133,3 +133,31 @@ def test_saved_settings_survive_a_reboot_and_corruption_is_detected(tmp_path):
         assert b.param("MEKF_MAG_NOISE").param_value == pytest.approx(1.5)  # the default
     finally:
         b.close()
+
+
+def test_params_cli_round_trip_and_refusal(tmp_path):
+    port = free_udp_port()
+    board = subprocess.Popen([str(BOARD), "--udp", f"127.0.0.1:{port}", "--duration", "60", "--storage",
+                              str(tmp_path / "s.bin")], stderr=subprocess.DEVNULL)
+
+    def run(*args):
+        return subprocess.run([sys.executable, "-m", "strapdown", "params", *args, "--udp", f"127.0.0.1:{port}"],
+                              capture_output=True, text=True, timeout=60)
+
+    try:
+        listed = run("list")
+        assert listed.returncode == 0, listed.stderr
+        rows = dict(line.split() for line in listed.stdout.splitlines())
+        assert rows["MEKF_GYR_NOISE"] == "0.007" and len(rows) > 60
+        assert run("set", "MEKF_ACC_TAU", "2.5").returncode == 0
+        assert run("get", "MEKF_ACC_TAU").stdout.split() == ["MEKF_ACC_TAU", "2.5"]
+        refused = run("set", "MEKF_ACC_TAU", "500")
+        assert refused.returncode == 2 and "Traceback" not in refused.stderr
+        assert "MEKF_ACC_TAU 500 not in 0..60" in refused.stderr and "still 2.5" in refused.stderr
+        assert run("save").stdout.strip() == "saved on the device"
+    finally:
+        board.terminate()
+        board.wait(timeout=10)
+    silent = subprocess.run([sys.executable, "-m", "strapdown", "params", "list", "--udp", f"127.0.0.1:{free_udp_port()}",
+                             "--timeout", "0.5"], capture_output=True, text=True, timeout=60)
+    assert silent.returncode == 2 and "no device on UDP" in silent.stderr

@@ -1,0 +1,124 @@
+"""Talking to one device over a link: wait for it, ask, and wait for the answer. Used by the
+`params` and `monitor` commands (and later the GUI); reading stays on the link's thread."""
+
+from __future__ import annotations
+
+import threading
+import time
+from typing import Callable, Dict, List, Optional
+
+from .errors import StrapdownError
+from .protocol import dialect
+from .protocol.session import Session
+
+
+class DeviceClient:
+    SYSTEM_ID, COMPONENT_ID = 255, 190  # a ground station's ids
+
+    def __init__(self, open_link: Callable[[Callable[[bytes, float], None]], object], describe: str):
+        self.describe = describe
+        self.session = Session(on_message=self._on_message)
+        self._mav = dialect().MAVLink(None, srcSystem=self.SYSTEM_ID, srcComponent=self.COMPONENT_ID)
+        self._cond = threading.Condition()
+        self._inbox: List[object] = []
+        self.latency_s: Optional[float] = None
+        self.link = open_link(self._on_bytes)
+
+    # -- reading (link thread) --
+    def _on_bytes(self, data: bytes, host_time: float) -> None:
+        self.session.feed(data)
+
+    def _on_message(self, msg) -> None:
+        if msg.get_type() == "TIMESYNC" and msg.tc1 != 0:
+            sent = msg.ts1 / 1e9
+            self.latency_s = max(0.0, (time.monotonic() - sent) / 2)  # one way, half the round trip
+        with self._cond:
+            self._inbox.append(msg)
+            if len(self._inbox) > 10000:
+                del self._inbox[:5000]
+            self._cond.notify_all()
+
+    # -- asking --
+    def send(self, msg) -> None:
+        if not self.link.send(msg.pack(self._mav)):
+            raise StrapdownError(f"no device has spoken on {self.describe} yet", "is it on and sending here?")
+
+    def wait_for(self, match: Callable[[object], bool], timeout: float):
+        end = time.monotonic() + timeout
+        with self._cond:
+            while True:
+                for i, msg in enumerate(self._inbox):
+                    if match(msg):
+                        del self._inbox[: i + 1]
+                        return msg
+                self._inbox.clear()
+                left = end - time.monotonic()
+                if left <= 0:
+                    return None
+                self._cond.wait(left)
+
+    def wait_for_device(self, timeout: float = 5.0) -> int:
+        hb = self.wait_for(lambda m: m.get_type() == "HEARTBEAT", timeout)
+        if hb is None:
+            raise StrapdownError(f"no device on {self.describe} within {timeout:g} s",
+                                 "is the board on and sending here? (`strapdown sim` starts a virtual one)")
+        return hb.get_srcSystem()
+
+    def measure_latency(self, timeout: float = 2.0) -> Optional[float]:
+        self.latency_s = None
+        self.send(self._mav.timesync_encode(0, int(time.monotonic() * 1e9)))
+        self.wait_for(lambda m: m.get_type() == "TIMESYNC" and m.tc1 != 0, timeout)
+        return self.latency_s
+
+    # -- parameters --
+    def parameters(self, system: int, timeout: float = 5.0) -> Dict[str, tuple]:
+        self.send(self._mav.param_request_list_encode(system, 0))
+        values: Dict[str, tuple] = {}
+        count = None
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and (count is None or len(values) < count):
+            msg = self.wait_for(lambda m: m.get_type() == "PARAM_VALUE", max(0.0, end - time.monotonic()))
+            if msg is None:
+                break
+            values[msg.param_id] = (msg.param_value, msg.param_type, msg.param_index)
+            count = msg.param_count
+        if count is None or len(values) < count:
+            raise StrapdownError(f"the parameter list from {self.describe} came incomplete ({len(values)} of {count})",
+                                 "the link may be losing frames; try again")
+        return values
+
+    def get(self, system: int, name: str, timeout: float = 3.0):
+        self.send(self._mav.param_request_read_encode(system, 0, name.encode(), -1))
+        msg = self.wait_for(lambda m: m.get_type() == "PARAM_VALUE" and m.param_id == name, timeout)
+        if msg is None:
+            raise StrapdownError(f"no parameter {name!r} on the device", "`strapdown params list` shows them all")
+        return msg
+
+    def set(self, system: int, name: str, value: float, timeout: float = 3.0):
+        """Sets and reads back; raises with the device's own reason when it refuses."""
+        current = self.get(system, name, timeout)
+        texts: List[str] = []
+
+        def match(m):
+            if m.get_type() == "STATUSTEXT":
+                texts.append(m.text)
+            return m.get_type() == "PARAM_VALUE" and m.param_id == name
+
+        self.send(self._mav.param_set_encode(system, 0, name.encode(), float(value), current.param_type))
+        echo = self.wait_for(match, timeout)
+        if echo is None:
+            raise StrapdownError(f"no answer to setting {name}", "the link may be losing frames; try again")
+        if abs(echo.param_value - float(value)) > 1e-6 * max(1.0, abs(float(value))):
+            reason = next((t for t in texts if name in t), "refused")
+            raise StrapdownError(f"the device refused {name}={value:g}: {reason}", f"{name} is still {echo.param_value:g}")
+        return echo
+
+    def command(self, system: int, command: int, param1: float = 0.0, timeout: float = 3.0):
+        self.send(self._mav.command_long_encode(system, 0, command, 0, param1, 0, 0, 0, 0, 0, 0))
+        ack = self.wait_for(lambda m: m.get_type() == "COMMAND_ACK" and m.command == command, timeout)
+        if ack is None:
+            raise StrapdownError(f"no answer to command {command}", "the link may be losing frames; try again")
+        return ack
+
+    def close(self) -> None:
+        self.link.close()
