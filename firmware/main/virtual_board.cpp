@@ -10,6 +10,7 @@
 #include "app/device_application.hpp"
 #include "platform/posix/file_storage.hpp"
 #include "platform/posix/posix_clock.hpp"
+#include "platform/posix/pty_link.hpp"
 #include "platform/posix/simulated_imu.hpp"
 #include "platform/posix/udp_link.hpp"
 
@@ -33,12 +34,15 @@ struct Options {
     EstimatorKind estimator = EstimatorKind::Mekf;
     uint8_t systemId = 1;
     std::string storage;  // settings file; empty: in memory
+    bool pty = false;     // a pseudo-terminal instead of UDP
+    std::string ptyLink;  // fixed name for the pty (a symlink)
 };
 
 int usage(const char* message) {
     std::fprintf(stderr,
                  "virtual-board: %s\n"
-                 "usage: strapdown-virtual-board [--udp HOST:PORT] [--listen PORT] [--rate HZ] [--duration S]\n"
+                 "usage: strapdown-virtual-board [--udp HOST:PORT | --pty [--pty-link PATH]] [--listen PORT]\n"
+                 "       [--rate HZ] [--duration S]\n"
                  "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
                  "       [--system-id N] [--storage FILE]\n",
                  message);
@@ -63,6 +67,8 @@ int main(int argc, char** argv) {
             o.fast = true;
         } else if (a == "--no-mag") {
             o.magnetometer = false;
+        } else if (a == "--pty") {
+            o.pty = true;
         } else if (!hasValue) {
             return usage(("unknown or incomplete option " + a).c_str());
         } else if (a == "--udp") {
@@ -87,6 +93,9 @@ int main(int argc, char** argv) {
         } else if (a == "--system-id") {
             if (!parseNumber(argv[++i], number) || number < 1 || number > 255) return usage("--system-id wants 1..255");
             o.systemId = uint8_t(number);
+        } else if (a == "--pty-link") {
+            o.ptyLink = argv[++i];
+            o.pty = true;
         } else if (a == "--storage") {
             o.storage = argv[++i];
         } else if (a == "--motion") {
@@ -108,11 +117,13 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
-    UdpLink link(o.host, o.port, o.listenPort);
-    if (!link.ok()) {
-        std::fprintf(stderr, "virtual-board: %s\n", link.error().c_str());
+    UdpLink udp(o.host, o.port, o.listenPort);
+    PtyLink pty(o.pty ? o.ptyLink : std::string());
+    if (o.pty ? !pty.ok() : !udp.ok()) {
+        std::fprintf(stderr, "virtual-board: %s\n", o.pty ? pty.error().c_str() : udp.error().c_str());
         return 1;
     }
+    Link& link = o.pty ? static_cast<Link&>(pty) : static_cast<Link&>(udp);
     SteadyClock realClock;
     SimulatedClock simulatedClock;
     const Clock& clock = o.fast ? static_cast<const Clock&>(simulatedClock) : static_cast<const Clock&>(realClock);
@@ -133,8 +144,13 @@ int main(int argc, char** argv) {
     config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
     FileStorage storage(o.storage);
 
-    std::fprintf(stderr, "virtual-board: MAVLink over UDP to %s:%u from port %u, %g Hz%s\n", o.host.c_str(),
-                 unsigned(o.port), unsigned(link.localPort()), o.rate, o.fast ? ", as fast as possible" : "");
+    if (o.pty) {
+        std::fprintf(stderr, "virtual-board: MAVLink on serial port %s%s%s, %g Hz%s\n", pty.path().c_str(),
+                     o.ptyLink.empty() ? "" : " = ", o.ptyLink.c_str(), o.rate, o.fast ? ", as fast as possible" : "");
+    } else {
+        std::fprintf(stderr, "virtual-board: MAVLink over UDP to %s:%u from port %u, %g Hz%s\n", o.host.c_str(),
+                     unsigned(o.port), unsigned(udp.localPort()), o.rate, o.fast ? ", as fast as possible" : "");
+    }
     std::fflush(stderr);
 
     const uint64_t endUs = o.duration > 0 ? uint64_t(o.duration * 1e6) : UINT64_MAX;

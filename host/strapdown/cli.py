@@ -86,13 +86,16 @@ def _virtual_board_executable() -> str:
 def _cmd_sim(args: argparse.Namespace) -> int:
     import subprocess
 
-    command = [_virtual_board_executable(), "--udp", args.udp, "--rate", str(args.rate),
+    link = ["--udp", args.udp] if args.pty is None else (["--pty-link", args.pty] if args.pty else ["--pty"])
+    command = [_virtual_board_executable(), *link, "--rate", str(args.rate),
                "--duration", str(args.duration), "--seed", str(args.seed), "--motion", args.motion,
                "--estimator", args.estimator]
     if args.fast:
         command.append("--fast")
     if args.no_mag:
         command.append("--no-mag")
+    if args.storage:
+        command += ["--storage", args.storage]
     try:
         return subprocess.call(command)
     except KeyboardInterrupt:
@@ -102,16 +105,17 @@ def _cmd_sim(args: argparse.Namespace) -> int:
 def _cmd_record(args: argparse.Namespace) -> int:
     import time
 
-    from .links.udp import UdpLink, parse_listen_address
     from .recorder import Recorder
 
-    if not args.udp:
-        raise StrapdownError("choose the link to record", "e.g. strapdown record --udp 14550 --out flight.tlog")
-    host, port = parse_listen_address(args.udp)
+    open_link, description = _link_opener(args)
     recorder = Recorder(args.out)
-    link = UdpLink(host, port, recorder.on_bytes).start()
-    print(f"recording UDP {host}:{port} to {args.out}" + (f" for {args.duration:g} s" if args.duration else
-                                                         " (Ctrl-C to stop)"), file=sys.stderr)
+    try:
+        link = open_link(recorder.on_bytes)
+    except StrapdownError:
+        recorder.close()
+        raise
+    print(f"recording {description} to {args.out}" + (f" for {args.duration:g} s" if args.duration else
+                                                        " (Ctrl-C to stop)"), file=sys.stderr)
     start = time.monotonic()
     try:
         while not args.duration or time.monotonic() - start < args.duration:
@@ -124,21 +128,34 @@ def _cmd_record(args: argparse.Namespace) -> int:
     stats = recorder.session.stats
     seconds = time.monotonic() - start
     if stats.messages == 0:
-        raise StrapdownError(f"nothing received on UDP {host}:{port} in {seconds:.1f} s",
+        raise StrapdownError(f"nothing received on {description} in {seconds:.1f} s",
                              "is the board on and sending to this port? (try `strapdown sim` for a virtual board)")
     print(f"{stats.messages} messages, {stats.bytes_received} bytes in {seconds:.1f} s; "
           f"{stats.frames_lost} frames lost, {stats.bad_frames} bad frames; devices {sorted(recorder.session.devices)}")
     return 0
 
 
-def _open_client(args: argparse.Namespace):
-    from .device_client import DeviceClient
+def _link_opener(args: argparse.Namespace):
+    """(open(on_bytes) → link, description) for the --serial / --udp the user chose."""
+    serial_port, udp = getattr(args, "serial", None), getattr(args, "udp", None)
+    if bool(serial_port) == bool(udp):
+        raise StrapdownError("choose one link", "--serial PORT[:BAUD] (e.g. /dev/ttyUSB0) or --udp [HOST:]PORT (e.g. 14550)")
+    if serial_port:
+        from .links.serial_link import SerialLink, parse_serial_address
+
+        port, baud = parse_serial_address(serial_port)
+        return (lambda on_bytes: SerialLink(port, baud, on_bytes).start()), f"serial {port} at {baud} baud"
     from .links.udp import UdpLink, parse_listen_address
 
-    if not getattr(args, "udp", None):
-        raise StrapdownError("choose the link", "e.g. --udp 14550")
-    host, port = parse_listen_address(args.udp)
-    return DeviceClient(lambda on_bytes: UdpLink(host, port, on_bytes).start(), f"UDP {host}:{port}")
+    host, number = parse_listen_address(udp)
+    return (lambda on_bytes: UdpLink(host, number, on_bytes).start()), f"UDP {host}:{number}"
+
+
+def _open_client(args: argparse.Namespace):
+    from .device_client import DeviceClient
+
+    open_link, description = _link_opener(args)
+    return DeviceClient(open_link, description)
 
 
 def _cmd_params(args: argparse.Namespace) -> int:
@@ -190,6 +207,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     sim = commands.add_parser("sim", help="run the virtual board: the real firmware with a simulated IMU")
     sim.add_argument("--udp", default="127.0.0.1:14550", metavar="HOST:PORT", help="where to send (default 127.0.0.1:14550)")
+    sim.add_argument("--pty", nargs="?", const="", default=None, metavar="LINK",
+                     help="a pseudo-terminal like a USB serial port instead of UDP (optionally a fixed symlink)")
+    sim.add_argument("--storage", metavar="FILE", help="keep the board's saved settings in this file")
     sim.add_argument("--rate", type=float, default=200.0, metavar="HZ", help="estimator rate (default 200)")
     sim.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds of device time")
     sim.add_argument("--fast", action="store_true", help="as fast as possible instead of real time")
@@ -200,6 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(handler=_cmd_sim)
 
     record = commands.add_parser("record", help="record a device's MAVLink stream to a .tlog")
+    record.add_argument("--serial", metavar="PORT[:BAUD]", help="a serial port (default 921600 baud)")
     record.add_argument("--udp", metavar="[HOST:]PORT", help="listen there (e.g. 14550)")
     record.add_argument("--out", required=True, metavar="LOG.tlog")
     record.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds")
@@ -209,6 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument("action", choices=["list", "get", "set", "save"])
     params.add_argument("name", nargs="?")
     params.add_argument("value", nargs="?")
+    params.add_argument("--serial", metavar="PORT[:BAUD]", help="a serial port (default 921600 baud)")
     params.add_argument("--udp", metavar="[HOST:]PORT", help="listen there for the device (e.g. 14550)")
     params.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for the device")
     params.set_defaults(handler=_cmd_params)
