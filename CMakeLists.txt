@@ -24,6 +24,7 @@ endif()
 if(STRAPDOWN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/core)
+  add_subdirectory(tests/app)
 endif()
 
 if(STRAPDOWN_BUILD_BENCH)

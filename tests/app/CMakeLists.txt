@@ -1,0 +1,14 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+add_executable(app_tests
+  ../core/test_main.cpp
+  ../core/allocation_counter.cpp
+  test_device_application.cpp
+  test_settings_store.cpp)
+target_include_directories(app_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/core")
+target_link_libraries(app_tests PRIVATE strapdown_app strapdown_mavlink doctest::doctest)
+target_compile_definitions(app_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+target_compile_options(app_tests PRIVATE -Wall -Wextra -Werror -fno-exceptions -fno-rtti)
+target_link_options(app_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+doctest_discover_tests(app_tests)

@@ -1,0 +1,215 @@
+#include <doctest/doctest.h>
+
+#include <strapdown/mavlink.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "app/device_application.hpp"
+#include "app/parameter_table.hpp"
+#include "fake_platform.hpp"
+#include "platform/posix/simulated_imu.hpp"
+
+using namespace strapdown;
+using namespace strapdown_test;
+
+namespace {
+
+constexpr uint8_t kHostChannel = 2;  // the app speaks on channel 0; the "host" parses on its own
+
+DeviceConfig testConfig() {
+    DeviceConfig config;
+    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
+    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
+    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    return config;
+}
+
+std::vector<mavlink_message_t> received(QueueLink& link) {
+    std::vector<mavlink_message_t> out;
+    mavlink_message_t message;
+    mavlink_status_t status;
+    for (uint8_t byte : link.sent)
+        if (mavlink_parse_char(kHostChannel, byte, &message, &status) == MAVLINK_FRAMING_OK) out.push_back(message);
+    link.sent.clear();
+    return out;
+}
+
+size_t count(const std::vector<mavlink_message_t>& messages, uint32_t id) {
+    size_t n = 0;
+    for (const auto& m : messages) n += m.msgid == id;
+    return n;
+}
+
+void hostSends(QueueLink& link, const mavlink_message_t& message) {
+    uint8_t buffer[MAVLINK_MAX_PACKET_LEN];
+    const uint16_t n = mavlink_msg_to_send_buffer(buffer, &message);
+    link.incoming.insert(link.incoming.end(), buffer, buffer + n);
+}
+
+// MAVLink's pack functions copy 16 characters of a parameter id: give them 16.
+struct ParamId {
+    char text[17] = {};
+    explicit ParamId(const char* name) { std::strncpy(text, name, 16); }
+};
+
+void run(DeviceApplication& app, FakeClock& clock, uint64_t untilUs) {
+    while (clock.now < untilUs) {
+        clock.now += 1000;
+        app.step();
+    }
+}
+
+struct Rig {
+    FakeClock clock;
+    StillImu imu{clock};
+    QueueLink link;
+    ArrayStorage storage;
+    DeviceApplication app{imu, link, clock, testConfig(), &storage};
+};
+
+}  // namespace
+
+TEST_CASE("the application streams its defaults: heartbeat 1 Hz, attitude and IMU every sample") {
+    Rig rig;
+    run(rig.app, rig.clock, 2000000);  // 2 s at 200 Hz
+    const auto messages = received(rig.link);
+    CHECK(rig.app.samplesProcessed() == 400);
+    CHECK(count(messages, MAVLINK_MSG_ID_HEARTBEAT) == 3);  // at 0, 1 and 2 s
+    CHECK(count(messages, MAVLINK_MSG_ID_SYS_STATUS) == 3);
+    CHECK(count(messages, MAVLINK_MSG_ID_ATTITUDE_QUATERNION) == 400);  // the first sample initialises
+    CHECK(count(messages, MAVLINK_MSG_ID_HIGHRES_IMU) == 400);
+    CHECK(count(messages, MAVLINK_MSG_ID_RAW_IMU) == 0);
+    CHECK(count(messages, MAVLINK_MSG_ID_STRAPDOWN_ESTIMATOR_STATUS) == 21);  // 10 Hz, 0 to 2 s
+    CHECK(count(messages, MAVLINK_MSG_ID_STATUSTEXT) == 1);                   // "no stored settings"
+    // Level and still, board x toward the field's north: NED attitude identity, yaw 0.
+    for (const auto& m : messages) {
+        if (m.msgid != MAVLINK_MSG_ID_ATTITUDE) continue;
+        mavlink_attitude_t att;
+        mavlink_msg_attitude_decode(&m, &att);
+        CHECK(std::abs(att.roll) < 0.01f);
+        CHECK(std::abs(att.yaw) < 0.05f);
+    }
+}
+
+TEST_CASE("SET_MESSAGE_INTERVAL starts a stream at the asked rate and is acknowledged") {
+    Rig rig;
+    mavlink_message_t command;
+    mavlink_msg_command_long_pack_chan(255, 190, kHostChannel, &command, 1, 1, MAV_CMD_SET_MESSAGE_INTERVAL, 0,
+                                       float(MAVLINK_MSG_ID_RAW_IMU), 20000.0f, 0, 0, 0, 0, 0);
+    hostSends(rig.link, command);
+    run(rig.app, rig.clock, 1000000);
+    const auto messages = received(rig.link);
+    bool acknowledged = false;
+    for (const auto& m : messages) {
+        if (m.msgid != MAVLINK_MSG_ID_COMMAND_ACK) continue;
+        mavlink_command_ack_t ack;
+        mavlink_msg_command_ack_decode(&m, &ack);
+        acknowledged = ack.command == MAV_CMD_SET_MESSAGE_INTERVAL && ack.result == MAV_RESULT_ACCEPTED;
+    }
+    CHECK(acknowledged);
+    const size_t raw = count(messages, MAVLINK_MSG_ID_RAW_IMU);
+    CHECK(raw >= 49);
+    CHECK(raw <= 51);
+}
+
+TEST_CASE("a refused PARAM_SET keeps the value and says why; a good one applies") {
+    Rig rig;
+    run(rig.app, rig.clock, 100000);
+    received(rig.link);
+    mavlink_message_t set;
+    mavlink_msg_param_set_pack_chan(255, 190, kHostChannel, &set, 1, 1, ParamId("MEKF_ACC_TAU").text, 500.0f, MAV_PARAM_TYPE_REAL32);
+    hostSends(rig.link, set);
+    run(rig.app, rig.clock, 200000);
+    auto messages = received(rig.link);
+    bool told = false, echoed = false;
+    for (const auto& m : messages) {
+        if (m.msgid == MAVLINK_MSG_ID_STATUSTEXT) {
+            mavlink_statustext_t t;
+            mavlink_msg_statustext_decode(&m, &t);
+            told = std::strncmp(t.text, "MEKF_ACC_TAU 500 not in 0..60", 29) == 0;
+        }
+        if (m.msgid == MAVLINK_MSG_ID_PARAM_VALUE) {
+            mavlink_param_value_t v;
+            mavlink_msg_param_value_decode(&m, &v);
+            echoed = v.param_value == 3.0f;
+        }
+    }
+    CHECK(told);
+    CHECK(echoed);
+    CHECK(rig.app.settings().mekf.accelerometerTimeConstant == 3.0f);
+
+    mavlink_msg_param_set_pack_chan(255, 190, kHostChannel, &set, 1, 1, ParamId("MEKF_ACC_TAU").text, 1.5f, MAV_PARAM_TYPE_REAL32);
+    hostSends(rig.link, set);
+    run(rig.app, rig.clock, 300000);
+    CHECK(rig.app.settings().mekf.accelerometerTimeConstant == 1.5f);
+}
+
+TEST_CASE("parameter names fit MAVLink and are unique") {
+    for (size_t i = 0; i < parameterCount(); ++i) {
+        const char* name = parameterInfo(i).name;
+        CHECK(std::strlen(name) <= 16);
+        CHECK(findParameter(name) == int(i));
+    }
+}
+
+TEST_CASE("fuzz: random bytes and mutated frames never crash the application nor stop it answering") {
+    Rig rig;
+    std::mt19937 rng(2024);
+    std::uniform_int_distribution<int> byte(0, 255);
+    // Valid frames of every kind the application handles, to mutate.
+    std::vector<std::vector<uint8_t>> seeds;
+    const auto keep = [&](const mavlink_message_t& m) {
+        uint8_t buffer[MAVLINK_MAX_PACKET_LEN];
+        const uint16_t n = mavlink_msg_to_send_buffer(buffer, &m);
+        seeds.emplace_back(buffer, buffer + n);
+    };
+    mavlink_message_t m;
+    mavlink_msg_param_set_pack_chan(255, 190, kHostChannel, &m, 1, 1, ParamId("MEKF_ACC_TAU").text, 2.0f, MAV_PARAM_TYPE_REAL32);
+    keep(m);
+    mavlink_msg_param_request_read_pack_chan(255, 190, kHostChannel, &m, 1, 1, ParamId("").text, 3);
+    keep(m);
+    mavlink_msg_param_request_list_pack_chan(255, 190, kHostChannel, &m, 1, 1);
+    keep(m);
+    mavlink_msg_command_long_pack_chan(255, 190, kHostChannel, &m, 1, 1, MAV_CMD_SET_MESSAGE_INTERVAL, 0, 27, 1000, 0, 0, 0, 0, 0);
+    keep(m);
+    mavlink_msg_timesync_pack_chan(255, 190, kHostChannel, &m, 0, 77);
+    keep(m);
+    for (int round = 0; round < 20000; ++round) {
+        std::vector<uint8_t> chunk;
+        if (round % 3 == 0) {
+            const int n = 1 + byte(rng) % 64;
+            for (int i = 0; i < n; ++i) chunk.push_back(uint8_t(byte(rng)));
+        } else {
+            chunk = seeds[size_t(byte(rng)) % seeds.size()];
+            const int flips = byte(rng) % 4;
+            for (int f = 0; f < flips; ++f) chunk[size_t(byte(rng)) % chunk.size()] ^= uint8_t(1 + byte(rng) % 255);
+        }
+        rig.link.incoming.insert(rig.link.incoming.end(), chunk.begin(), chunk.end());
+        rig.clock.now += 250;
+        rig.app.step();
+        if (rig.link.sent.size() > 100000) rig.link.sent.clear();
+    }
+    CHECK(rig.app.samplesProcessed() > 900);
+    // Still answering, once the parser has found its feet again (a frame can be swallowed by a
+    // garbage header just before it, so send the request a few times).
+    rig.link.sent.clear();
+    mavlink_msg_param_request_read_pack_chan(255, 190, kHostChannel, &m, 1, 1, ParamId("MEKF_GYR_NOISE").text, -1);
+    for (int i = 0; i < 3; ++i) hostSends(rig.link, m);
+    run(rig.app, rig.clock, rig.clock.now + 50000);
+    CHECK(count(received(rig.link), MAVLINK_MSG_ID_PARAM_VALUE) >= 1);
+}
+
+TEST_CASE("the application allocates nothing while running") {
+    Rig rig;
+    run(rig.app, rig.clock, 100000);
+    strapdown_test::AllocationScope allocations;
+    for (int i = 0; i < 2000; ++i) {
+        rig.clock.now += 1000;
+        rig.app.step();
+        rig.link.sent.resize(0);  // keeps its capacity: no allocation from the fake either
+    }
+    CHECK(allocations.count() == 0);
+}
