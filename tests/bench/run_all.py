@@ -5,6 +5,8 @@ this one run on this machine:
   * BROAD dev-set accuracy of the MEKF and AQUA-KF (9D and 6D), with VQF real-time beside them,
     at its defaults and at its best real-time tuning (tauAcc 3 s, tauMag 18 s).
     Data: Laidig, Caruso, Cereatti & Seel, Data 6(7):72, 2021 (CC-BY-4.0).
+  * Telemetry: host ingest rate, device → host latency at 1 kHz, and the stream rate at which
+    frames start to be lost, all against the virtual board over real loopback sockets.
   * Updates per second of our C++ core through its batch call, next to VQF's C++ batch call
     (`vqf` on PyPI) on the same samples; and through the per-sample Python object, next to
     x-io Fusion (`imufusion` on PyPI), which has only a per-sample Python call.
@@ -128,6 +130,107 @@ def throughput(gyr, acc, mag, rate):
                "imufusion Ahrs.update (C, per-sample Python call)", peer_ps, "imufusion not installed")
 
 
+def telemetry_ingest():
+    """Host ingest: MAVLink decoded and logged to a tlog on one core."""
+    import os
+    import tempfile
+
+    from synthetic import random_attitudes
+
+    from strapdown.recorder import Recorder
+
+    n = 30000
+    data = _core.encode_attitude_frames(np.arange(n, dtype=np.uint64) * 1000, np.zeros((n, 3)), random_attitudes(n),
+                                        np.zeros((n, 3)))
+    best = 0.0
+    with tempfile.TemporaryDirectory() as d:
+        for k in range(3):
+            recorder = Recorder(os.path.join(d, f"{k}.tlog"))
+            start = time.perf_counter()
+            for i in range(0, len(data), 1024):
+                recorder.on_bytes(data[i : i + 1024], time.time())
+            seconds = time.perf_counter() - start
+            recorder.close()
+            best = max(best, recorder.session.stats.messages / seconds)
+    emit(bench="telemetry", what="host ingest: MAVLink messages decoded and logged per second, one core",
+         value=round(best), unit="msg/s", peer="target", peer_value=50000)
+
+
+def _board():
+    return str(Path(sys.executable).parent / "strapdown-virtual-board")
+
+
+def _free_port():
+    import socket
+
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def telemetry_latency():
+    """TIMESYNC round trips to the virtual board streaming at 1 kHz over UDP on loopback."""
+    import subprocess
+
+    from strapdown.device_client import DeviceClient
+    from strapdown.links.udp import UdpLink
+
+    port = _free_port()
+    client = DeviceClient(lambda on_bytes: UdpLink("127.0.0.1", port, on_bytes).start(), "bench")
+    board = subprocess.Popen([_board(), "--udp", f"127.0.0.1:{port}", "--rate", "1000", "--duration", "30"],
+                             stderr=subprocess.DEVNULL)
+    try:
+        client.wait_for_device(10)
+        samples = []
+        for _ in range(200):
+            latency = client.measure_latency(1.0)
+            if latency is not None:
+                samples.append(latency)
+            time.sleep(0.01)
+    finally:
+        board.terminate()
+        board.wait(timeout=10)
+        client.close()
+    if samples:
+        ms = np.array(samples) * 1e3
+        emit(bench="telemetry", what="device → host latency at 1 kHz, UDP loopback (TIMESYNC round trip / 2), median",
+             value=round(float(np.median(ms)), 3), unit="ms", peer=None, samples=len(ms))
+        emit(bench="telemetry", what="device → host latency at 1 kHz, UDP loopback (TIMESYNC round trip / 2), p99",
+             value=round(float(np.percentile(ms, 99)), 3), unit="ms", peer=None, samples=len(ms))
+
+
+def telemetry_loss():
+    """The virtual board's estimator rate at which a UDP recorder starts losing frames."""
+    import subprocess
+
+    from strapdown.links.udp import UdpLink
+    from strapdown.recorder import Recorder
+
+    first_lossy = None
+    rows = []
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        for rate in (500, 1000, 2000, 5000):  # 5000 Hz is the virtual board's maximum
+            port = _free_port()
+            recorder = Recorder(f"{d}/{rate}.tlog")
+            link = UdpLink("127.0.0.1", port, recorder.on_bytes).start()
+            subprocess.run([_board(), "--udp", f"127.0.0.1:{port}", "--rate", str(rate), "--duration", "2"],
+                           stderr=subprocess.DEVNULL, timeout=120)
+            time.sleep(0.3)
+            link.close()
+            recorder.close()
+            lost, got = recorder.session.stats.frames_lost, recorder.session.stats.messages
+            rows.append((rate, lost, got))
+            if lost > 0 and first_lossy is None:
+                first_lossy = rate
+    for rate, lost, got in rows:
+        emit(bench="telemetry", what=f"frames lost, virtual board at {rate} Hz for 2 s over UDP, all default streams",
+             value=lost, unit="frames", peer=None, received=got)
+    emit(bench="telemetry", what="lowest tested estimator rate at which UDP recording lost frames (null: none up to 5 kHz)",
+         value=first_lossy, unit="Hz", peer=None, tested=[r[0] for r in rows])
+
+
 def main():
     directory = broad.default_broad_dir()
     if directory is not None:
@@ -144,6 +247,9 @@ def main():
 
         _, gyr, acc, mag = rotating_motion(200000, 1 / 285.7, seed=0)
         throughput(gyr, acc, mag, 285.7)
+    telemetry_ingest()
+    telemetry_latency()
+    telemetry_loss()
 
 
 if __name__ == "__main__":
