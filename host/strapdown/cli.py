@@ -188,6 +188,76 @@ def _cmd_params(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_monitor(args: argparse.Namespace) -> int:
+    import math
+    import time
+
+    client = _open_client(args)
+    start = time.monotonic()
+    try:
+        client.wait_for_device(args.timeout)
+        while not args.duration or time.monotonic() - start < args.duration:
+            latency = None
+            try:
+                latency = client.measure_latency(0.5)
+            except StrapdownError:
+                pass
+            rate, bps = client.session.stats.rates()
+            stats = client.session.stats
+            for system, device in sorted(client.session.devices.items()):
+                att = device.last.get("ATTITUDE")
+                status = device.last.get("STRAPDOWN_ESTIMATOR_STATUS")
+                age = time.monotonic() - device.last_seen
+                state = "live" if age < 2 else f"silent {age:.0f} s"
+                angles = ("roll {:7.2f} pitch {:7.2f} yaw {:7.2f}".format(*(math.degrees(v) for v in (att.roll, att.pitch, att.yaw)))
+                          if att is not None else "no attitude yet")
+                extra = f" est {status.execution_time:.1f} µs" if status is not None else ""
+                lat = f" latency {latency * 1e3:.2f} ms" if latency is not None else ""
+                print(f"sys {system}: {angles} deg | {rate:6.0f} msg/s {bps / 1e3:6.1f} kB/s lost {stats.frames_lost} "
+                      f"bad {stats.bad_frames}{lat}{extra} | {state}", flush=True)
+            time.sleep(max(0.0, 1.0 - 0.5))
+    except KeyboardInterrupt:
+        pass
+    finally:
+        client.close()
+    return 0
+
+
+def _cmd_replay(args: argparse.Namespace) -> int:
+    import socket
+    import time
+
+    from .links.udp import parse_listen_address
+    from .protocol.tlog import read_tlog
+
+    if args.speed <= 0:
+        raise StrapdownError(f"--speed {args.speed:g} must be positive", "1 is real time, 10 ten times faster")
+    contents = read_tlog(args.log)
+    if not contents.records:
+        raise StrapdownError(f"{args.log} holds no MAVLink frames")
+    if contents.truncated:
+        print(f"strapdown: warning: {args.log} ends inside a record; replaying every complete one", file=sys.stderr)
+    host, port = parse_listen_address(args.udp)
+    host = "127.0.0.1" if host == "0.0.0.0" else host
+    out = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    first = contents.records[0].timestamp_us
+    start = time.monotonic()
+    print(f"replaying {len(contents.records)} frames from {args.log} to UDP {host}:{port} at {args.speed:g}x",
+          file=sys.stderr)
+    try:
+        for record in contents.records:
+            due = start + (record.timestamp_us - first) / 1e6 / args.speed
+            wait = due - time.monotonic()
+            if wait > 0:
+                time.sleep(wait)
+            out.sendto(record.frame, (host, port))
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        out.close()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -234,6 +304,19 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument("--udp", metavar="[HOST:]PORT", help="listen there for the device (e.g. 14550)")
     params.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for the device")
     params.set_defaults(handler=_cmd_params)
+
+    monitor = commands.add_parser("monitor", help="live text: attitude, rates and link health, once a second")
+    monitor.add_argument("--serial", metavar="PORT[:BAUD]")
+    monitor.add_argument("--udp", metavar="[HOST:]PORT")
+    monitor.add_argument("--duration", type=float, default=0.0, metavar="S")
+    monitor.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for a device")
+    monitor.set_defaults(handler=_cmd_monitor)
+
+    replay = commands.add_parser("replay", help="send a .tlog again over UDP, with its own timing, as if live")
+    replay.add_argument("log", metavar="LOG.tlog")
+    replay.add_argument("--udp", default="127.0.0.1:14550", metavar="HOST:PORT", help="where to (default 127.0.0.1:14550)")
+    replay.add_argument("--speed", type=float, default=1.0, help="1 = real time")
+    replay.set_defaults(handler=_cmd_replay)
 
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")
