@@ -1,6 +1,7 @@
 // The virtual board: the device application compiled for Linux, with a simulated IMU and the
 // UDP link of a WiFi board. `strapdown sim` starts it; the host cannot tell it from a board.
 #include <csignal>
+#include <memory>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include "platform/posix/file_storage.hpp"
 #include "platform/posix/posix_clock.hpp"
 #include "platform/posix/pty_link.hpp"
+#include "platform/posix/tcp_link.hpp"
 #include "platform/posix/simulated_imu.hpp"
 #include "platform/posix/udp_link.hpp"
 
@@ -35,13 +37,14 @@ struct Options {
     uint8_t systemId = 1;
     std::string storage;  // settings file; empty: in memory
     bool pty = false;     // a pseudo-terminal instead of UDP
+    int tcpPort = -1;     // a TCP server instead of UDP (0: any free port)
     std::string ptyLink;  // fixed name for the pty (a symlink)
 };
 
 int usage(const char* message) {
     std::fprintf(stderr,
                  "virtual-board: %s\n"
-                 "usage: strapdown-virtual-board [--udp HOST:PORT | --pty [--pty-link PATH]] [--listen PORT]\n"
+                 "usage: strapdown-virtual-board [--udp HOST:PORT | --tcp PORT | --pty [--pty-link PATH]] [--listen PORT]\n"
                  "       [--rate HZ] [--duration S]\n"
                  "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
                  "       [--system-id N] [--storage FILE]\n",
@@ -93,6 +96,9 @@ int main(int argc, char** argv) {
         } else if (a == "--system-id") {
             if (!parseNumber(argv[++i], number) || number < 1 || number > 255) return usage("--system-id wants 1..255");
             o.systemId = uint8_t(number);
+        } else if (a == "--tcp") {
+            if (!parseNumber(argv[++i], number) || number < 0 || number > 65535) return usage("--tcp wants a port");
+            o.tcpPort = int(number);
         } else if (a == "--pty-link") {
             o.ptyLink = argv[++i];
             o.pty = true;
@@ -117,13 +123,29 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
 
-    UdpLink udp(o.host, o.port, o.listenPort);
-    PtyLink pty(o.pty ? o.ptyLink : std::string());
-    if (o.pty ? !pty.ok() : !udp.ok()) {
-        std::fprintf(stderr, "virtual-board: %s\n", o.pty ? pty.error().c_str() : udp.error().c_str());
+    // Only the chosen link is opened (a UDP socket binds a port, a pty creates a device).
+    const bool tcp = o.tcpPort >= 0;
+    std::unique_ptr<UdpLink> udp;
+    std::unique_ptr<PtyLink> pty;
+    std::unique_ptr<TcpServerLink> tcpServer;
+    Link* chosen = nullptr;
+    std::string error;
+    if (o.pty) {
+        pty.reset(new PtyLink(o.ptyLink));
+        if (pty->ok()) chosen = pty.get(); else error = pty->error();
+    } else if (tcp) {
+        tcpServer.reset(new TcpServerLink(uint16_t(o.tcpPort)));
+        if (tcpServer->ok()) chosen = tcpServer.get(); else error = tcpServer->error();
+    } else {
+        udp.reset(new UdpLink(o.host, o.port, o.listenPort));
+        if (udp->ok()) chosen = udp.get(); else error = udp->error();
+    }
+    if (chosen == nullptr) {
+        std::fprintf(stderr, "virtual-board: %s\n", error.c_str());
         return 1;
     }
-    Link& link = o.pty ? static_cast<Link&>(pty) : static_cast<Link&>(udp);
+    Link& link = *chosen;
+
     SteadyClock realClock;
     SimulatedClock simulatedClock;
     const Clock& clock = o.fast ? static_cast<const Clock&>(simulatedClock) : static_cast<const Clock&>(realClock);
@@ -144,12 +166,15 @@ int main(int argc, char** argv) {
     config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
     FileStorage storage(o.storage);
 
-    if (o.pty) {
-        std::fprintf(stderr, "virtual-board: MAVLink on serial port %s%s%s, %g Hz%s\n", pty.path().c_str(),
+    if (tcp) {
+        std::fprintf(stderr, "virtual-board: MAVLink on TCP port %u, %g Hz%s\n", unsigned(tcpServer->port()), o.rate,
+                     o.fast ? ", as fast as possible" : "");
+    } else if (o.pty) {
+        std::fprintf(stderr, "virtual-board: MAVLink on serial port %s%s%s, %g Hz%s\n", pty->path().c_str(),
                      o.ptyLink.empty() ? "" : " = ", o.ptyLink.c_str(), o.rate, o.fast ? ", as fast as possible" : "");
     } else {
         std::fprintf(stderr, "virtual-board: MAVLink over UDP to %s:%u from port %u, %g Hz%s\n", o.host.c_str(),
-                     unsigned(o.port), unsigned(udp.localPort()), o.rate, o.fast ? ", as fast as possible" : "");
+                     unsigned(o.port), unsigned(udp->localPort()), o.rate, o.fast ? ", as fast as possible" : "");
     }
     std::fflush(stderr);
 

@@ -86,7 +86,10 @@ def _virtual_board_executable() -> str:
 def _cmd_sim(args: argparse.Namespace) -> int:
     import subprocess
 
-    link = ["--udp", args.udp] if args.pty is None else (["--pty-link", args.pty] if args.pty else ["--pty"])
+    if args.tcp is not None:
+        link = ["--tcp", str(args.tcp)]
+    else:
+        link = ["--udp", args.udp] if args.pty is None else (["--pty-link", args.pty] if args.pty else ["--pty"])
     command = [_virtual_board_executable(), *link, "--rate", str(args.rate),
                "--duration", str(args.duration), "--seed", str(args.seed), "--motion", args.motion,
                "--estimator", args.estimator]
@@ -137,9 +140,15 @@ def _cmd_record(args: argparse.Namespace) -> int:
 
 def _link_opener(args: argparse.Namespace):
     """(open(on_bytes) → link, description) for the --serial / --udp the user chose."""
-    serial_port, udp = getattr(args, "serial", None), getattr(args, "udp", None)
-    if bool(serial_port) == bool(udp):
-        raise StrapdownError("choose one link", "--serial PORT[:BAUD] (e.g. /dev/ttyUSB0) or --udp [HOST:]PORT (e.g. 14550)")
+    serial_port, udp, tcp = getattr(args, "serial", None), getattr(args, "udp", None), getattr(args, "tcp", None)
+    if sum(bool(x) for x in (serial_port, udp, tcp)) != 1:
+        raise StrapdownError("choose one link", "--serial PORT[:BAUD] (e.g. /dev/ttyUSB0), --udp [HOST:]PORT "
+                             "(e.g. 14550) or --tcp HOST:PORT")
+    if tcp:
+        from .links.tcp import TcpLink, parse_tcp_address
+
+        host, number = parse_tcp_address(tcp)
+        return (lambda on_bytes: TcpLink(host, number, on_bytes).start()), f"TCP {host}:{number}"
     if serial_port:
         from .links.serial_link import SerialLink, parse_serial_address
 
@@ -279,6 +288,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--udp", default="127.0.0.1:14550", metavar="HOST:PORT", help="where to send (default 127.0.0.1:14550)")
     sim.add_argument("--pty", nargs="?", const="", default=None, metavar="LINK",
                      help="a pseudo-terminal like a USB serial port instead of UDP (optionally a fixed symlink)")
+    sim.add_argument("--tcp", type=int, metavar="PORT", help="serve MAVLink on this TCP port instead of UDP")
     sim.add_argument("--storage", metavar="FILE", help="keep the board's saved settings in this file")
     sim.add_argument("--rate", type=float, default=200.0, metavar="HZ", help="estimator rate (default 200)")
     sim.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds of device time")
@@ -290,6 +300,7 @@ def build_parser() -> argparse.ArgumentParser:
     sim.set_defaults(handler=_cmd_sim)
 
     record = commands.add_parser("record", help="record a device's MAVLink stream to a .tlog")
+    record.add_argument("--tcp", metavar="HOST:PORT", help="a board's TCP server")
     record.add_argument("--serial", metavar="PORT[:BAUD]", help="a serial port (default 921600 baud)")
     record.add_argument("--udp", metavar="[HOST:]PORT", help="listen there (e.g. 14550)")
     record.add_argument("--out", required=True, metavar="LOG.tlog")
@@ -300,12 +311,14 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument("action", choices=["list", "get", "set", "save"])
     params.add_argument("name", nargs="?")
     params.add_argument("value", nargs="?")
+    params.add_argument("--tcp", metavar="HOST:PORT", help="a board's TCP server")
     params.add_argument("--serial", metavar="PORT[:BAUD]", help="a serial port (default 921600 baud)")
     params.add_argument("--udp", metavar="[HOST:]PORT", help="listen there for the device (e.g. 14550)")
     params.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for the device")
     params.set_defaults(handler=_cmd_params)
 
     monitor = commands.add_parser("monitor", help="live text: attitude, rates and link health, once a second")
+    monitor.add_argument("--tcp", metavar="HOST:PORT", help="a board's TCP server")
     monitor.add_argument("--serial", metavar="PORT[:BAUD]")
     monitor.add_argument("--udp", metavar="[HOST:]PORT")
     monitor.add_argument("--duration", type=float, default=0.0, metavar="S")

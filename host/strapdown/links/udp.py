@@ -64,6 +64,16 @@ class UdpLink:
             self.last_receive = time.monotonic()
             self._on_bytes(data, time.time())
 
+    SILENT_AFTER_S = 2.0
+
+    @property
+    def state(self) -> str:
+        """'waiting' (nothing yet), 'connected' (data in the last 2 s) or 'silent'. UDP has no connection
+        to lose: when a silent source speaks again, it simply is 'connected' again."""
+        if self.peer is None:
+            return "waiting"
+        return "connected" if time.monotonic() - self.last_receive < self.SILENT_AFTER_S else "silent"
+
     def send(self, data: bytes) -> bool:
         """Sends to the device that spoke last; False when none has yet."""
         if self.peer is None:
