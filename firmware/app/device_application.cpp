@@ -1,6 +1,6 @@
 #include "app/device_application.hpp"
 
-#include <strapdown/mavlink.h>
+#include "protocol/mavlink.hpp"
 
 #include <cstring>
 
@@ -10,6 +10,19 @@ namespace strapdown {
 namespace {
 constexpr int64_t kEveryStep = 0;
 constexpr int64_t kOff = -1;
+
+static_assert(sizeof(mavlink_signing_t) <= 64, "signing state storage too small");
+static_assert(sizeof(mavlink_signing_streams_t) <= 256, "signing streams storage too small");
+
+// With signing on, only a ground station's HEARTBEAT may arrive unsigned: every command, parameter
+// change and request must be signed. MAVLink asks this for every frame that is unsigned or whose
+// signature fails (forged, replayed, stale); the refusals are counted (read around the parser).
+uint32_t g_refusedFrames = 0;
+bool acceptUnsigned(const mavlink_status_t*, uint32_t messageId) {
+    if (messageId == MAVLINK_MSG_ID_HEARTBEAT) return true;
+    ++g_refusedFrames;
+    return false;
+}
 }  // namespace
 
 DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
@@ -31,6 +44,48 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     lastGyr_.setZero();
     lastMag_.setZero();
     applySettings(settings_.estimator);
+    applySigning();
+}
+
+void DeviceApplication::applySigning() {
+    mavlink_status_t* status = mavlink_get_channel_status(config_.channel);
+    if (!settings_.signingEnabled) {
+        status->signing = nullptr;
+        status->signing_streams = nullptr;
+        return;
+    }
+    mavlink_signing_t* signing = reinterpret_cast<mavlink_signing_t*>(signingState_);
+    std::memset(signingState_, 0, sizeof signingState_);
+    std::memset(signingStreams_, 0, sizeof signingStreams_);
+    signing->flags = MAVLINK_SIGNING_FLAG_SIGN_OUTGOING;
+    signing->link_id = config_.channel;
+    signing->timestamp = settings_.signingTimestamp;
+    std::memcpy(signing->secret_key, settings_.signingKey, 32);
+    signing->accept_unsigned_callback = acceptUnsigned;
+    signingBaseUs_ = clock_.microseconds();
+    status->signing = signing;
+    status->signing_streams = reinterpret_cast<mavlink_signing_streams_t*>(signingStreams_);
+}
+
+void DeviceApplication::handleSetupSigning(const void* raw) {
+    const mavlink_message_t& message = *static_cast<const mavlink_message_t*>(raw);
+    mavlink_setup_signing_t setup;
+    mavlink_msg_setup_signing_decode(&message, &setup);
+    if (setup.target_system != config_.systemId && setup.target_system != 0) return;
+    if (!config_.linkIsUsbSerial) {
+        ++rejectedSignatures_;
+        sendStatusText(MAV_SEVERITY_WARNING, "signing key refused: only over USB serial");
+        return;
+    }
+    bool any = false;
+    for (uint8_t b : setup.secret_key) any = any || b != 0;
+    settings_.signingEnabled = any ? 1 : 0;
+    std::memcpy(settings_.signingKey, setup.secret_key, 32);
+    settings_.signingTimestamp = setup.initial_timestamp;
+    const bool saved = saveSettings(storage_, settings_);
+    applySigning();
+    sendStatusText(MAV_SEVERITY_INFO, any ? (saved ? "signing on, key saved" : "signing on, key NOT saved: no storage")
+                                          : "signing off");
 }
 
 void DeviceApplication::applySettings(uint8_t previousEstimator) {
@@ -107,6 +162,12 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
 }
 
 bool DeviceApplication::step() {
+    if (settings_.signingEnabled) {
+        // The signing timestamp (10 µs units) moves with the device clock and never goes back.
+        mavlink_signing_t* signing = reinterpret_cast<mavlink_signing_t*>(signingState_);
+        const uint64_t now = settings_.signingTimestamp + (clock_.microseconds() - signingBaseUs_) / 10u;
+        if (now > signing->timestamp) signing->timestamp = now;
+    }
     if (!settingsReported_) {
         settingsReported_ = true;
         const bool bad = settingsLoad_ == SettingsLoad::Corrupt || settingsLoad_ == SettingsLoad::OtherVersion;
@@ -130,7 +191,7 @@ bool DeviceApplication::step() {
         // Load: the estimator's share of one sample period, per mille.
         const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
         send(frame, frames_.sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(),
-                                      lastRaw_.hasMagnetometer, 0, frame, sizeof frame));
+                                      lastRaw_.hasMagnetometer, 0, rejectedSignatures_, frame, sizeof frame));
     }
     if (!haveSample_) return sampled;
     if (due(streams_[kStreamAttitudeQuaternion], now, sampled) && initialised)
@@ -150,9 +211,10 @@ bool DeviceApplication::step() {
 
 void DeviceApplication::handleIncoming() {
     uint8_t buffer[128];
+    const uint32_t refusedBefore = g_refusedFrames;
     for (int rounds = 0; rounds < 8; ++rounds) {  // bounded: the loop must keep its rate
         const size_t n = link_.read(buffer, sizeof buffer);
-        if (n == 0) return;
+        if (n == 0) break;
         for (size_t i = 0; i < n; ++i) {
             mavlink_message_t message;
             mavlink_status_t status;
@@ -160,6 +222,7 @@ void DeviceApplication::handleIncoming() {
                 handleMessage(&message);
         }
     }
+    rejectedSignatures_ += g_refusedFrames - refusedBefore;
 }
 
 namespace {
@@ -293,6 +356,8 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1) {
                 return result == SettingsLoad::Loaded ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
             }
             if (param1 == 1.0f) {  // write to storage
+                if (settings_.signingEnabled)
+                    settings_.signingTimestamp = reinterpret_cast<mavlink_signing_t*>(signingState_)->timestamp;
                 const bool ok = saveSettings(storage_, settings_);
                 sendStatusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? "settings saved" : "settings NOT saved: no storage");
                 return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
@@ -353,6 +418,9 @@ void DeviceApplication::handleMessage(const void* raw) {
         }
         case MAVLINK_MSG_ID_PARAM_SET:
             handleParameterSet(&message);
+            break;
+        case MAVLINK_MSG_ID_SETUP_SIGNING:
+            handleSetupSigning(&message);
             break;
         case MAVLINK_MSG_ID_TIMESYNC: {
             mavlink_timesync_t sync;

@@ -26,6 +26,7 @@ struct DeviceConfig {
     uint8_t componentId = 1;
     uint8_t channel = 0;  // MAVLink channel of the link
     float nominalSamplePeriod = 0.005f;  // s: Δt of the first sample
+    bool linkIsUsbSerial = false;  // only a wired link may set the signing key
     // Defaults of every setting, before storage: the platform fills the calibration with the
     // nominal sensitivities of its IMU's ranges.
     DeviceSettings defaults;
@@ -62,6 +63,8 @@ public:
 
     uint32_t samplesProcessed() const { return samples_; }
     uint32_t bytesDropped() const { return bytesDropped_; }  // the link refused them (congestion)
+    uint32_t rejectedSignatures() const { return rejectedSignatures_; }  // unsigned, forged or replayed
+    bool signing() const { return settings_.signingEnabled != 0; }
     float lastExecutionTimeUs() const { return lastExecutionTimeUs_; }
 
 private:
@@ -81,6 +84,8 @@ private:
     void handleParameterSet(const void* message);
     uint8_t handleCommand(uint16_t command, float param1);
     void applySettings(uint8_t previousEstimator);
+    void applySigning();
+    void handleSetupSigning(const void* message);
 
     Imu& imu_;
     Link& link_;
@@ -104,6 +109,11 @@ private:
     uint32_t bytesDropped_ = 0;
     float lastExecutionTimeUs_ = 0.0f;
     bool haveSample_ = false;
+    uint32_t rejectedSignatures_ = 0;
+    uint64_t signingBaseUs_ = 0;  // device time when the signing timestamp was last set
+    // MAVLink's signing state for our channel (mavlink_signing_t / _streams_t, kept opaque here).
+    alignas(8) uint8_t signingState_[64];
+    alignas(8) uint8_t signingStreams_[256];
 };
 
 }  // namespace strapdown

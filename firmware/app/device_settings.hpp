@@ -15,6 +15,10 @@ struct DeviceSettings {
     MultiplicativeKalmanFilterParameters mekf;
     AquaKalmanFilterParameters aquaKf;
     SensorCalibration calibration{};
+    // MAVLink 2 signing: set over USB serial only (SETUP_SIGNING), kept with the settings.
+    uint8_t signingEnabled = 0;
+    uint8_t signingKey[32] = {};
+    uint64_t signingTimestamp = 0;  // 10 µs units since 2015-01-01, as MAVLink counts
 };
 
 }  // namespace strapdown

@@ -160,6 +160,7 @@ int main(int argc, char** argv) {
     DeviceConfig config;
     config.systemId = o.systemId;
     config.nominalSamplePeriod = float(1.0 / o.rate);
+    config.linkIsUsbSerial = o.pty;  // the pty stands for the board's USB port
     config.defaults.estimator = uint8_t(o.estimator);
     config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
     config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);

@@ -35,9 +35,9 @@ target_include_directories(strapdown_mavlink SYSTEM INTERFACE "${MAVLINK_GENERAT
 add_dependencies(strapdown_mavlink strapdown_mavlink_generated)
 
 # The protocol edge of the firmware: conventions converted, messages packed.
-add_library(strapdown_protocol STATIC telemetry_frames.cpp)
+add_library(strapdown_protocol STATIC telemetry_frames.cpp mavlink_state.cpp)
 target_include_directories(strapdown_protocol PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
-target_link_libraries(strapdown_protocol PUBLIC strapdown_core PRIVATE strapdown_mavlink)
+target_link_libraries(strapdown_protocol PUBLIC strapdown_core strapdown_mavlink)
 set_target_properties(strapdown_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(strapdown_protocol PRIVATE EIGEN_NO_MALLOC)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -1,6 +1,6 @@
 #include "protocol/telemetry_frames.hpp"
 
-#include <strapdown/mavlink.h>
+#include "protocol/mavlink.hpp"
 
 #include "protocol/frame_conventions.hpp"
 
@@ -74,14 +74,15 @@ size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const in
 }
 
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
-                                  uint8_t* buffer, size_t capacity) const {
+                                  uint32_t rejectedFrames, uint8_t* buffer, size_t capacity) const {
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
     if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
     const uint32_t health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
     mavlink_message_t message;
     mavlink_msg_sys_status_pack_chan(systemId_, componentId_, channel_, &message, present, present, health, loadPerMille,
                                      0, -1, -1, static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10),
-                                     0, 0, 0, 0, 0, 0, 0, 0);
+                                     static_cast<uint16_t>(rejectedFrames > 65535 ? 65535 : rejectedFrames), 0, 0, 0, 0, 0, 0,
+                                     0);
     return finish(message, buffer, capacity);
 }
 

@@ -40,8 +40,9 @@ public:
     size_t rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                   uint8_t* buffer, size_t capacity) const;
     // SYS_STATUS: load in per mille of the loop's time budget; IMU health.
-    size_t sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille, uint8_t* buffer,
-                     size_t capacity) const;
+    // errors_comm carries the count of frames refused for their signature.
+    size_t sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
+                     uint32_t rejectedFrames, uint8_t* buffer, size_t capacity) const;
     size_t commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
                       uint8_t* buffer, size_t capacity) const;
     size_t timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const;

@@ -160,11 +160,50 @@ def _link_opener(args: argparse.Namespace):
     return (lambda on_bytes: UdpLink(host, number, on_bytes).start()), f"UDP {host}:{number}"
 
 
+def _signing_key(args: argparse.Namespace):
+    from .signing import key_file_path, load_key
+
+    path = key_file_path(getattr(args, "key_file", None))
+    return load_key(path) if path is not None else None
+
+
 def _open_client(args: argparse.Namespace):
     from .device_client import DeviceClient
 
+    key = _signing_key(args)
     open_link, description = _link_opener(args)
-    return DeviceClient(open_link, description)
+    return DeviceClient(open_link, description + (", signed" if key else ""), signing_key=key)
+
+
+def _cmd_signing(args: argparse.Namespace) -> int:
+    import time
+
+    from .signing import generate_key, key_file_path, load_key, signing_timestamp
+
+    if not args.serial:
+        raise StrapdownError("the signing key is set over USB serial only", "use --serial PORT")
+    if args.action == "setup":
+        path = key_file_path(args.key_file)
+        if path is None:
+            raise StrapdownError("say where the key is", "--key-file PATH (add --generate to create it)")
+        key = generate_key(path) if args.generate else load_key(path)
+    else:
+        key = bytes(32)  # all zeros: signing off
+    args.key_file = None  # the device is not signing yet: talk to it unsigned
+    client = _open_client(args)
+    try:
+        system = client.wait_for_device(args.timeout)
+        client.setup_signing(system, key, signing_timestamp())
+        answer = client.wait_for(lambda m: m.get_type() == "STATUSTEXT" and "sign" in m.text, 3.0)
+        if answer is None:
+            raise StrapdownError("the device did not confirm the signing setup", "is its firmware recent?")
+        if "refused" in answer.text or "NOT" in answer.text:
+            raise StrapdownError(f"the device says: {answer.text}")
+        print(f"device: {answer.text}")
+        time.sleep(0.1)
+    finally:
+        client.close()
+    return 0
 
 
 def _cmd_params(args: argparse.Namespace) -> int:
@@ -312,6 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
     params.add_argument("name", nargs="?")
     params.add_argument("value", nargs="?")
     params.add_argument("--tcp", metavar="HOST:PORT", help="a board's TCP server")
+    params.add_argument("--key-file", metavar="PATH", help="sign with this MAVLink 2 key (also $STRAPDOWN_KEY_FILE)")
     params.add_argument("--serial", metavar="PORT[:BAUD]", help="a serial port (default 921600 baud)")
     params.add_argument("--udp", metavar="[HOST:]PORT", help="listen there for the device (e.g. 14550)")
     params.add_argument("--timeout", type=float, default=5.0, metavar="S", help="how long to wait for the device")
@@ -319,6 +359,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     monitor = commands.add_parser("monitor", help="live text: attitude, rates and link health, once a second")
     monitor.add_argument("--tcp", metavar="HOST:PORT", help="a board's TCP server")
+    monitor.add_argument("--key-file", metavar="PATH", help="sign with this MAVLink 2 key (also $STRAPDOWN_KEY_FILE)")
     monitor.add_argument("--serial", metavar="PORT[:BAUD]")
     monitor.add_argument("--udp", metavar="[HOST:]PORT")
     monitor.add_argument("--duration", type=float, default=0.0, metavar="S")
@@ -330,6 +371,14 @@ def build_parser() -> argparse.ArgumentParser:
     replay.add_argument("--udp", default="127.0.0.1:14550", metavar="HOST:PORT", help="where to (default 127.0.0.1:14550)")
     replay.add_argument("--speed", type=float, default=1.0, help="1 = real time")
     replay.set_defaults(handler=_cmd_replay)
+
+    signing = commands.add_parser("signing", help="MAVLink 2 signing: set the key on the device (USB serial only)")
+    signing.add_argument("action", choices=["setup", "disable"])
+    signing.add_argument("--serial", metavar="PORT[:BAUD]", help="the board's USB serial port")
+    signing.add_argument("--key-file", metavar="PATH", help="64 hex digits; also $STRAPDOWN_KEY_FILE")
+    signing.add_argument("--generate", action="store_true", help="create a new random key file (mode 0600)")
+    signing.add_argument("--timeout", type=float, default=5.0, metavar="S")
+    signing.set_defaults(handler=_cmd_signing, udp=None, tcp=None)
 
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")

@@ -15,10 +15,13 @@ from .protocol.session import Session
 class DeviceClient:
     SYSTEM_ID, COMPONENT_ID = 255, 190  # a ground station's ids
 
-    def __init__(self, open_link: Callable[[Callable[[bytes, float], None]], object], describe: str):
+    def __init__(self, open_link: Callable[[Callable[[bytes, float], None]], object], describe: str,
+                 signing_key: Optional[bytes] = None):
         self.describe = describe
-        self.session = Session(on_message=self._on_message)
-        self._mav = dialect().MAVLink(None, srcSystem=self.SYSTEM_ID, srcComponent=self.COMPONENT_ID)
+        self.signing = signing_key is not None
+        self.session = Session(on_message=self._on_message, signing_key=signing_key)
+        self._mav = self.session.encoder if signing_key is not None else dialect().MAVLink(
+            None, srcSystem=self.SYSTEM_ID, srcComponent=self.COMPONENT_ID)
         self._cond = threading.Condition()
         self._inbox: List[object] = []
         self.latency_s: Optional[float] = None
@@ -42,6 +45,12 @@ class DeviceClient:
     def send(self, msg) -> None:
         if not self.link.send(msg.pack(self._mav)):
             raise StrapdownError(f"no device has spoken on {self.describe} yet", "is it on and sending here?")
+
+    def _unanswered(self, what: str, hint: str) -> StrapdownError:
+        if self.session.signed_messages and not self.signing:
+            return StrapdownError(f"no answer to {what}: the device signs its messages and ignores unsigned requests",
+                                  "give its key with --key-file PATH (or $STRAPDOWN_KEY_FILE)")
+        return StrapdownError(f"no answer to {what}", hint)
 
     def wait_for(self, match: Callable[[object], bool], timeout: float):
         end = time.monotonic() + timeout
@@ -82,7 +91,9 @@ class DeviceClient:
                 break
             values[msg.param_id] = (msg.param_value, msg.param_type, msg.param_index)
             count = msg.param_count
-        if count is None or len(values) < count:
+        if count is None:
+            raise self._unanswered("the parameter list request", "the link may be losing frames; try again")
+        if len(values) < count:
             raise StrapdownError(f"the parameter list from {self.describe} came incomplete ({len(values)} of {count})",
                                  "the link may be losing frames; try again")
         return values
@@ -91,6 +102,8 @@ class DeviceClient:
         self.send(self._mav.param_request_read_encode(system, 0, name.encode(), -1))
         msg = self.wait_for(lambda m: m.get_type() == "PARAM_VALUE" and m.param_id == name, timeout)
         if msg is None:
+            if self.session.signed_messages and not self.signing:
+                raise self._unanswered(f"reading {name}", "")
             raise StrapdownError(f"no parameter {name!r} on the device", "`strapdown params list` shows them all")
         return msg
 
@@ -107,17 +120,20 @@ class DeviceClient:
         self.send(self._mav.param_set_encode(system, 0, name.encode(), float(value), current.param_type))
         echo = self.wait_for(match, timeout)
         if echo is None:
-            raise StrapdownError(f"no answer to setting {name}", "the link may be losing frames; try again")
+            raise self._unanswered(f"setting {name}", "the link may be losing frames; try again")
         if abs(echo.param_value - float(value)) > 1e-6 * max(1.0, abs(float(value))):
             reason = next((t for t in texts if name in t), "refused")
             raise StrapdownError(f"the device refused {name}={value:g}: {reason}", f"{name} is still {echo.param_value:g}")
         return echo
 
+    def setup_signing(self, system: int, key: bytes, initial_timestamp: int) -> None:
+        self.send(self._mav.setup_signing_encode(system, 0, key, initial_timestamp))
+
     def command(self, system: int, command: int, param1: float = 0.0, timeout: float = 3.0):
         self.send(self._mav.command_long_encode(system, 0, command, 0, param1, 0, 0, 0, 0, 0, 0))
         ack = self.wait_for(lambda m: m.get_type() == "COMMAND_ACK" and m.command == command, timeout)
         if ack is None:
-            raise StrapdownError(f"no answer to command {command}", "the link may be losing frames; try again")
+            raise self._unanswered(f"command {command}", "the link may be losing frames; try again")
         return ack
 
     def close(self) -> None:

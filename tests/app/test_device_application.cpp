@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include <strapdown/mavlink.h>
+#include "protocol/mavlink.hpp"
 
 #include <cstring>
 #include <random>
@@ -92,6 +92,20 @@ TEST_CASE("the application streams its defaults: heartbeat 1 Hz, attitude and IM
         CHECK(std::abs(att.roll) < 0.01f);
         CHECK(std::abs(att.yaw) < 0.05f);
     }
+}
+
+TEST_CASE("every frame the application sends, whichever code packed it, takes the next sequence number") {
+    Rig rig;
+    mavlink_message_t read;
+    mavlink_msg_param_request_read_pack_chan(255, 190, kHostChannel, &read, 1, 1, ParamId("MEKF_GYR_NOISE").text, -1);
+    for (int i = 0; i < 20; ++i) {  // PARAM_VALUEs and STATUSTEXT come from another file than the streams
+        hostSends(rig.link, read);
+        run(rig.app, rig.clock, rig.clock.now + 20000);
+    }
+    const auto messages = received(rig.link);
+    REQUIRE(messages.size() > 100);
+    CHECK(count(messages, MAVLINK_MSG_ID_PARAM_VALUE) == 20);
+    for (size_t i = 1; i < messages.size(); ++i) CHECK(uint8_t(messages[i].seq) == uint8_t(messages[i - 1].seq + 1));
 }
 
 TEST_CASE("SET_MESSAGE_INTERVAL starts a stream at the asked rate and is acknowledged") {

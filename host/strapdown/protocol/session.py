@@ -49,10 +49,20 @@ class DeviceState:
 class Session:
     """Feeds bytes, returns decoded messages; keeps per-device state and link statistics."""
 
-    def __init__(self, on_message: Optional[Callable[[object], None]] = None):
+    def __init__(self, on_message: Optional[Callable[[object], None]] = None, signing_key: Optional[bytes] = None):
         d = dialect()
         self._mav = d.MAVLink(None, srcSystem=255, srcComponent=190)
         self._mav.robust_parsing = True
+        self.signed_messages = 0  # how many arrived with a valid signature
+        if signing_key is not None:
+            # Verify what arrives (unsigned frames are then refused and counted as bad) and sign
+            # what this session's encoder packs.
+            from ..signing import signing_timestamp
+
+            self._mav.signing.secret_key = signing_key
+            self._mav.signing.sign_outgoing = True
+            self._mav.signing.link_id = 0
+            self._mav.signing.timestamp = signing_timestamp()
         self._bad_type = d.MAVLink_bad_data
         self._last_seq: Dict[Tuple[int, int], int] = {}
         self.devices: Dict[int, DeviceState] = {}
@@ -72,6 +82,8 @@ class Session:
                 self.stats.bad_frames += 1
                 continue
             self._track_sequence(msg)
+            if msg.get_header().incompat_flags & 0x01:  # MAVLINK_IFLAG_SIGNED
+                self.signed_messages += 1
             device = self.devices.setdefault(msg.get_srcSystem(), DeviceState(msg.get_srcSystem()))
             device.last[msg.get_type()] = msg
             device.last_seen = now
@@ -83,6 +95,11 @@ class Session:
         self.stats.messages += len(good)
         self.stats.note(now, len(data), len(good))
         return good
+
+    @property
+    def encoder(self):
+        """The pymavlink MAVLink object to pack outgoing messages with (signed when a key is set)."""
+        return self._mav
 
     def _track_sequence(self, msg) -> None:
         key = (msg.get_srcSystem(), msg.get_srcComponent())
