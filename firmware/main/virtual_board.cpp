@@ -12,6 +12,7 @@
 #include "platform/posix/file_storage.hpp"
 #include "platform/posix/posix_clock.hpp"
 #include "platform/posix/pty_link.hpp"
+#include "platform/posix/replay_imu.hpp"
 #include "platform/posix/tcp_link.hpp"
 #include "platform/posix/simulated_imu.hpp"
 #include "platform/posix/udp_link.hpp"
@@ -38,6 +39,8 @@ struct Options {
     std::string storage;  // settings file; empty: in memory
     bool pty = false;     // a pseudo-terminal instead of UDP
     int tcpPort = -1;     // a TCP server instead of UDP (0: any free port)
+    bool distort = false;     // add the simulator's known sensor errors (for calibration)
+    std::string replay;       // raw-count CSV to replay instead of the simulation
     std::string ptyLink;  // fixed name for the pty (a symlink)
 };
 
@@ -47,7 +50,7 @@ int usage(const char* message) {
                  "usage: strapdown-virtual-board [--udp HOST:PORT | --tcp PORT | --pty [--pty-link PATH]] [--listen PORT]\n"
                  "       [--rate HZ] [--duration S]\n"
                  "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
-                 "       [--system-id N] [--storage FILE]\n",
+                 "       [--system-id N] [--storage FILE] [--distort] [--replay-csv FILE]\n",
                  message);
     return 2;
 }
@@ -72,6 +75,8 @@ int main(int argc, char** argv) {
             o.magnetometer = false;
         } else if (a == "--pty") {
             o.pty = true;
+        } else if (a == "--distort") {
+            o.distort = true;
         } else if (!hasValue) {
             return usage(("unknown or incomplete option " + a).c_str());
         } else if (a == "--udp") {
@@ -96,6 +101,8 @@ int main(int argc, char** argv) {
         } else if (a == "--system-id") {
             if (!parseNumber(argv[++i], number) || number < 1 || number > 255) return usage("--system-id wants 1..255");
             o.systemId = uint8_t(number);
+        } else if (a == "--replay-csv") {
+            o.replay = argv[++i];
         } else if (a == "--tcp") {
             if (!parseNumber(argv[++i], number) || number < 0 || number > 65535) return usage("--tcp wants a port");
             o.tcpPort = int(number);
@@ -155,7 +162,19 @@ int main(int argc, char** argv) {
     simulation.seed = o.seed;
     simulation.motion = o.motion;
     simulation.magnetometer = o.magnetometer;
-    SimulatedImu imu(simulation, clock);
+    simulation.distort = o.distort;
+    SimulatedImu simulated(simulation, clock);
+    std::unique_ptr<ReplayImu> replay;
+    if (!o.replay.empty()) {
+        replay.reset(new ReplayImu(o.replay, clock));
+        if (!replay->ok()) {
+            std::fprintf(stderr, "virtual-board: %s\n", replay->error().c_str());
+            return 1;
+        }
+        o.rate = replay->rateHz();  // a replay runs at its recording's rate
+    }
+    Imu& imu = replay ? static_cast<Imu&>(*replay) : static_cast<Imu&>(simulated);
+    const auto nextSampleUs = [&]() { return replay ? replay->nextSampleUs() : simulated.nextSampleUs(); };
 
     DeviceConfig config;
     config.systemId = o.systemId;
@@ -187,7 +206,7 @@ int main(int argc, char** argv) {
         DeviceApplication app(imu, link, clock, config, &storage);
         std::fprintf(stderr, "virtual-board: %s\n", describe(app.settingsLoad()));
         while (!g_stop && !app.rebootRequested()) {
-            const uint64_t next = imu.nextSampleUs();
+            const uint64_t next = nextSampleUs();
             if (next > endUs) {
                 running = false;
                 break;

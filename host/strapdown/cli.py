@@ -85,6 +85,7 @@ def _virtual_board_executable() -> str:
 
 def _cmd_sim(args: argparse.Namespace) -> int:
     import subprocess
+    import tempfile
 
     if args.tcp is not None:
         link = ["--tcp", str(args.tcp)]
@@ -99,10 +100,20 @@ def _cmd_sim(args: argparse.Namespace) -> int:
         command.append("--no-mag")
     if args.storage:
         command += ["--storage", args.storage]
-    try:
-        return subprocess.call(command)
-    except KeyboardInterrupt:
-        return 130
+    if args.distort:
+        command.append("--distort")
+    with tempfile.TemporaryDirectory() as scratch:
+        if args.replay:
+            from .replay_source import write_replay_csv
+
+            rows = f"{scratch}/replay.csv"
+            rate = write_replay_csv(args.replay, rows)
+            print(f"replaying {args.replay} at its own rate, {rate:.4g} Hz", file=sys.stderr)
+            command += ["--replay-csv", rows]
+        try:
+            return subprocess.call(command)
+        except KeyboardInterrupt:
+            return 130
 
 
 def _cmd_record(args: argparse.Namespace) -> int:
@@ -329,6 +340,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="a pseudo-terminal like a USB serial port instead of UDP (optionally a fixed symlink)")
     sim.add_argument("--tcp", type=int, metavar="PORT", help="serve MAVLink on this TCP port instead of UDP")
     sim.add_argument("--storage", metavar="FILE", help="keep the board's saved settings in this file")
+    sim.add_argument("--replay", metavar="FILE", help="replay a recording (BROAD .mat, CSV, .tlog) instead of simulating")
+    sim.add_argument("--distort", action="store_true",
+                     help="add known sensor errors (scale, misalignment, bias, hard and soft iron) for calibration")
     sim.add_argument("--rate", type=float, default=200.0, metavar="HZ", help="estimator rate (default 200)")
     sim.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds of device time")
     sim.add_argument("--fast", action="store_true", help="as fast as possible instead of real time")

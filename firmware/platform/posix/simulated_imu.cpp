@@ -1,6 +1,7 @@
 #include "platform/posix/simulated_imu.hpp"
 
 #include <algorithm>
+#include <Eigen/LU>
 #include <cmath>
 
 namespace strapdown {
@@ -41,11 +42,29 @@ bool SimulatedImu::read(RawImuSample& sample) {
     const Vector3T<double> gyr = omega + settings_.gyroscopeBias + noise(settings_.gyroscopeNoise);
     const Vector3T<double> acc = toBody * kGravity + noise(settings_.accelerometerNoise);
     const Vector3T<double> mag = toBody * kField + noise(settings_.magnetometerNoise);
+    Vector3T<double> accCounts = acc / double(kSimAccelerometerSensitivity);
+    Vector3T<double> magCounts = mag / double(kSimMagnetometerSensitivity);
+    if (settings_.distort) {
+        const SimulatedDistortion d;
+        // Eq. 1 inverted: a = M_d M_FS (raw − b)  ⇒  raw = (M_d M_FS)⁻¹ a + b, M_FS in counts here.
+        Matrix3T<double> md = Matrix3T<double>::Identity();
+        md(0, 1) = d.accelerometerMisalignment[0];
+        md(0, 2) = d.accelerometerMisalignment[1];
+        md(1, 2) = d.accelerometerMisalignment[2];
+        Matrix3T<double> mfs = Matrix3T<double>::Zero();
+        for (int i = 0; i < 3; ++i) mfs(i, i) = d.accelerometerScale[i];
+        accCounts = (md * mfs).inverse() * accCounts + Vector3T<double>(d.accelerometerBias[0], d.accelerometerBias[1],
+                                                                            d.accelerometerBias[2]);
+        // Eq. 2 inverted: m = S⁻¹ (raw − b)  ⇒  raw = S m + b, with the hard iron as b.
+        const Matrix3T<double> soft = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d.softIron);
+        magCounts = (soft * (mag + Vector3T<double>(d.hardIron[0], d.hardIron[1], d.hardIron[2]))) /
+                    double(kSimMagnetometerSensitivity);
+    }
     sample.timeUsec = nextUs_;
     for (int i = 0; i < 3; ++i) {
         sample.gyroscope[i] = toCounts(gyr(i), kSimGyroscopeSensitivity);
-        sample.accelerometer[i] = toCounts(acc(i), kSimAccelerometerSensitivity);
-        sample.magnetometer[i] = settings_.magnetometer ? toCounts(mag(i), kSimMagnetometerSensitivity) : int16_t(0);
+        sample.accelerometer[i] = toCounts(accCounts(i), 1.0);
+        sample.magnetometer[i] = settings_.magnetometer ? toCounts(magCounts(i), 1.0) : int16_t(0);
     }
     sample.hasMagnetometer = settings_.magnetometer;
     nextUs_ += periodUs_;

@@ -13,6 +13,16 @@ namespace strapdown {
 
 enum class Motion { Tumble, Still, Turn };
 
+// Sensor errors the simulator can add to its raw counts, for calibration to find (seed eqs. 1-2).
+// raw_acc = (M_d M_FS)⁻¹ a + b_acc; raw_mag = S (m + h_iron) / 0.15 µT; values fixed and known.
+struct SimulatedDistortion {
+    double accelerometerScale[3] = {1.02, 0.985, 1.01};           // × nominal sensitivity
+    double accelerometerMisalignment[3] = {0.01, -0.008, 0.012};  // rad: xy, xz, yz
+    double accelerometerBias[3] = {40.0, -25.0, 60.0};            // counts
+    double hardIron[3] = {30.0, -20.0, 15.0};                     // µT
+    double softIron[9] = {1.08, 0.03, -0.02, 0.03, 0.94, 0.01, -0.02, 0.01, 1.02};  // symmetric
+};
+
 struct SimulationSettings {
     double rateHz = 200.0;
     uint32_t seed = 1;
@@ -22,6 +32,7 @@ struct SimulationSettings {
     double accelerometerNoise = 0.05;  // m/s²
     double magnetometerNoise = 0.5;  // µT
     Vector3T<double> gyroscopeBias = Vector3T<double>(0.005, -0.003, 0.004);  // rad/s
+    bool distort = false;  // add SimulatedDistortion to the raw counts
 };
 
 constexpr float kSimAccelerometerSensitivity = 9.80665f / 4096.0f;  // (m/s²)/LSB, ±8 g
