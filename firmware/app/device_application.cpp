@@ -89,6 +89,13 @@ void DeviceApplication::handleSetupSigning(const void* raw) {
 }
 
 void DeviceApplication::applySettings(uint8_t previousEstimator) {
+    for (size_t i = 0; i < kStreamCount; ++i) {
+        const int64_t interval = settings_.streamIntervalUs[i] < 0.0f ? kOff : int64_t(settings_.streamIntervalUs[i]);
+        if (interval != streams_[i].intervalUs) {
+            streams_[i].intervalUs = interval;
+            streams_[i].nextDueUs = 0;
+        }
+    }
     mekf_.setParameters(settings_.mekf);
     aquaKf_.setParameters(settings_.aquaKf);
     if (settings_.estimator != previousEstimator) {  // the other filter starts afresh from AQUA
@@ -98,10 +105,11 @@ void DeviceApplication::applySettings(uint8_t previousEstimator) {
 }
 
 bool DeviceApplication::setMessageInterval(uint32_t messageId, int64_t intervalUs) {
-    for (Stream& s : streams_) {
-        if (s.messageId == messageId) {
-            s.intervalUs = intervalUs < 0 ? kOff : intervalUs;
-            s.nextDueUs = 0;
+    for (size_t i = 0; i < kStreamCount; ++i) {
+        if (streams_[i].messageId == messageId) {
+            streams_[i].intervalUs = intervalUs < 0 ? kOff : intervalUs;
+            streams_[i].nextDueUs = 0;
+            settings_.streamIntervalUs[i] = float(streams_[i].intervalUs);
             return true;
         }
     }

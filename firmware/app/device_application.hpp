@@ -32,18 +32,6 @@ struct DeviceConfig {
     DeviceSettings defaults;
 };
 
-// The streams the application publishes, in the order of StreamId.
-enum StreamId : uint8_t {
-    kStreamHeartbeat = 0,
-    kStreamSysStatus,
-    kStreamAttitudeQuaternion,
-    kStreamAttitude,
-    kStreamHighresImu,
-    kStreamRawImu,
-    kStreamEstimatorStatus,
-    kStreamCount
-};
-
 class DeviceApplication {
 public:
     // `storage` may be null (no persistence). Stored settings, if valid, replace the defaults.
@@ -53,8 +41,9 @@ public:
     // one and publishes what is due. Returns true when a sample was processed.
     bool step();
 
-    // Stream control (what MAV_CMD_SET_MESSAGE_INTERVAL does): interval in µs, 0 = every
-    // estimator step, negative = off. Returns false for a message id that is not a stream.
+    // Stream control (what MAV_CMD_SET_MESSAGE_INTERVAL does, and the SR_* parameters): interval
+    // in µs, 0 = every estimator step, negative = off. Returns false for a message id that is not a
+    // stream. The interval is a setting: `save` keeps it.
     bool setMessageInterval(uint32_t messageId, int64_t intervalUs);
 
     const DeviceSettings& settings() const { return settings_; }

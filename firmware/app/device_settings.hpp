@@ -10,11 +10,29 @@
 
 namespace strapdown {
 
+// The streams the application publishes; their intervals are settings (SR_* parameters).
+enum StreamId : uint8_t {
+    kStreamHeartbeat = 0,
+    kStreamSysStatus,
+    kStreamAttitudeQuaternion,
+    kStreamAttitude,
+    kStreamHighresImu,
+    kStreamRawImu,
+    kStreamEstimatorStatus,
+    kStreamCount
+};
+
 struct DeviceSettings {
     uint8_t estimator = 0;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
     MultiplicativeKalmanFilterParameters mekf;
     AquaKalmanFilterParameters aquaKf;
     SensorCalibration calibration{};
+    // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
+    float sampleRateHz = 200.0f;  // the platform's IMU rate, applied at boot
+    float streamIntervalUs[kStreamCount] = {1e6f, 1e6f, 0.0f, 0.0f, 0.0f, -1.0f, 1e5f};
+    // Links, applied at boot by platforms that have them.
+    uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
+    uint32_t serialBaud = 921600;  // USB serial
     // MAVLink 2 signing: set over USB serial only (SETUP_SIGNING), kept with the settings.
     uint8_t signingEnabled = 0;
     uint8_t signingKey[32] = {};

@@ -50,6 +50,18 @@ const ParameterInfo kParameters[] = {
     SD_VECTOR("CAL_MAG_B", calibration.magnetometer.bias, -32768.0f, 32767.0f),
     SD_MATRIX("CAL_GYR_SCL", calibration.gyroscope.scale, -1.0f, 1.0f),
     SD_VECTOR("CAL_GYR_B", calibration.gyroscope.bias, -32768.0f, 32767.0f),
+    // Sampling and streams (µs between frames; 0 every estimator step; −1 off).
+    SD_FLOAT("SD_RATE_HZ", sampleRateHz, 1.0f, 5000.0f),
+    SD_FLOAT("SR_HEARTBEAT", streamIntervalUs[kStreamHeartbeat], -1.0f, 1e7f),
+    SD_FLOAT("SR_SYS_STATUS", streamIntervalUs[kStreamSysStatus], -1.0f, 1e7f),
+    SD_FLOAT("SR_ATT_QUAT", streamIntervalUs[kStreamAttitudeQuaternion], -1.0f, 1e7f),
+    SD_FLOAT("SR_ATTITUDE", streamIntervalUs[kStreamAttitude], -1.0f, 1e7f),
+    SD_FLOAT("SR_HIGHRES_IMU", streamIntervalUs[kStreamHighresImu], -1.0f, 1e7f),
+    SD_FLOAT("SR_RAW_IMU", streamIntervalUs[kStreamRawImu], -1.0f, 1e7f),
+    SD_FLOAT("SR_EST_STATUS", streamIntervalUs[kStreamEstimatorStatus], -1.0f, 1e7f),
+    // Links.
+    {"LNK_UDP_PORT", ParameterType::Uint16, uint16_t(offsetof(DeviceSettings, udpPort)), 1.0f, 65535.0f},
+    {"LNK_BAUD", ParameterType::Uint32, uint16_t(offsetof(DeviceSettings, serialBaud)), 9600.0f, 4000000.0f},
 };
 
 #undef SD_FLOAT
@@ -70,17 +82,38 @@ int findParameter(const char* name) {
     return -1;
 }
 
-uint8_t mavParameterType(ParameterType type) { return type == ParameterType::Real32 ? 9 : 1; }
+uint8_t mavParameterType(ParameterType type) {
+    switch (type) {
+        case ParameterType::Real32: return 9;
+        case ParameterType::Uint16: return 3;
+        case ParameterType::Uint32: return 5;
+        case ParameterType::Uint8:
+        default: return 1;
+    }
+}
 
 float getParameter(const DeviceSettings& settings, size_t index) {
     const ParameterInfo& p = parameterInfo(index);
     const uint8_t* base = reinterpret_cast<const uint8_t*>(&settings) + p.offset;
-    if (p.type == ParameterType::Real32) {
-        float v;
-        std::memcpy(&v, base, sizeof v);
-        return v;
+    switch (p.type) {
+        case ParameterType::Real32: {
+            float v;
+            std::memcpy(&v, base, sizeof v);
+            return v;
+        }
+        case ParameterType::Uint16: {
+            uint16_t v;
+            std::memcpy(&v, base, sizeof v);
+            return float(v);
+        }
+        case ParameterType::Uint32: {
+            uint32_t v;
+            std::memcpy(&v, base, sizeof v);
+            return float(v);
+        }
+        case ParameterType::Uint8:
+        default: return float(*base);
     }
-    return float(*base);
 }
 
 ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType) {
@@ -92,8 +125,16 @@ ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, u
     uint8_t* base = reinterpret_cast<uint8_t*>(&settings) + p.offset;
     if (p.type == ParameterType::Real32) {
         std::memcpy(base, &value, sizeof value);
+        return ParameterSet::Ok;
+    }
+    if (value != std::floor(value)) return ParameterSet::NotInteger;
+    if (p.type == ParameterType::Uint16) {
+        const uint16_t v = uint16_t(value);
+        std::memcpy(base, &v, sizeof v);
+    } else if (p.type == ParameterType::Uint32) {
+        const uint32_t v = uint32_t(value);
+        std::memcpy(base, &v, sizeof v);
     } else {
-        if (value != std::floor(value)) return ParameterSet::NotInteger;
         *base = uint8_t(value);  // bool members are one byte holding 0 or 1
     }
     return ParameterSet::Ok;

@@ -11,7 +11,7 @@
 
 namespace strapdown {
 
-enum class ParameterType : uint8_t { Real32, Uint8 };  // MAV_PARAM_TYPE_REAL32 / MAV_PARAM_TYPE_UINT8
+enum class ParameterType : uint8_t { Real32, Uint8, Uint16, Uint32 };  // MAV_PARAM_TYPE_REAL32 / UINT8 / UINT16 / UINT32
 
 struct ParameterInfo {
     const char* name;

@@ -41,6 +41,8 @@ struct Options {
     int tcpPort = -1;     // a TCP server instead of UDP (0: any free port)
     bool distort = false;     // add the simulator's known sensor errors (for calibration)
     std::string replay;       // raw-count CSV to replay instead of the simulation
+    bool rateGiven = false;   // otherwise the stored SD_RATE_HZ
+    bool portGiven = false;   // otherwise the stored LNK_UDP_PORT
     std::string ptyLink;  // fixed name for the pty (a symlink)
 };
 
@@ -86,12 +88,14 @@ int main(int argc, char** argv) {
                 return usage("--udp wants HOST:PORT, e.g. 127.0.0.1:14550");
             o.host = v.substr(0, colon);
             o.port = uint16_t(number);
+            o.portGiven = true;
         } else if (a == "--listen") {
             if (!parseNumber(argv[++i], number) || number < 0 || number > 65535) return usage("--listen wants a port");
             o.listenPort = uint16_t(number);
         } else if (a == "--rate") {
             if (!parseNumber(argv[++i], number) || number < 1 || number > 5000) return usage("--rate wants 1..5000 Hz");
             o.rate = number;
+            o.rateGiven = true;
         } else if (a == "--duration") {
             if (!parseNumber(argv[++i], number) || number < 0) return usage("--duration wants seconds ≥ 0");
             o.duration = number;
@@ -129,6 +133,16 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+
+    // Settings the board applies at boot (the sample rate, its UDP port), unless given here.
+    FileStorage storage(o.storage);
+    {
+        DeviceSettings stored;
+        if (loadSettings(&storage, stored) == SettingsLoad::Loaded) {
+            if (!o.rateGiven) o.rate = stored.sampleRateHz;
+            if (!o.portGiven) o.port = stored.udpPort;
+        }
+    }
 
     // Only the chosen link is opened (a UDP socket binds a port, a pty creates a device).
     const bool tcp = o.tcpPort >= 0;
@@ -184,7 +198,7 @@ int main(int argc, char** argv) {
     config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
     config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
     config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
-    FileStorage storage(o.storage);
+    config.defaults.sampleRateHz = float(o.rate);
 
     if (tcp) {
         std::fprintf(stderr, "virtual-board: MAVLink on TCP port %u, %g Hz%s\n", unsigned(tcpServer->port()), o.rate,

@@ -161,3 +161,27 @@ def test_params_cli_round_trip_and_refusal(tmp_path):
     silent = subprocess.run([sys.executable, "-m", "strapdown", "params", "list", "--udp", f"127.0.0.1:{free_udp_port()}",
                              "--timeout", "0.5"], capture_output=True, text=True, timeout=60)
     assert silent.returncode == 2 and "no device on UDP" in silent.stderr
+
+
+def test_stream_rates_sample_rate_and_link_settings_are_parameters_too(tmp_path):
+    storage = tmp_path / "settings.bin"
+    b = Board(storage)
+    try:
+        assert b.wait("RAW_IMU", timeout=0.5) is None  # off by default
+        assert b.set("SR_RAW_IMU", 10000.0).param_value == pytest.approx(10000.0)  # 100 Hz
+        raw = [b.wait("RAW_IMU") for _ in range(5)]
+        assert all(r is not None for r in raw)
+        assert raw[-1].time_usec - raw[-2].time_usec == pytest.approx(10000, abs=5000)
+        assert b.set("SD_RATE_HZ", 100.0).param_value == pytest.approx(100.0)
+        assert b.set("LNK_UDP_PORT", 14551.5, mavutil.mavlink.MAV_PARAM_TYPE_UINT16).param_value == 14550
+        assert "not an integer" in b.status_text("LNK_UDP_PORT")
+        assert b.command(mavutil.mavlink.MAV_CMD_PREFLIGHT_STORAGE, 1).result == mavutil.mavlink.MAV_RESULT_ACCEPTED
+    finally:
+        b.close()
+    b = Board(storage)  # the board boots with what was saved: 100 Hz, RAW_IMU on
+    try:
+        highres = [b.wait("HIGHRES_IMU") for _ in range(5)]
+        assert highres[-1].time_usec - highres[-2].time_usec == 10000
+        assert b.wait("RAW_IMU") is not None
+    finally:
+        b.close()
