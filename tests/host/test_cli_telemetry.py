@@ -1,21 +1,15 @@
 """`strapdown monitor` and `strapdown replay`, against the virtual board and our own logs."""
 
-import socket
 import subprocess
 import sys
 import time
 
 import numpy as np
+from boards import free_udp_port, split_frames
 from synthetic import random_attitudes
 
 from strapdown import _core
-from strapdown.protocol.tlog import TlogWriter, frame_length, read_tlog
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from strapdown.protocol.tlog import TlogWriter, read_tlog
 
 
 def cli(*args, **kw):
@@ -43,11 +37,7 @@ def test_replay_sends_the_log_again_frame_for_frame(tmp_path):
     n = 100
     data = _core.encode_attitude_frames(np.arange(n, dtype=np.uint64) * 5000, np.zeros((n, 3)),
                                         random_attitudes(n, seed=9), np.zeros((n, 3)))
-    frames, i = [], 0
-    while i < len(data):
-        length = frame_length(data, i)
-        frames.append(data[i : i + length])
-        i += length
+    frames = split_frames(data)
     log = tmp_path / "in.tlog"
     with TlogWriter(log) as w:
         for k, f in enumerate(frames):

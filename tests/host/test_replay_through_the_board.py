@@ -1,7 +1,6 @@
 """A BROAD trial replayed through the virtual board (raw counts → compensation → MEKF on the
 firmware → MAVLink → host) still tracks the optical reference, and bad replay files are refused."""
 
-import socket
 import subprocess
 import sys
 import time
@@ -18,12 +17,7 @@ from strapdown.protocol.conventions import enu_flu_from_ned_frd
 from strapdown.protocol.session import Session
 from strapdown.protocol.tlog import read_tlog
 from strapdown.replay_source import write_replay_csv
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from boards import free_udp_port
 
 
 def test_the_frame_conversion_is_the_exact_inverse_of_the_firmwares():

@@ -2,25 +2,17 @@
 board's storage; then over UDP, unsigned and replayed requests are refused and counted."""
 
 import os
-import socket
 import stat
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import pytest
 
 from strapdown.signing import load_key
+from boards import BOARD, free_udp_port
 
 mavutil = pytest.importorskip("pymavlink.mavutil")
-BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def wait(conn, kind, timeout=5.0, where=None):

@@ -6,7 +6,6 @@ import socket
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,14 +13,7 @@ import pytest
 from strapdown import _core
 from strapdown.protocol.session import Session
 from strapdown.protocol.tlog import read_tlog
-
-BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+from boards import BOARD, free_udp_port
 
 
 def strapdown(*args, **kw):

@@ -1,21 +1,13 @@
 """The parameter protocol of the device application, against the real virtual board over UDP,
 spoken by pymavlink (what ground stations use): list, validated set, storage, reboot, corruption."""
 
-import socket
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
+from boards import BOARD, free_udp_port
 
 mavutil = pytest.importorskip("pymavlink.mavutil")
-BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
-
-
-def free_udp_port():
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 class Board:

@@ -8,11 +8,10 @@ from __future__ import annotations
 
 import errno
 import os
-import threading
-import time
 from typing import Callable, Optional, Tuple
 
 from ..errors import StrapdownError
+from .reconnecting import ReconnectingLink
 
 DEFAULT_BAUD = 921600
 
@@ -53,70 +52,24 @@ def _explain(port: str, exc: Exception) -> StrapdownError:
     return StrapdownError(f"cannot open {port}: {text}")
 
 
-class SerialLink:
+class SerialLink(ReconnectingLink):
     def __init__(self, port: str, baud: int, on_bytes: Callable[[bytes, float], None],
                  on_state: Optional[Callable[[str], None]] = None):
         self.port, self.baud = port, baud
-        self._on_bytes = on_bytes
-        self._on_state = on_state
         try:
-            self._serial = _open(port, baud)
+            handle = _open(port, baud)
         except Exception as exc:  # pyserial raises SerialException or OSError
             raise _explain(port, exc) from None
-        self.state = "connected"
-        self.reconnects = 0
-        self._lock = threading.Lock()
-        self._stop = threading.Event()
-        self._thread = threading.Thread(target=self._run, name=f"serial-{port}", daemon=True)
+        super().__init__(f"serial-{port}", on_bytes, on_state, handle)
 
-    def start(self) -> "SerialLink":
-        self._thread.start()
-        return self
+    def _connect(self):
+        return _open(self.port, self.baud)
 
-    def _set_state(self, state: str) -> None:
-        if state != self.state:
-            self.state = state
-            if self._on_state is not None:
-                self._on_state(state)
+    def _read(self, handle) -> bytes:
+        return handle.read(4096)
 
-    def _run(self) -> None:
-        while not self._stop.is_set():
-            if self._serial is None:
-                try:
-                    self._serial = _open(self.port, self.baud)
-                    self.reconnects += 1
-                    self._set_state("connected")
-                except Exception:
-                    time.sleep(0.2)
-                    continue
-            try:
-                data = self._serial.read(4096)
-            except Exception:  # the port went away
-                with self._lock:
-                    try:
-                        self._serial.close()
-                    except Exception:
-                        pass
-                    self._serial = None
-                self._set_state("disconnected")
-                continue
-            if data:
-                self._on_bytes(data, time.time())
+    def _write(self, handle, data: bytes) -> None:
+        handle.write(data)
 
-    def send(self, data: bytes) -> bool:
-        with self._lock:
-            if self._serial is None:
-                return False
-            try:
-                self._serial.write(data)
-                return True
-            except Exception:
-                return False
-
-    def close(self) -> None:
-        self._stop.set()
-        self._thread.join(timeout=2)
-        with self._lock:
-            if self._serial is not None:
-                self._serial.close()
-                self._serial = None
+    def _disconnect(self, handle) -> None:
+        handle.close()

@@ -11,8 +11,7 @@ import pytest
 from strapdown.errors import StrapdownError
 from strapdown.links.serial_link import SerialLink, parse_serial_address
 from strapdown.protocol.session import Session
-
-BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
+from boards import BOARD, wait_until
 
 
 def start_board(link_path, duration="30"):
@@ -24,15 +23,6 @@ def start_board(link_path, duration="30"):
         time.sleep(0.05)
     process.kill()
     raise AssertionError("the virtual board did not create its pty")
-
-
-def wait_until(predicate, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
 
 
 def test_parse_serial_address():

@@ -3,9 +3,7 @@ the board goes away and comes back."""
 
 import socket
 import subprocess
-import sys
 import time
-from pathlib import Path
 
 import pytest
 
@@ -13,23 +11,7 @@ from strapdown.errors import StrapdownError
 from strapdown.links.tcp import TcpLink, parse_tcp_address
 from strapdown.links.udp import UdpLink
 from strapdown.protocol.session import Session
-
-BOARD = Path(sys.executable).parent / "strapdown-virtual-board"
-
-
-def free_port(kind):
-    with socket.socket(socket.AF_INET, kind) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def wait_until(predicate, timeout=10.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if predicate():
-            return True
-        time.sleep(0.05)
-    return False
+from boards import BOARD, free_port, wait_until
 
 
 def board(*args):

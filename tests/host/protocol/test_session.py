@@ -1,25 +1,16 @@
 """Stream decoding under bad input: everything good is decoded, everything bad is counted."""
 
 import numpy as np
+from boards import split_frames
 from synthetic import random_attitudes
 
 from strapdown import _core
 from strapdown.protocol.session import Session
-from strapdown.protocol.tlog import frame_length
 
 
 def stream(n=200, seed=0):
     q = random_attitudes(n, seed=seed)
     return _core.encode_attitude_frames(np.arange(n, dtype=np.uint64) * 5000, np.zeros((n, 3)), q, np.zeros((n, 3)))
-
-
-def split_frames(data):
-    frames, i = [], 0
-    while i < len(data):
-        length = frame_length(data, i)
-        frames.append(data[i : i + length])
-        i += length
-    return frames
 
 
 def test_any_chunking_decodes_every_frame():

@@ -4,23 +4,17 @@ import subprocess
 import sys
 
 import numpy as np
-import pytest
+from boards import split_frames
 from synthetic import random_attitudes
 
 from strapdown import _core
 from strapdown.protocol.export import export_csv
-from strapdown.protocol.tlog import TlogWriter, frame_length, read_tlog
+from strapdown.protocol.tlog import TlogWriter, read_tlog
 
 
 def frames(n=50):
-    data = _core.encode_attitude_frames(
-        np.arange(n, dtype=np.uint64) * 5000, np.zeros((n, 3)), random_attitudes(n, seed=3), np.zeros((n, 3)))
-    out, i = [], 0
-    while i < len(data):
-        length = frame_length(data, i)
-        out.append(data[i : i + length])
-        i += length
-    return out
+    return split_frames(_core.encode_attitude_frames(
+        np.arange(n, dtype=np.uint64) * 5000, np.zeros((n, 3)), random_attitudes(n, seed=3), np.zeros((n, 3))))
 
 
 def write_log(path, items):
