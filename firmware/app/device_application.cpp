@@ -36,7 +36,8 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
           {MAVLINK_MSG_ID_ATTITUDE_QUATERNION, kEveryStep, 0},
           {MAVLINK_MSG_ID_ATTITUDE, kEveryStep, 0},
           {MAVLINK_MSG_ID_HIGHRES_IMU, kEveryStep, 0},
-          {MAVLINK_MSG_ID_RAW_IMU, kOff, 0},  // on request, for calibration
+          {MAVLINK_MSG_ID_RAW_IMU, kOff, 0},     // on request, for calibration
+          {MAVLINK_MSG_ID_SCALED_IMU, kOff, 0},  // on request: nominal scale, no calibration
           {MAVLINK_MSG_ID_STRAPDOWN_ESTIMATOR_STATUS, 100000, 0},
       },
       lastOutput_{}, lastRaw_{} {
@@ -212,6 +213,15 @@ bool DeviceApplication::step() {
     if (due(streams_[kStreamRawImu], now, sampled))
         send(frame, frames_.rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
                                    frame, sizeof frame));
+    if (due(streams_[kStreamScaledImu], now, sampled)) {
+        const Vector3T<float> rawAcc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
+        const Vector3T<float> rawGyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
+        const Vector3T<float> rawMag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
+        const SensorCalibration& nominal = config_.defaults.calibration;
+        send(frame, frames_.scaledImu(lastRaw_.timeUsec, compensateAccelerometer<float>(nominal.accelerometer, rawAcc),
+                                      compensateGyroscope<float>(nominal.gyroscope, rawGyr),
+                                      compensateMagnetometer<float>(nominal.magnetometer, rawMag), frame, sizeof frame));
+    }
     if (due(streams_[kStreamEstimatorStatus], now, sampled))
         send(frame, frames_.estimatorStatus(lastOutput_, frame, sizeof frame));
     return sampled;

@@ -18,6 +18,7 @@ enum StreamId : uint8_t {
     kStreamAttitude,
     kStreamHighresImu,
     kStreamRawImu,
+    kStreamScaledImu,
     kStreamEstimatorStatus,
     kStreamCount
 };
@@ -29,7 +30,7 @@ struct DeviceSettings {
     SensorCalibration calibration{};
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
     float sampleRateHz = 200.0f;  // the platform's IMU rate, applied at boot
-    float streamIntervalUs[kStreamCount] = {1e6f, 1e6f, 0.0f, 0.0f, 0.0f, -1.0f, 1e5f};
+    float streamIntervalUs[kStreamCount] = {1e6f, 1e6f, 0.0f, 0.0f, 0.0f, -1.0f, -1.0f, 1e5f};
     // Links, applied at boot by platforms that have them.
     uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
     uint32_t serialBaud = 921600;  // USB serial

@@ -58,6 +58,7 @@ const ParameterInfo kParameters[] = {
     SD_FLOAT("SR_ATTITUDE", streamIntervalUs[kStreamAttitude], -1.0f, 1e7f),
     SD_FLOAT("SR_HIGHRES_IMU", streamIntervalUs[kStreamHighresImu], -1.0f, 1e7f),
     SD_FLOAT("SR_RAW_IMU", streamIntervalUs[kStreamRawImu], -1.0f, 1e7f),
+    SD_FLOAT("SR_SCALED_IMU", streamIntervalUs[kStreamScaledImu], -1.0f, 1e7f),
     SD_FLOAT("SR_EST_STATUS", streamIntervalUs[kStreamEstimatorStatus], -1.0f, 1e7f),
     // Links.
     {"LNK_UDP_PORT", ParameterType::Uint16, uint16_t(offsetof(DeviceSettings, udpPort)), 1.0f, 65535.0f},

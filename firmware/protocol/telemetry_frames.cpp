@@ -73,6 +73,21 @@ size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const in
     return finish(message, buffer, capacity);
 }
 
+size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
+                                  const Vector3T<float>& mag, uint8_t* buffer, size_t capacity) const {
+    const auto clamp16 = [](float v) -> int16_t {
+        const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;  // nearest, not towards zero
+        return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
+    };
+    const float mg = 1000.0f / 9.80665f;  // m/s² → mg
+    mavlink_message_t message;
+    mavlink_msg_scaled_imu_pack_chan(systemId_, componentId_, channel_, &message, static_cast<uint32_t>(timeUsec / 1000u),
+                                     clamp16(acc(0) * mg), clamp16(acc(1) * mg), clamp16(acc(2) * mg),
+                                     clamp16(gyr(0) * 1000.0f), clamp16(gyr(1) * 1000.0f), clamp16(gyr(2) * 1000.0f),
+                                     clamp16(mag(0) * 10.0f), clamp16(mag(1) * 10.0f), clamp16(mag(2) * 10.0f), 0);
+    return finish(message, buffer, capacity);
+}
+
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
                                   uint32_t rejectedFrames, uint8_t* buffer, size_t capacity) const {
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;

@@ -39,6 +39,10 @@ public:
     // Raw counts as RAW_IMU, in the board's own axes (for calibration, which works in those).
     size_t rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                   uint8_t* buffer, size_t capacity) const;
+    // Nominally scaled but uncalibrated sensors (counts × the IMU's nominal sensitivity) as
+    // SCALED_IMU in mg, mrad/s and mgauss, in the board's own axes like RAW_IMU.
+    size_t scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
+                     const Vector3T<float>& mag, uint8_t* buffer, size_t capacity) const;
     // SYS_STATUS: load in per mille of the loop's time budget; IMU health.
     // errors_comm carries the count of frames refused for their signature.
     size_t sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,

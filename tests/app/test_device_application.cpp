@@ -82,6 +82,7 @@ TEST_CASE("the application streams its defaults: heartbeat 1 Hz, attitude and IM
     CHECK(count(messages, MAVLINK_MSG_ID_ATTITUDE_QUATERNION) == 400);  // the first sample initialises
     CHECK(count(messages, MAVLINK_MSG_ID_HIGHRES_IMU) == 400);
     CHECK(count(messages, MAVLINK_MSG_ID_RAW_IMU) == 0);
+    CHECK(count(messages, MAVLINK_MSG_ID_SCALED_IMU) == 0);
     CHECK(count(messages, MAVLINK_MSG_ID_STRAPDOWN_ESTIMATOR_STATUS) == 21);  // 10 Hz, 0 to 2 s
     CHECK(count(messages, MAVLINK_MSG_ID_STATUSTEXT) == 1);                   // "no stored settings"
     // Level and still, board x toward the field's north: NED attitude identity, yaw 0.
@@ -127,6 +128,21 @@ TEST_CASE("SET_MESSAGE_INTERVAL starts a stream at the asked rate and is acknowl
     const size_t raw = count(messages, MAVLINK_MSG_ID_RAW_IMU);
     CHECK(raw >= 49);
     CHECK(raw <= 51);
+    CHECK(count(messages, MAVLINK_MSG_ID_SCALED_IMU) == 0);
+
+    // SCALED_IMU: the still, level board reads 1000 mg up.
+    mavlink_msg_command_long_pack_chan(255, 190, kHostChannel, &command, 1, 1, MAV_CMD_SET_MESSAGE_INTERVAL, 0,
+                                       float(MAVLINK_MSG_ID_SCALED_IMU), 0.0f, 0, 0, 0, 0, 0);
+    hostSends(rig.link, command);
+    run(rig.app, rig.clock, 1100000);
+    bool sawScaled = false;
+    for (const auto& m : received(rig.link)) {
+        if (m.msgid != MAVLINK_MSG_ID_SCALED_IMU) continue;
+        mavlink_scaled_imu_t imu;
+        mavlink_msg_scaled_imu_decode(&m, &imu);
+        sawScaled = imu.zacc == 1000 && imu.xmag == 200;  // 133 counts × 0.15 µT = 19.95 µT ≈ 200 mgauss
+    }
+    CHECK(sawScaled);
 }
 
 TEST_CASE("a refused PARAM_SET keeps the value and says why; a good one applies") {
