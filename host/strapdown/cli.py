@@ -7,6 +7,8 @@ import json
 import sys
 from typing import Dict, List, Optional
 
+import numpy as np
+
 from . import __version__
 from .errors import StrapdownError
 
@@ -317,6 +319,41 @@ def _cmd_replay(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_calibrate_fit(args: argparse.Namespace) -> int:
+    from strapdown_calibration import CalibrationRefused, fit_accelerometer, fit_gyroscope, fit_magnetometer
+    from strapdown_calibration.inputs import InputError, read_calibration_input
+
+    try:
+        data = read_calibration_input(args.file)
+    except InputError as exc:
+        raise StrapdownError(exc.message, exc.hint) from None
+    needed = {"gyro": "gyr", "accel": "acc", "mag": "mag"}[args.sensor]
+    if needed not in data:
+        names = {"gyr": "gx gy gz", "acc": "ax ay az", "mag": "mx my mz"}[needed]
+        raise StrapdownError(f"{args.file} has no {args.sensor} columns", f"the header must name {names}")
+    try:
+        if args.sensor == "gyro":
+            record = fit_gyroscope(data["t"], data["gyr"], data.get("acc"))
+        elif args.sensor == "accel":
+            record = fit_accelerometer(data["t"], data["acc"])
+        else:
+            record = fit_magnetometer(data["mag"], field_ut=args.field_ut)
+    except CalibrationRefused as exc:
+        if args.json:
+            print(json.dumps({"sensor": args.sensor, "accepted": False, "reasons": [exc.reason]}))
+        raise StrapdownError(f"{args.sensor} calibration refused: {exc.reason}") from None
+    if args.json:
+        print(json.dumps(record))
+    else:
+        print(f"{args.sensor}: {record['model']}")
+        for key, value in record["params"].items():
+            print(f"  {key}: {np.array2string(np.asarray(value), precision=6, suppress_small=True)}")
+        for key, value in record["quality"].items():
+            print(f"  quality {key}: {value}")
+        print("  verdict: " + ("ACCEPTED" if record["accepted"] else "REFUSED: " + "; ".join(record["reasons"])))
+    return 0 if record["accepted"] else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -393,6 +430,15 @@ def build_parser() -> argparse.ArgumentParser:
     signing.add_argument("--generate", action="store_true", help="create a new random key file (mode 0600)")
     signing.add_argument("--timeout", type=float, default=5.0, metavar="S")
     signing.set_defaults(handler=_cmd_signing, udp=None, tcp=None)
+
+    calibrate = commands.add_parser("calibrate", help="fit the calibration models (seed eqs. 1-4)")
+    calibrate_actions = calibrate.add_subparsers(dest="calibrate_action", metavar="ACTION")
+    fit = calibrate_actions.add_parser("fit", help="fit a recording (CSV with named columns, or a tlog's RAW_IMU)")
+    fit.add_argument("file", metavar="FILE")
+    fit.add_argument("--sensor", required=True, choices=["gyro", "accel", "mag"])
+    fit.add_argument("--field-ut", type=float, help="local field strength for the magnetometer, µT")
+    fit.add_argument("--json", action="store_true", help="print the calibration record as JSON")
+    fit.set_defaults(handler=_cmd_calibrate_fit)
 
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")
