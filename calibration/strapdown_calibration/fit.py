@@ -56,8 +56,9 @@ def _rate(t: np.ndarray) -> float:
 
 def fit_gyroscope(t, gyr, acc=None, minimum_seconds: float = 2.0) -> Dict:
     """Bias = mean of the longest still stretch. Still: every axis of the gyroscope (and of the
-    accelerometer when given) within 3× its noise floor over 0.25 s windows; refused when no still
-    stretch lasts `minimum_seconds`, or when the stretch drifts (a slow turn is not a bias)."""
+    accelerometer when given) within 3× its noise floor over 0.25 s windows, with white (not
+    smooth) variation; refused when no still stretch lasts `minimum_seconds` or the "still" part is
+    smooth motion, and not accepted when the stretch drifts (a slow turn is not a bias)."""
     t, gyr = np.asarray(t, float), np.asarray(gyr, float)
     acc = None if acc is None else np.asarray(acc, float)
     ok = _finite_rows(t, gyr, acc)
@@ -80,6 +81,15 @@ def fit_gyroscope(t, gyr, acc=None, minimum_seconds: float = 2.0) -> Dict:
     still = gyr[start:end]
     bias = still.mean(axis=0)
     noise = still.std(axis=0)
+    # Without units, a sensor that moves all the time can look like a noisy one at rest; but sensor
+    # noise is nearly white and motion is smooth: a lag-1 autocorrelation above 0.8 is motion.
+    residual = still - bias
+    autocorrelation = np.array([
+        float(np.corrcoef(residual[:-1, i], residual[1:, i])[0, 1]) if noise[i] > 0 else 0.0 for i in range(3)])
+    if np.any(autocorrelation > 0.8):
+        raise CalibrationRefused(
+            f"the sensor moved: what varies in the stillest {seconds:.1f} s is smooth (lag-1 autocorrelation "
+            f"{autocorrelation.max():.2f} > 0.8), i.e. motion, not noise; keep it still on a table")
     half = len(still) // 2
     drift = np.abs(still[:half].mean(axis=0) - still[half:].mean(axis=0))
     standard_error = noise / np.sqrt(max(half, 1))
@@ -89,6 +99,7 @@ def fit_gyroscope(t, gyr, acc=None, minimum_seconds: float = 2.0) -> Dict:
         reasons.append(f"the still stretch drifts on {axes}: the sensor was turning slowly or warming up; "
                        "wait until it is settled and keep it still")
     quality = {"still_seconds": seconds, "samples": int(len(still)), "noise_std": noise.tolist(),
+               "noise_autocorrelation": autocorrelation.tolist(),
                "bias_standard_error": standard_error.tolist(), "drift": drift.tolist()}
     return _record("gyro", "seed eq. 3: bias = mean of still samples", {"bias": bias.tolist()}, quality, reasons)
 

@@ -116,6 +116,9 @@ def test_gyroscope_bias_from_the_still_stretch_and_refusals():
 
     with pytest.raises(CalibrationRefused, match="the sensor moved: the longest still stretch is"):
         fit_gyroscope(t[: 2 * int(rate)], np.vstack([moving[:300], still[:100]])[: 2 * int(rate)])
-    turning = still + np.linspace(0, 15, len(still))[:, None]  # a slow turn is not a bias
-    record = fit_gyroscope(np.arange(len(turning)) / rate, turning)
+    drifting = still + np.linspace(0, 2, len(still))[:, None]  # warming up: 2 counts in 5 s
+    record = fit_gyroscope(np.arange(len(drifting)) / rate, drifting)
     assert not record["accepted"] and "drifts" in record["reasons"][0]
+    turning = still + np.linspace(0, 15, len(still))[:, None]  # a slow turn is motion, not a bias
+    with pytest.raises(CalibrationRefused, match="smooth"):
+        fit_gyroscope(np.arange(len(turning)) / rate, turning)
