@@ -354,6 +354,51 @@ def _cmd_calibrate_fit(args: argparse.Namespace) -> int:
     return 0 if record["accepted"] else 1
 
 
+def _cmd_calibrate_device(args: argparse.Namespace) -> int:
+    from strapdown_calibration import CalibrationRefused
+    from strapdown_calibration.procedure import (GUIDANCE, capture_raw, fit_captured, parameters_for, progress_for,
+                                                 store_on_device)
+
+    sensor = args.calibrate_action
+    client = _open_client(args)
+    try:
+        system = client.wait_for_device(args.timeout)
+        field = args.field_ut
+        if sensor == "mag" and field is None:
+            # The field in µT from the device's present magnetometer scale (its nominal sensitivity).
+            nominal = np.mean([client.get(system, f"CAL_MAG_SI{i}{i}").param_value for i in range(3)])
+            field = None if nominal <= 0 else -float(nominal)  # negative: radius × nominal, resolved below
+        print(f"{sensor} calibration: {GUIDANCE[sensor]} ({args.seconds:g} s)")
+        data = capture_raw(client, system, args.seconds, progress_for(sensor), print)
+        if field is not None and field < 0:
+            from strapdown_calibration import fit_magnetometer
+
+            radius = fit_magnetometer(data["mag"])["quality"]["field"]
+            field = radius * -field
+            print(f"  local field from the device's nominal scale: {field:.1f} µT (give --field-ut to set it)")
+        try:
+            record = fit_captured(sensor, data, field)
+        except CalibrationRefused as exc:
+            raise StrapdownError(f"{sensor} calibration refused: {exc.reason}") from None
+        for key, value in record["quality"].items():
+            print(f"  quality {key}: {value}")
+        if not record["accepted"]:
+            raise StrapdownError(f"{sensor} calibration not accepted: " + "; ".join(record["reasons"]))
+        values = parameters_for(record)
+        if not args.yes:
+            answer = input(f"store these {len(values)} parameters on the device? [y/N] ").strip().lower()
+            if answer not in ("y", "yes"):
+                print("not stored")
+                return 1
+        store_on_device(client, system, values)
+        print(f"stored on the device and read back: {', '.join(sorted(values))}")
+        if args.json:
+            print(json.dumps(record))
+    finally:
+        client.close()
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="strapdown", description="Strapdown attitude reference: host tools")
     parser.add_argument("--version", action="version", version=f"strapdown {__version__}")
@@ -439,6 +484,18 @@ def build_parser() -> argparse.ArgumentParser:
     fit.add_argument("--field-ut", type=float, help="local field strength for the magnetometer, µT")
     fit.add_argument("--json", action="store_true", help="print the calibration record as JSON")
     fit.set_defaults(handler=_cmd_calibrate_fit)
+    for sensor, seconds in (("gyro", 5.0), ("accel", 60.0), ("mag", 45.0)):
+        c = calibrate_actions.add_parser(sensor, help=f"calibrate the device's {sensor}: capture, fit, store")
+        c.add_argument("--serial", metavar="PORT[:BAUD]")
+        c.add_argument("--udp", metavar="[HOST:]PORT")
+        c.add_argument("--tcp", metavar="HOST:PORT")
+        c.add_argument("--key-file", metavar="PATH", help="MAVLink 2 signing key (also $STRAPDOWN_KEY_FILE)")
+        c.add_argument("--seconds", type=float, default=seconds, help=f"how long to capture (default {seconds:g})")
+        c.add_argument("--field-ut", type=float, help="local field strength, µT (magnetometer)")
+        c.add_argument("--yes", action="store_true", help="store without asking")
+        c.add_argument("--json", action="store_true", help="also print the calibration record as JSON")
+        c.add_argument("--timeout", type=float, default=5.0, metavar="S")
+        c.set_defaults(handler=_cmd_calibrate_device)
 
     export = commands.add_parser("export", help="export a MAVLink .tlog to CSV (one file per message type)")
     export.add_argument("log", metavar="LOG.tlog")
