@@ -23,6 +23,61 @@ bool acceptUnsigned(const mavlink_status_t*, uint32_t messageId) {
     ++g_refusedFrames;
     return false;
 }
+
+// "12.3456" or "-0.000123" style, without printf's float support (absent on small targets).
+size_t formatNumber(char* out, size_t capacity, float value) {
+    char buffer[24];
+    size_t n = 0;
+    if (value < 0) {
+        buffer[n++] = '-';
+        value = -value;
+    }
+    if (!(value < 1e9f)) {
+        const char* big = "huge";
+        while (*big) buffer[n++] = *big++;
+    } else {
+        uint32_t whole = uint32_t(value);
+        uint32_t fraction = uint32_t((value - float(whole)) * 1e6f + 0.5f);
+        if (fraction >= 1000000u) {
+            fraction -= 1000000u;
+            ++whole;
+        }
+        char digits[12];
+        size_t d = 0;
+        do {
+            digits[d++] = char('0' + whole % 10);
+            whole /= 10;
+        } while (whole);
+        while (d) buffer[n++] = digits[--d];
+        if (fraction) {
+            buffer[n++] = '.';
+            char f[6];
+            for (int i = 5; i >= 0; --i) {
+                f[i] = char('0' + fraction % 10);
+                fraction /= 10;
+            }
+            int last = 5;
+            while (last > 0 && f[last] == '0') --last;
+            for (int i = 0; i <= last; ++i) buffer[n++] = f[i];
+        }
+    }
+    const size_t length = n < capacity - 1 ? n : capacity - 1;
+    std::memcpy(out, buffer, length);
+    out[length] = '\0';
+    return length;
+}
+
+void append(char* text, size_t capacity, const char* part) {
+    const size_t used = std::strlen(text);
+    std::strncat(text, part, capacity - used - 1);
+}
+
+void appendNumber(char* text, size_t capacity, float value) {
+    char number[24];
+    formatNumber(number, sizeof number, value);
+    append(text, capacity, number);
+}
+
 }  // namespace
 
 DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
@@ -46,6 +101,42 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     lastMag_.setZero();
     applySettings(settings_.estimator);
     applySigning();
+    if (settings_.gyroBiasAtBoot) startGyroCalibration();
+}
+
+// Seed eq. 3 on the device: the mean of two seconds of raw gyroscope counts, kept only if the board
+// stayed still all along (rest detection on the compensated samples, rest_bias_estimator.hpp).
+constexpr uint64_t kGyroCalibrationUs = 2000000;
+
+void DeviceApplication::startGyroCalibration() {
+    gyroBias_.reset();
+    gyroStillness_.reset();
+    gyroCalibrating_ = true;
+    gyroCalibrationStartUs_ = 0;  // set by the first sample
+}
+
+void DeviceApplication::gyroCalibrationStep(const RawImuSample& raw) {
+    if (gyroCalibrationStartUs_ == 0) gyroCalibrationStartUs_ = raw.timeUsec;
+    gyroBias_.addSample(float(raw.gyroscope[0]), float(raw.gyroscope[1]), float(raw.gyroscope[2]));
+    const float dt = haveSample_ ? float(raw.timeUsec - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
+    gyroStillness_.update(lastGyr_, lastAcc_, dt);
+    if (raw.timeUsec - gyroCalibrationStartUs_ < kGyroCalibrationUs) return;
+    gyroCalibrating_ = false;
+    // Still for (nearly) the whole window: the rest detector needs its minimum time to say so.
+    if (!gyroStillness_.atRest() || gyroStillness_.restTime() < 1.5f) {
+        sendStatusText(MAV_SEVERITY_WARNING, "gyro bias not measured: the board moved (keep it still)");
+        return;
+    }
+    float bias[3];
+    if (!gyroBias_.bias(bias)) return;
+    std::memcpy(settings_.calibration.gyroscope.bias, bias, sizeof bias);
+    char text[51] = "gyro bias measured (save to keep): ";
+    for (int i = 0; i < 3; ++i) {
+        appendNumber(text, sizeof text, bias[i]);
+        if (i < 2) append(text, sizeof text, " ");
+    }
+    sendStatusText(MAV_SEVERITY_INFO, text);
+    for (const char* name : {"CAL_GYR_BX", "CAL_GYR_BY", "CAL_GYR_BZ"}) sendParameter(size_t(findParameter(name)));
 }
 
 void DeviceApplication::applySigning() {
@@ -164,6 +255,7 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     lastOutput_.executionTimeUs = lastExecutionTimeUs_;
     lastOutput_.flags = flags;
     lastOutput_.estimator = settings_.estimator;
+    if (gyroCalibrating_) gyroCalibrationStep(raw);
     lastRaw_ = raw;
     lastSampleUs_ = raw.timeUsec;
     haveSample_ = true;
@@ -243,63 +335,6 @@ void DeviceApplication::handleIncoming() {
     rejectedSignatures_ += g_refusedFrames - refusedBefore;
 }
 
-namespace {
-
-// "12.3456" or "-0.000123" style, without printf's float support (absent on small targets).
-size_t formatNumber(char* out, size_t capacity, float value) {
-    char buffer[24];
-    size_t n = 0;
-    if (value < 0) {
-        buffer[n++] = '-';
-        value = -value;
-    }
-    if (!(value < 1e9f)) {
-        const char* big = "huge";
-        while (*big) buffer[n++] = *big++;
-    } else {
-        uint32_t whole = uint32_t(value);
-        uint32_t fraction = uint32_t((value - float(whole)) * 1e6f + 0.5f);
-        if (fraction >= 1000000u) {
-            fraction -= 1000000u;
-            ++whole;
-        }
-        char digits[12];
-        size_t d = 0;
-        do {
-            digits[d++] = char('0' + whole % 10);
-            whole /= 10;
-        } while (whole);
-        while (d) buffer[n++] = digits[--d];
-        if (fraction) {
-            buffer[n++] = '.';
-            char f[6];
-            for (int i = 5; i >= 0; --i) {
-                f[i] = char('0' + fraction % 10);
-                fraction /= 10;
-            }
-            int last = 5;
-            while (last > 0 && f[last] == '0') --last;
-            for (int i = 0; i <= last; ++i) buffer[n++] = f[i];
-        }
-    }
-    const size_t length = n < capacity - 1 ? n : capacity - 1;
-    std::memcpy(out, buffer, length);
-    out[length] = '\0';
-    return length;
-}
-
-void append(char* text, size_t capacity, const char* part) {
-    const size_t used = std::strlen(text);
-    std::strncat(text, part, capacity - used - 1);
-}
-
-void appendNumber(char* text, size_t capacity, float value) {
-    char number[24];
-    formatNumber(number, sizeof number, value);
-    append(text, capacity, number);
-}
-
-}  // namespace
 
 void DeviceApplication::sendStatusText(uint8_t severity, const char* text) {
     mavlink_message_t message;
@@ -388,6 +423,13 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1) {
                 return MAV_RESULT_ACCEPTED;
             }
             return MAV_RESULT_DENIED;
+        case MAV_CMD_PREFLIGHT_CALIBRATION:
+            if (param1 == 1.0f) {  // gyroscope
+                startGyroCalibration();
+                sendStatusText(MAV_SEVERITY_INFO, "gyro calibration: keep the board still for 2 s");
+                return MAV_RESULT_ACCEPTED;
+            }
+            return MAV_RESULT_UNSUPPORTED;  // accelerometer and magnetometer: fitted on the host
         case MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN:
             if (param1 == 1.0f) {
                 rebootRequested_ = true;

@@ -49,6 +49,7 @@ public:
     const DeviceSettings& settings() const { return settings_; }
     SettingsLoad settingsLoad() const { return settingsLoad_; }
     bool rebootRequested() const { return rebootRequested_; }  // the platform restarts the application
+    bool gyroCalibrating() const { return gyroCalibrating_; }
 
     uint32_t samplesProcessed() const { return samples_; }
     uint32_t bytesDropped() const { return bytesDropped_; }  // the link refused them (congestion)
@@ -74,6 +75,8 @@ private:
     uint8_t handleCommand(uint16_t command, float param1);
     void applySettings(uint8_t previousEstimator);
     void applySigning();
+    void startGyroCalibration();
+    void gyroCalibrationStep(const RawImuSample& raw);
     void handleSetupSigning(const void* message);
 
     Imu& imu_;
@@ -99,6 +102,11 @@ private:
     float lastExecutionTimeUs_ = 0.0f;
     bool haveSample_ = false;
     uint32_t rejectedSignatures_ = 0;
+    // Onboard gyroscope bias (seed eq. 3): at start-up and on MAV_CMD_PREFLIGHT_CALIBRATION.
+    bool gyroCalibrating_ = false;
+    uint64_t gyroCalibrationStartUs_ = 0;
+    GyroBiasEstimator gyroBias_;
+    RestBiasEstimatorT<float> gyroStillness_;
     uint64_t signingBaseUs_ = 0;  // device time when the signing timestamp was last set
     // MAVLink's signing state for our channel (mavlink_signing_t / _streams_t, kept opaque here).
     alignas(8) uint8_t signingState_[64];

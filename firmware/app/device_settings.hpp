@@ -25,6 +25,7 @@ enum StreamId : uint8_t {
 
 struct DeviceSettings {
     uint8_t estimator = 0;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
+    uint8_t gyroBiasAtBoot = 1;  // measure the gyroscope bias at start-up when the board is still
     MultiplicativeKalmanFilterParameters mekf;
     AquaKalmanFilterParameters aquaKf;
     SensorCalibration calibration{};

@@ -20,6 +20,7 @@ namespace {
 
 const ParameterInfo kParameters[] = {
     {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
+    {"SD_GYRO_BOOT", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, gyroBiasAtBoot)), 0.0f, 1.0f},
     // MEKF (multiplicative_kalman_filter.hpp): units as there.
     SD_FLOAT("MEKF_GYR_NOISE", mekf.gyroscopeNoise, 1e-5f, 1.0f),
     SD_FLOAT("MEKF_BIAS_RW", mekf.biasRandomWalk, 0.0f, 0.01f),

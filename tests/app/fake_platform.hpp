@@ -22,12 +22,14 @@ public:
     explicit StillImu(const FakeClock& clock) : clock_(clock) {}
     uint64_t periodUs = 5000;
     uint64_t next = 5000;
+    int16_t turnRate = 0;  // gyroscope z counts added (a turn the accelerometer does not see)
     bool read(RawImuSample& s) override {
         if (clock_.now < next) return false;
         s = {};
         s.timeUsec = next;
         s.accelerometer[2] = 4096;  // 1 g at 4096 LSB/g
         s.gyroscope[0] = 3;
+        s.gyroscope[2] = int16_t(turnRate + (turnRate ? (int(next / periodUs) % 7) * 40 : 0));  // unsteady
         s.magnetometer[0] = 133;  // 20 µT north along the board's x (x points north) at 0.15 µT/LSB
         s.magnetometer[2] = -300;  // 45 µT down
         s.hasMagnetometer = true;

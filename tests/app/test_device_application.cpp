@@ -243,3 +243,35 @@ TEST_CASE("the application allocates nothing while running") {
     }
     CHECK(allocations.count() == 0);
 }
+
+TEST_CASE("the gyroscope bias is measured at start-up when still, and on MAV_CMD_PREFLIGHT_CALIBRATION") {
+    Rig rig;  // the fake IMU is still, its gyroscope reading (3, 0, 0) counts
+    run(rig.app, rig.clock, 2500000);
+    CHECK_FALSE(rig.app.gyroCalibrating());
+    CHECK(rig.app.settings().calibration.gyroscope.bias[0] == doctest::Approx(3.0f));
+    bool told = false;
+    for (const auto& m : received(rig.link)) {
+        if (m.msgid != MAVLINK_MSG_ID_STATUSTEXT) continue;
+        mavlink_statustext_t t;
+        mavlink_msg_statustext_decode(&m, &t);
+        told = told || std::strncmp(t.text, "gyro bias measured (save to keep): 3 0 0", 40) == 0;
+    }
+    CHECK(told);
+
+    // On command, with the board turning: refused, the bias kept.
+    rig.imu.turnRate = 300;  // counts: about 9 °/s
+    mavlink_message_t command;
+    mavlink_msg_command_long_pack_chan(255, 190, kHostChannel, &command, 1, 1, MAV_CMD_PREFLIGHT_CALIBRATION, 0, 1.0f, 0,
+                                       0, 0, 0, 0, 0);
+    hostSends(rig.link, command);
+    run(rig.app, rig.clock, 5500000);
+    bool refused = false;
+    for (const auto& m : received(rig.link)) {
+        if (m.msgid != MAVLINK_MSG_ID_STATUSTEXT) continue;
+        mavlink_statustext_t t;
+        mavlink_msg_statustext_decode(&m, &t);
+        refused = refused || std::strncmp(t.text, "gyro bias not measured: the board moved", 39) == 0;
+    }
+    CHECK(refused);
+    CHECK(rig.app.settings().calibration.gyroscope.bias[0] == doctest::Approx(3.0f));
+}
