@@ -10,7 +10,7 @@ PY        := $(VENV)/bin/python
 NATIVE    := build/native
 APT_PKGS  := cmake g++ make doctest-dev python3-venv
 CORE_SRC  := $(wildcard firmware/*/*) $(wildcard firmware/platform/*/*) $(wildcard host/binding/*) CMakeLists.txt \
-             $(wildcard cmake/*) pyproject.toml $(shell find host/strapdown -name "*.py")
+             $(wildcard cmake/*) pyproject.toml $(shell find host/strapdown calibration -name "*.py")
 
 .PHONY: all setup system-packages python-env test test-native test-python run bench clean
 
