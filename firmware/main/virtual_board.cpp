@@ -51,7 +51,7 @@ int usage(const char* message) {
                  "virtual-board: %s\n"
                  "usage: strapdown-virtual-board [--udp HOST:PORT | --tcp PORT | --pty [--pty-link PATH]] [--listen PORT]\n"
                  "       [--rate HZ] [--duration S]\n"
-                 "       [--fast] [--seed N] [--motion tumble|still|turn] [--no-mag] [--estimator mekf|aqua-kf]\n"
+                 "       [--fast] [--seed N] [--motion tumble|still|turn|poses] [--no-mag] [--estimator mekf|aqua-kf]\n"
                  "       [--system-id N] [--storage FILE] [--distort] [--replay-csv FILE]\n",
                  message);
     return 2;
@@ -120,7 +120,8 @@ int main(int argc, char** argv) {
             if (v == "tumble") o.motion = Motion::Tumble;
             else if (v == "still") o.motion = Motion::Still;
             else if (v == "turn") o.motion = Motion::Turn;
-            else return usage("--motion is tumble, still or turn");
+            else if (v == "poses") o.motion = Motion::Poses;
+            else return usage("--motion is tumble, still, turn or poses");
         } else if (a == "--estimator") {
             const std::string v = argv[++i];
             if (v == "mekf") o.estimator = EstimatorKind::Mekf;

@@ -428,7 +428,8 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--rate", type=float, default=200.0, metavar="HZ", help="estimator rate (default 200)")
     sim.add_argument("--duration", type=float, default=0.0, metavar="S", help="stop after S seconds of device time")
     sim.add_argument("--fast", action="store_true", help="as fast as possible instead of real time")
-    sim.add_argument("--motion", choices=["tumble", "still", "turn"], default="tumble")
+    sim.add_argument("--motion", choices=["tumble", "still", "turn", "poses"], default="tumble",
+                     help="poses: still on each face and on tilted poses, for accelerometer calibration")
     sim.add_argument("--seed", type=int, default=1)
     sim.add_argument("--no-mag", action="store_true", help="an IMU without magnetometer (6D)")
     sim.add_argument("--estimator", choices=["mekf", "aqua-kf"], default="mekf")

@@ -68,6 +68,19 @@ def test_calibrate_store_reboot_read_back_and_the_attitude_gets_better(tmp_path)
         board.terminate()
         board.wait(timeout=10)
     assert out.returncode == 0, out.stderr
+    # Accelerometer: the same board rests on each face and on tilted poses.
+    port = free_udp_port()
+    board = start_board(port, storage, "--distort", "--motion", "poses")
+    try:
+        out = strapdown("calibrate", "accel", "--udp", f"127.0.0.1:{port}", "--seconds", "28", "--yes", "--json")
+    finally:
+        board.terminate()
+        board.wait(timeout=10)
+    assert out.returncode == 0, out.stderr
+    accel = __import__("json").loads(out.stdout.strip().splitlines()[-1])
+    nominal = 9.80665 / 4096
+    assert np.diag(accel["params"]["scale"]) / nominal == pytest.approx([1.02, 0.985, 1.01], rel=0.01)
+    assert accel["params"]["bias"] == pytest.approx([40.0, -25.0, 60.0], abs=0.02 * 4096)  # 2 % of g, in counts
     # Reboot: a new process from the same storage reads the calibration back.
     port = free_udp_port()
     board = start_board(port, storage, "--distort")

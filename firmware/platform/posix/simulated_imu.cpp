@@ -15,13 +15,39 @@ const Vector3T<double> kField(0.0, 20.0, -45.0);  // µT, ENU: a mid-latitude no
 }  // namespace
 
 SimulatedImu::SimulatedImu(const SimulationSettings& settings, const Clock& clock)
-    : settings_(settings), clock_(clock), rng_(settings.seed), q_(quat::fromEulerZYX<double>(0.2, -0.1, 0.5)),
+    : settings_(settings), clock_(clock), rng_(settings.seed),
+      q_(settings.motion == Motion::Poses ? quat::fromEulerZYX<double>(0.0, 0.0, 0.5)  // faces exactly up
+                                          : quat::fromEulerZYX<double>(0.2, -0.1, 0.5)),
       periodUs_(uint64_t(std::llround(1e6 / settings.rateHz))) {
     nextUs_ = periodUs_;
 }
 
+namespace {
+// The Poses motion: quarter turns about x then y visit the six faces, then tilted poses follow.
+struct Turn {
+    int axis;
+    double degrees;
+};
+const Turn kPoseTurns[] = {{0, 90}, {0, 90}, {0, 90}, {0, 90}, {1, 90}, {1, 90}, {1, 90},
+                           {1, 90}, {0, 45}, {1, 60}, {0, 45}, {1, 60}, {0, -100}};
+constexpr double kHoldSeconds = 1.5;
+constexpr double kTurnSeconds = 0.5;
+
+Vector3T<double> poseRate(double t) {
+    const double cycle = kHoldSeconds + kTurnSeconds;
+    const size_t segment = size_t(t / cycle);
+    if (segment >= sizeof kPoseTurns / sizeof kPoseTurns[0]) return Vector3T<double>::Zero();
+    const double within = t - double(segment) * cycle;
+    if (within < kHoldSeconds) return Vector3T<double>::Zero();
+    Vector3T<double> w = Vector3T<double>::Zero();
+    w(kPoseTurns[segment].axis) = kPoseTurns[segment].degrees * 3.14159265358979323846 / 180.0 / kTurnSeconds;
+    return w;
+}
+}  // namespace
+
 Vector3T<double> SimulatedImu::angularRate(double t) const {
     switch (settings_.motion) {
+        case Motion::Poses: return poseRate(t);
         case Motion::Still: return Vector3T<double>::Zero();
         case Motion::Turn: return Vector3T<double>(0.0, 0.0, 0.5);
         case Motion::Tumble:

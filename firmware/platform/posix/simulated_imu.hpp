@@ -11,7 +11,9 @@
 
 namespace strapdown {
 
-enum class Motion { Tumble, Still, Turn };
+// Tumble: smooth motion through every orientation; Still; Turn: about the vertical; Poses: held
+// still on each face of the board and on five tilted poses (1.5 s each), for accelerometer calibration.
+enum class Motion { Tumble, Still, Turn, Poses };
 
 // Sensor errors the simulator can add to its raw counts, for calibration to find (seed eqs. 1-2).
 // raw_acc = (M_d M_FS)⁻¹ a + b_acc; raw_mag = S (m + h_iron) / 0.15 µT; values fixed and known.
