@@ -1,0 +1,119 @@
+#include "drivers/mpu6050.hpp"
+
+namespace strapdown {
+namespace {
+// Register map (MPU-6000/6050 Register Map rev. 4.2).
+constexpr uint8_t kSmplrtDiv = 0x19, kConfig = 0x1A, kGyroConfig = 0x1B, kAccelConfig = 0x1C;
+constexpr uint8_t kIntEnable = 0x38, kIntStatus = 0x3A, kAccelXoutH = 0x3B, kPwrMgmt1 = 0x6B, kWhoAmI = 0x75;
+constexpr uint8_t kDataReady = 0x01;
+constexpr uint8_t kClockPllGyroX = 0x01, kDeviceReset = 0x80;
+constexpr float kGravity = 9.80665f;
+constexpr float kDegToRad = 3.14159265358979f / 180.0f;
+
+int16_t bigEndian(const uint8_t* p) { return int16_t(uint16_t(p[0]) << 8 | p[1]); }
+}  // namespace
+
+const char* modelName(InvensenseModel model) {
+    switch (model) {
+        case InvensenseModel::Mpu6050: return "MPU-6050/6000";
+        case InvensenseModel::Mpu6500: return "MPU-6500";
+        case InvensenseModel::Mpu9250: return "MPU-9250";
+        case InvensenseModel::Mpu9255: return "MPU-9255";
+        case InvensenseModel::Unknown: return "unknown device";
+        case InvensenseModel::None:
+        default: return "no device";
+    }
+}
+
+Mpu6050::Mpu6050(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings)
+    : bus_(bus), clock_(clock), settings_(settings) {}
+
+BusStatus Mpu6050::readRegisters(uint8_t reg, uint8_t* data, size_t length) {
+    BusStatus status = BusStatus::Error;
+    for (uint8_t attempt = 0; attempt < settings_.retries; ++attempt) {
+        status = bus_.read(settings_.address, reg, data, length);
+        if (status == BusStatus::Ok) return status;
+        ++busErrors_;
+    }
+    return status;
+}
+
+BusStatus Mpu6050::writeRegister(uint8_t reg, uint8_t value) {
+    BusStatus status = BusStatus::Error;
+    for (uint8_t attempt = 0; attempt < settings_.retries; ++attempt) {
+        status = bus_.write(settings_.address, reg, value);
+        if (status == BusStatus::Ok) return status;
+        ++busErrors_;
+    }
+    return status;
+}
+
+InvensenseModel Mpu6050::begin() {
+    uint8_t id = 0;
+    if (readRegisters(kWhoAmI, &id, 1) != BusStatus::Ok) {
+        model_ = InvensenseModel::None;
+        healthy_ = false;
+        return model_;
+    }
+    whoAmI_ = id;
+    switch (id) {
+        case 0x68: model_ = InvensenseModel::Mpu6050; break;
+        case 0x70: model_ = InvensenseModel::Mpu6500; break;
+        case 0x71: model_ = InvensenseModel::Mpu9250; break;
+        case 0x73: model_ = InvensenseModel::Mpu9255; break;
+        default: model_ = InvensenseModel::Unknown; break;  // a clone with another id: reported, not guessed
+    }
+    healthy_ = model_ != InvensenseModel::Unknown && configure();
+    return model_;
+}
+
+bool Mpu6050::configure() {
+    if (writeRegister(kPwrMgmt1, kDeviceReset) != BusStatus::Ok) return false;
+    bus_.delayMs(100);  // reset time
+    const uint16_t rate = settings_.sampleRateHz < 4 ? 4 : (settings_.sampleRateHz > 1000 ? 1000 : settings_.sampleRateHz);
+    const bool ok = writeRegister(kPwrMgmt1, kClockPllGyroX) == BusStatus::Ok &&  // awake, PLL clock
+                    writeRegister(kConfig, uint8_t(settings_.lowPass & 0x07)) == BusStatus::Ok &&
+                    writeRegister(kSmplrtDiv, uint8_t(1000 / rate - 1)) == BusStatus::Ok &&
+                    writeRegister(kGyroConfig, uint8_t((settings_.gyroRange & 0x03) << 3)) == BusStatus::Ok &&
+                    writeRegister(kAccelConfig, uint8_t((settings_.accelRange & 0x03) << 3)) == BusStatus::Ok &&
+                    writeRegister(kIntEnable, kDataReady) == BusStatus::Ok;
+    consecutiveFailures_ = 0;
+    return ok;
+}
+
+bool Mpu6050::read(RawImuSample& sample) {
+    if (model_ == InvensenseModel::None || model_ == InvensenseModel::Unknown) return false;
+    uint8_t status = 0;
+    uint8_t burst[14];
+    const bool ok = readRegisters(kIntStatus, &status, 1) == BusStatus::Ok;
+    if (ok && !(status & kDataReady)) return false;  // no new sample yet
+    if (!ok || readRegisters(kAccelXoutH, burst, sizeof burst) != BusStatus::Ok) {
+        if (++consecutiveFailures_ >= settings_.failuresBeforeReset) {
+            healthy_ = false;
+            ++resets_;
+            healthy_ = configure();  // try to bring the device back; health says whether it worked
+        }
+        return false;
+    }
+    consecutiveFailures_ = 0;
+    healthy_ = true;
+    sample.timeUsec = clock_.microseconds();
+    for (int i = 0; i < 3; ++i) {
+        sample.accelerometer[i] = bigEndian(burst + 2 * i);
+        sample.gyroscope[i] = bigEndian(burst + 8 + 2 * i);  // bytes 6-7: temperature
+        sample.magnetometer[i] = 0;
+    }
+    sample.hasMagnetometer = false;
+    return true;
+}
+
+float Mpu6050::accelerometerSensitivity() const {
+    return kGravity / float(16384 >> (settings_.accelRange & 0x03));  // 16384, 8192, 4096, 2048 LSB/g
+}
+
+float Mpu6050::gyroscopeSensitivity() const {
+    static const float lsbPerDps[4] = {131.0f, 65.5f, 32.8f, 16.4f};
+    return kDegToRad / lsbPerDps[settings_.gyroRange & 0x03];
+}
+
+}  // namespace strapdown
