@@ -1,0 +1,47 @@
+// The MPU-9250 as one IMU: its accelerometer and gyroscope (mpu6050.hpp, same registers) and its
+// AK8963 magnetometer (ak8963.hpp), every sample carrying the latest field in board axes.
+#pragma once
+
+#include "drivers/ak8963.hpp"
+#include "drivers/mpu6050.hpp"
+
+namespace strapdown {
+
+class Mpu9250 : public Imu {
+public:
+    Mpu9250(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings())
+        : inertial_(bus, clock, settings), magnetometer_(bus, settings.address) {}
+
+    // The model found; `magnetometerPresent()` says whether the AK8963 answered (a 9250 without
+    // it, or a 6500 sold as a 9250, then streams 6D, reported rather than guessed).
+    InvensenseModel begin() {
+        const InvensenseModel model = inertial_.begin();
+        magnetometerPresent_ = inertial_.healthy() && magnetometer_.begin();
+        return model;
+    }
+    bool magnetometerPresent() const { return magnetometerPresent_; }
+    const Mpu6050& inertial() const { return inertial_; }
+    const Ak8963& magnetometer() const { return magnetometer_; }
+
+    bool read(RawImuSample& sample) override {
+        if (!inertial_.read(sample)) return false;
+        int16_t field[3];
+        if (magnetometerPresent_ && magnetometer_.read(field)) {
+            for (int i = 0; i < 3; ++i) lastField_[i] = field[i];
+            haveField_ = true;
+        }
+        for (int i = 0; i < 3; ++i) sample.magnetometer[i] = lastField_[i];
+        sample.hasMagnetometer = haveField_;  // the 100 Hz field, held between its samples
+        return true;
+    }
+    bool healthy() const override { return inertial_.healthy(); }
+
+private:
+    Mpu6050 inertial_;
+    Ak8963 magnetometer_;
+    int16_t lastField_[3] = {0, 0, 0};
+    bool haveField_ = false;
+    bool magnetometerPresent_ = false;
+};
+
+}  // namespace strapdown

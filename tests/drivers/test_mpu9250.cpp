@@ -1,0 +1,103 @@
+// The MPU-9250 as one IMU against a fake of both parts: every inertial sample carries the
+// latest field; without its magnetometer the board streams 6D and says so.
+#include <doctest/doctest.h>
+
+#include <cstring>
+
+#include "drivers/mpu9250.hpp"
+
+using namespace strapdown;
+
+namespace {
+
+class FakeClock : public Clock {
+public:
+    uint64_t now = 1000;
+    uint64_t microseconds() const override { return now; }
+};
+
+class FakeMpu9250Bus : public RegisterBus {
+public:
+    uint8_t mpu[256] = {};
+    uint8_t ak[256] = {};
+    bool magnetometerFitted = true;
+    FakeMpu9250Bus() {
+        mpu[0x75] = 0x71;
+        ak[0x00] = 0x48;
+        ak[0x10] = ak[0x11] = ak[0x12] = 128;  // ASA 1.0
+    }
+    BusStatus read(uint8_t device, uint8_t reg, uint8_t* data, size_t length) override {
+        if (device == 0x68) {
+            std::memcpy(data, mpu + reg, length);
+            if (reg == 0x3A) mpu[0x3A] = 0;
+            return BusStatus::Ok;
+        }
+        if (device != 0x0C || !magnetometerFitted || !(mpu[0x37] & 0x02)) return BusStatus::Nack;
+        std::memcpy(data, ak + reg, length);
+        if (reg <= 0x09 && reg + length > 0x09) ak[0x02] = 0;
+        return BusStatus::Ok;
+    }
+    BusStatus write(uint8_t device, uint8_t reg, uint8_t value) override {
+        if (device == 0x68) {
+            mpu[reg] = reg == 0x6B ? uint8_t(value & 0x7F) : value;
+            return BusStatus::Ok;
+        }
+        if (device != 0x0C || !magnetometerFitted || !(mpu[0x37] & 0x02)) return BusStatus::Nack;
+        ak[reg] = value;
+        return BusStatus::Ok;
+    }
+    void delayMs(uint32_t) override {}
+    void inertialSample(int16_t az) {
+        std::memset(mpu + 0x3B, 0, 14);
+        mpu[0x3F] = uint8_t(uint16_t(az) >> 8);
+        mpu[0x40] = uint8_t(az & 0xFF);
+        mpu[0x3A] = 0x01;
+    }
+    void fieldSample(int16_t x, int16_t y, int16_t z) {
+        const int16_t v[3] = {x, y, z};
+        for (int i = 0; i < 3; ++i) {
+            ak[0x03 + 2 * i] = uint8_t(v[i] & 0xFF);
+            ak[0x04 + 2 * i] = uint8_t(uint16_t(v[i]) >> 8);
+        }
+        ak[0x09] = 0x10;
+        ak[0x02] = 0x01;
+    }
+};
+
+}  // namespace
+
+TEST_CASE("MPU-9250: inertial samples carry the latest field, in board axes") {
+    FakeClock clock;
+    FakeMpu9250Bus bus;
+    Mpu9250 imu(bus, clock);
+    REQUIRE(imu.begin() == InvensenseModel::Mpu9250);
+    REQUIRE(imu.magnetometerPresent());
+    RawImuSample s{};
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    CHECK_FALSE(s.hasMagnetometer);  // no field measured yet
+    bus.fieldSample(10, 20, 30);
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    CHECK(s.hasMagnetometer);
+    CHECK(s.accelerometer[2] == 4096);
+    CHECK(s.magnetometer[0] == 20);
+    CHECK(s.magnetometer[1] == 10);
+    CHECK(s.magnetometer[2] == -30);
+    bus.inertialSample(4000);  // the field is held until its next sample (100 Hz vs 200 Hz)
+    REQUIRE(imu.read(s));
+    CHECK(s.magnetometer[0] == 20);
+}
+
+TEST_CASE("MPU-9250 without its magnetometer: 6D, and it says so") {
+    FakeClock clock;
+    FakeMpu9250Bus bus;
+    bus.magnetometerFitted = false;
+    Mpu9250 imu(bus, clock);
+    CHECK(imu.begin() == InvensenseModel::Mpu9250);
+    CHECK_FALSE(imu.magnetometerPresent());
+    RawImuSample s{};
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    CHECK_FALSE(s.hasMagnetometer);
+}
