@@ -152,6 +152,12 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
     return AquaStatus::Ok;
 }
 
+template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
+    // aqua9D falls back to the accelerometer-only quaternion itself when the field gives no heading.
+    const AquaStatus status = mag != nullptr ? aqua9D<S>(acc, *mag, q) : aqua6D<S>(acc, q);
+    return status != AquaStatus::AccelerometerInvalid;
+}
+
 template Vector4T<float> accelerometerQuaternion<float>(const Vector3T<float>&, Matrix43T<float>*);
 template Vector4T<double> accelerometerQuaternion<double>(const Vector3T<double>&, Matrix43T<double>*);
 template Vector4T<float> headingQuaternion<float>(float, float, Matrix42T<float>*);
@@ -160,6 +166,8 @@ template AquaStatus aqua6D<float>(const Vector3T<float>&, Vector4T<float>&, Matr
 template AquaStatus aqua6D<double>(const Vector3T<double>&, Vector4T<double>&, Matrix43T<double>*);
 template AquaStatus aqua9D<float>(const Vector3T<float>&, const Vector3T<float>&, Vector4T<float>&,
                                   Matrix43T<float>*, Matrix43T<float>*);
+template bool aquaAttitude<float>(const Vector3T<float>&, const Vector3T<float>*, Vector4T<float>&);
+template bool aquaAttitude<double>(const Vector3T<double>&, const Vector3T<double>*, Vector4T<double>&);
 template AquaStatus aqua9D<double>(const Vector3T<double>&, const Vector3T<double>&, Vector4T<double>&,
                                    Matrix43T<double>*, Matrix43T<double>*);
 

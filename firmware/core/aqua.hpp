@@ -57,4 +57,9 @@ AquaStatus aqua9D(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, Vect
 template <typename Scalar>
 AquaStatus aqua6D(const Vector3T<Scalar>& acc, Vector4T<Scalar>& q, Matrix43T<Scalar>* dqdAcc = nullptr);
 
+// The best attitude one sample gives: 9D when the field allows a heading, else 6D (heading from the
+// branch). False only when the accelerometer is unusable. This is how the filters initialise.
+template <typename Scalar>
+bool aquaAttitude(const Vector3T<Scalar>& acc, const Vector3T<Scalar>* mag, Vector4T<Scalar>& q);
+
 }  // namespace strapdown

@@ -215,9 +215,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& acc, const Vector3* mag, S
 
 template <typename S> bool AquaKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
-    AquaStatus status = AquaStatus::MagnetometerInvalid;
-    if (mag != nullptr) status = aqua9D<S>(acc, *mag, q);
-    if (status != AquaStatus::Ok && aqua6D<S>(acc, q) != AquaStatus::Ok) return false;
+    if (!aquaAttitude<S>(acc, mag, q)) return false;
     state_.q = q;
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.initialized = true;

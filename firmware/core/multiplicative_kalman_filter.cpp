@@ -72,9 +72,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::update(const Vect
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
-    AquaStatus status = AquaStatus::MagnetometerInvalid;
-    if (mag != nullptr) status = aqua9D<S>(acc, *mag, q);
-    if (status != AquaStatus::Ok && aqua6D<S>(acc, q) != AquaStatus::Ok) return false;
+    if (!aquaAttitude<S>(acc, mag, q)) return false;
     state_.q = q;
     state_.b.setZero();
     state_.dx.setZero();
@@ -102,8 +100,10 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     if (motionOk) predict(gyr, dt);
 
     if (accOk) {
-        flags |= correctTilt(acc, dtOk ? dt : S(0), usableMag == nullptr);
-        if (usableMag != nullptr) flags |= correctHeading(acc, *usableMag, dtOk ? dt : S(0));
+        // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
+        const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
+        flags |= correctTilt(R, acc, dtOk ? dt : S(0), usableMag == nullptr);
+        if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, dtOk ? dt : S(0));
         if (motionOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
@@ -187,9 +187,10 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     return outlier;
 }
 
-template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Vector3& acc, S dt, bool withoutHeading) {
+template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S dt,
+                                                     bool withoutHeading) {
     const S norm = acc.norm();
-    const Vector3 accEarth = quat::toRotationMatrix<S>(state_.q) * acc;  // specific force, earth frame (x⁻)
+    const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -218,7 +219,6 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     const bool keepBias = std::abs(norm - S(parameters_.gravity)) > S(parameters_.motionBiasAccelerationThreshold);
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
-    const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
     const Vector3 verticalInBody = R.row(2).transpose();
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
     const bool gx = scalarUpdate(0, up(1), variance, false, keepBias, true, fixed);
@@ -227,8 +227,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 }
 
 template <typename S>
-uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Vector3& acc, const Vector3& mag, S dt) {
-    const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
+uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S dt) {
     const Vector3 l = R * mag;  // field in the earth frame
     const S horizontal2 = l(0) * l(0) + l(1) * l(1);
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
@@ -237,7 +236,6 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Vector3& acc, cons
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
     const S factor = magneticDisturbance_.update(Vector3(R.row(2).transpose()), mag, dt, disturbed);
-    (void)acc;
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S sinPsi = l(0) / std::sqrt(horizontal2);
