@@ -2,20 +2,17 @@
 // what it reads, and what it does when the bus fails.
 #include <doctest/doctest.h>
 
+#include "fake_platform.hpp"  // FakeClock
+
 #include <cstring>
 #include <vector>
 
 #include "drivers/mpu6050.hpp"
 
 using namespace strapdown;
+using strapdown_test::FakeClock;
 
 namespace {
-
-class FakeClock : public Clock {
-public:
-    uint64_t now = 1000;
-    uint64_t microseconds() const override { return now; }
-};
 
 // An MPU-6050's registers behind an I²C address. INT_STATUS clears on read, as on the part.
 class FakeMpuBus : public RegisterBus {

@@ -2,19 +2,16 @@
 // latest field; without its magnetometer the board streams 6D and says so.
 #include <doctest/doctest.h>
 
+#include "fake_platform.hpp"  // FakeClock
+
 #include <cstring>
 
 #include "drivers/mpu9250.hpp"
 
 using namespace strapdown;
+using strapdown_test::FakeClock;
 
 namespace {
-
-class FakeClock : public Clock {
-public:
-    uint64_t now = 1000;
-    uint64_t microseconds() const override { return now; }
-};
 
 class FakeMpu9250Bus : public RegisterBus {
 public:
