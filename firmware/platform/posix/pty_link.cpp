@@ -9,6 +9,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "platform/posix/socket_setup.hpp"
+
 namespace strapdown {
 
 PtyLink::PtyLink(const std::string& symlinkPath) : symlink_(symlinkPath) {
@@ -29,7 +31,7 @@ PtyLink::PtyLink(const std::string& symlinkPath) : symlink_(symlinkPath) {
             tcsetattr(slave_, TCSANOW, &t);
         }
     }
-    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL, 0) | O_NONBLOCK);
+    setNonBlocking(master_);
     if (!symlink_.empty()) {
         const std::string temporary = symlink_ + ".new";
         unlink(temporary.c_str());

@@ -1,7 +1,5 @@
 #include "platform/posix/tcp_link.hpp"
 
-#include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
@@ -9,6 +7,8 @@
 
 #include <cerrno>
 #include <cstring>
+
+#include "platform/posix/socket_setup.hpp"
 
 namespace strapdown {
 
@@ -20,20 +20,15 @@ TcpServerLink::TcpServerLink(uint16_t port) {
     }
     const int yes = 1;
     setsockopt(listener_, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_ANY);
-    address.sin_port = htons(port);
-    if (bind(listener_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0 || listen(listener_, 1) != 0) {
+    const int bound = bindToLocalPort(listener_, port);
+    if (bound < 0 || listen(listener_, 1) != 0) {
         error_ = "cannot listen on TCP port " + std::to_string(port) + ": " + std::strerror(errno);
         close(listener_);
         listener_ = -1;
         return;
     }
-    socklen_t length = sizeof address;
-    getsockname(listener_, reinterpret_cast<sockaddr*>(&address), &length);
-    port_ = ntohs(address.sin_port);
-    fcntl(listener_, F_SETFL, fcntl(listener_, F_GETFL, 0) | O_NONBLOCK);
+    port_ = uint16_t(bound);
+    setNonBlocking(listener_);
 }
 
 TcpServerLink::~TcpServerLink() {
@@ -50,7 +45,7 @@ void TcpServerLink::acceptPending() {
     if (client_ >= 0 || listener_ < 0) return;
     const int fd = accept(listener_, nullptr, nullptr);
     if (fd < 0) return;
-    fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
+    setNonBlocking(fd);
     const int yes = 1;
     setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);  // frames go out as they are made
     client_ = fd;

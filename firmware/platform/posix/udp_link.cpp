@@ -1,13 +1,14 @@
 #include "platform/posix/udp_link.hpp"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netdb.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
+
+#include "platform/posix/socket_setup.hpp"
 
 namespace strapdown {
 
@@ -29,20 +30,15 @@ UdpLink::UdpLink(const std::string& host, uint16_t port, uint16_t localPort) {
         error_ = std::string("cannot open a UDP socket: ") + std::strerror(errno);
         return;
     }
-    sockaddr_in local{};
-    local.sin_family = AF_INET;
-    local.sin_addr.s_addr = htonl(INADDR_ANY);
-    local.sin_port = htons(localPort);
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&local), sizeof local) != 0) {
+    const int bound = bindToLocalPort(fd_, localPort);
+    if (bound < 0) {
         error_ = "cannot use UDP port " + std::to_string(localPort) + ": " + std::strerror(errno);
         close(fd_);
         fd_ = -1;
         return;
     }
-    socklen_t length = sizeof local;
-    getsockname(fd_, reinterpret_cast<sockaddr*>(&local), &length);
-    localPort_ = ntohs(local.sin_port);
-    fcntl(fd_, F_SETFL, fcntl(fd_, F_GETFL, 0) | O_NONBLOCK);
+    localPort_ = uint16_t(bound);
+    setNonBlocking(fd_);
 }
 
 UdpLink::~UdpLink() {
