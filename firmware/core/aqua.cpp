@@ -112,33 +112,76 @@ AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) 
 }
 
 template <typename S>
+AquaStatus aquaUnnormalised(const Vector3T<S>& acc, const Vector3T<S>& mag, AquaSolutionT<S>& out) {
+    if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
+    const S accNorm = std::sqrt(acc.squaredNorm());
+    if (!(accNorm > S(0)) || !std::isfinite(accNorm)) return AquaStatus::AccelerometerInvalid;
+    // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised.
+    const S ax = acc(0), ay = acc(1), az = acc(2);
+    S w, x, y, z;  // q_acc' = (w, x, y, z), one of x, y or z zero
+    if (az >= S(0)) {
+        w = accNorm + az, x = ay, y = -ax, z = S(0);
+    } else {
+        w = ay, x = accNorm - az, y = S(0), z = ax;
+    }
+    const S accScale = w * w + x * x + y * y + z * z;
+    out.q = Vector4T<S>(w, x, y, z);
+    out.accelerometerScale = accScale;
+    out.levelledFieldVertical = S(0);
+    out.levelledFieldHorizontal = S(0);
+
+    const S magNorm2 = allFinite3(mag) ? mag.squaredNorm() : S(0);
+    if (!(magNorm2 > S(0)) || !std::isfinite(magNorm2)) return AquaStatus::MagnetometerInvalid;
+    // Eq. 26: l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m), r = (x, y, z).
+    const S k = w * w - x * x - y * y - z * z;
+    const S d2 = S(2) * (x * mag(0) + y * mag(1) + z * mag(2));
+    const S w2 = S(2) * w;
+    const S lx = k * mag(0) + d2 * x + w2 * (y * mag(2) - z * mag(1));
+    const S ly = k * mag(1) + d2 * y + w2 * (z * mag(0) - x * mag(2));
+    const S lz = k * mag(2) + d2 * z + w2 * (x * mag(1) - y * mag(0));
+    const S horizontal2 = lx * lx + ly * ly;
+    // |l'| = |q_acc'|² |m|: the ratio test of aquaMinimumHorizontalFieldRatio, squared.
+    const S ratio = aquaMinimumHorizontalFieldRatio<S>();
+    if (!(horizontal2 > ratio * ratio * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
+    const S horizontal = std::sqrt(horizontal2);
+    // Eq. 35 times its denominator: q_mag' = (G + l'_y, 0, 0, l'_x) or (l'_x, 0, 0, G − l'_y); then
+    // eq. 36, q' = q_mag' ⊗ q_acc', written out for q_mag' = (m0, 0, 0, m3).
+    S m0, m3;
+    if (ly >= S(0)) {
+        m0 = horizontal + ly, m3 = lx;
+    } else {
+        m0 = lx, m3 = horizontal - ly;
+    }
+    out.q = Vector4T<S>(m0 * w - m3 * z, m0 * x - m3 * y, m0 * y + m3 * x, m0 * z + m3 * w);
+    out.levelledFieldVertical = lz;
+    out.levelledFieldHorizontal = horizontal;
+    return AquaStatus::Ok;
+}
+
+template <typename S>
 AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q, Matrix43T<S>* dqdAcc,
                   Matrix43T<S>* dqdMag) {
+    // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
+    AquaSolutionT<S> solution;
+    const AquaStatus status = aquaUnnormalised<S>(acc, mag, solution);
+    if (status == AquaStatus::AccelerometerInvalid) return status;
+    q = solution.q / std::sqrt(solution.q.squaredNorm());
+    const bool wantJacobians = dqdAcc != nullptr || dqdMag != nullptr;
+    if (!wantJacobians) return status;
+
+    // The Jacobians (Valenti et al. 2016, section IV-B) by the chain rule through the unit factors.
     Vector4T<S> qAcc;
     Matrix43T<S> dqAccda;
-    const bool wantJacobians = dqdAcc != nullptr || dqdMag != nullptr;
-    const AquaStatus accStatus = aqua6D<S>(acc, qAcc, wantJacobians ? &dqAccda : nullptr);
-    if (accStatus != AquaStatus::Ok) return accStatus;
-
-    const S magNorm = allFinite3(mag) ? mag.norm() : S(0);
-    if (!(magNorm > S(0)) || !std::isfinite(magNorm)) {
-        q = qAcc;
+    aqua6D<S>(acc, qAcc, &dqAccda);
+    if (status != AquaStatus::Ok) {
         if (dqdAcc) *dqdAcc = dqAccda;
-        return AquaStatus::MagnetometerInvalid;
+        return status;
     }
     const Matrix3T<S> rAcc = quat::toRotationMatrix<S>(qAcc);
     const Vector3T<S> l = rAcc * mag;  // field in the levelled frame (eq. 26)
-    const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
-    if (!(horizontal > aquaMinimumHorizontalFieldRatio<S>() * magNorm)) {
-        q = qAcc;
-        if (dqdAcc) *dqdAcc = dqAccda;
-        return AquaStatus::MagnetometerInvalid;
-    }
     Matrix42T<S> dqMagdl;
-    const Vector4T<S> qMag = headingQuaternion<S>(l(0), l(1), wantJacobians ? &dqMagdl : nullptr);
-    q = quat::multiply<S>(qMag, qAcc);  // eq. 36, in q_EB form
-
-    if (wantJacobians) {
+    const Vector4T<S> qMag = headingQuaternion<S>(l(0), l(1), &dqMagdl);
+    {
         // q = q_mag(l(q_acc(a), m)) ⊗ q_acc(a): chain rule through both factors.
         const Eigen::Matrix<S, 4, 4> dqdqMag = quat::rightMatrix<S>(qAcc);
         const Eigen::Matrix<S, 4, 4> dqdqAcc = quat::leftMatrix<S>(qMag);
@@ -158,6 +201,8 @@ template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S
     return status != AquaStatus::AccelerometerInvalid;
 }
 
+template AquaStatus aquaUnnormalised<float>(const Vector3T<float>&, const Vector3T<float>&, AquaSolutionT<float>&);
+template AquaStatus aquaUnnormalised<double>(const Vector3T<double>&, const Vector3T<double>&, AquaSolutionT<double>&);
 template Vector4T<float> accelerometerQuaternion<float>(const Vector3T<float>&, Matrix43T<float>*);
 template Vector4T<double> accelerometerQuaternion<double>(const Vector3T<double>&, Matrix43T<double>*);
 template Vector4T<float> headingQuaternion<float>(float, float, Matrix42T<float>*);

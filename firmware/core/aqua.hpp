@@ -46,6 +46,22 @@ Vector4T<Scalar> headingQuaternion(Scalar lx, Scalar ly, Matrix42T<Scalar>* jaco
 // below it (field within ~0.6° of vertical) the heading is ill-conditioned and refused.
 template <typename Scalar> constexpr Scalar aquaMinimumHorizontalFieldRatio() { return Scalar(0.01); }
 
+// AQUA before its last normalisation, with the levelled field: what the AQUA Kalman filter needs
+// per step, without a division or a square root more than the algorithm's two (|a| and the
+// horizontal field's length). Each factor is formed as a positive multiple of its unit form,
+//   q_acc' = |a| s q_acc = (|a| + a_z, a_y, −a_x, 0) or (a_y, |a| − a_z, 0, a_x)   (eq. 25's branches)
+//   l'     = q_acc' ⊗ m ⊗ q_acc'* = |q_acc'|² R(q_acc) m                            (eq. 26)
+//   q_mag' = (G + l'_y, 0, 0, l'_x) or (l'_x, 0, 0, G − l'_y),  G = √(l'_x² + l'_y²)  (eq. 35's branches)
+//   q'     = q_mag' ⊗ q_acc', a positive multiple of aqua9D's q (same branches, same sign).
+template <typename Scalar> struct AquaSolutionT {
+    Vector4T<Scalar> q;              // a positive multiple of AQUA's q_EB (q_acc' alone when the field is refused)
+    Scalar accelerometerScale;       // |q_acc'|² = 2 |a| (|a| ± a_z)
+    Scalar levelledFieldVertical;    // l'_z = |q_acc'|² (m · â)
+    Scalar levelledFieldHorizontal;  // G = |q_acc'|² |m − (m · â) â|
+};
+template <typename Scalar>
+AquaStatus aquaUnnormalised(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, AquaSolutionT<Scalar>& out);
+
 // Full AQUA: q_EB from raw accelerometer (any unit) and magnetometer (any unit) samples.
 // On MagnetometerInvalid `q` is still written with the accelerometer-only quaternion.
 // When non-null, dqdAcc/dqdMag receive ∂q/∂a and ∂q/∂m (4×3 each) for the raw vectors.

@@ -17,36 +17,32 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 // The largest variance of a measured direction (rad²) that enters R_k: 1 rad² is no information.
 template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
-// Solves A X = B for symmetric positive definite 4×4 A by Cholesky, written out because Eigen's
-// general triangular solver is a quarter of the whole update's cost at this size. Returns false
-// if A is not positive definite (a non-positive pivot).
-template <typename S> bool solveSymmetricPositiveDefinite(const Matrix4T<S>& A, const Matrix4T<S>& B, Matrix4T<S>& X) {
-    S L[4][4] = {};
-    for (int j = 0; j < 4; ++j) {
-        S d = A(j, j);
-        for (int k = 0; k < j; ++k) d -= L[j][k] * L[j][k];
-        if (!(d > S(0))) return false;
-        L[j][j] = std::sqrt(d);
-        const S inv = S(1) / L[j][j];
-        for (int i = j + 1; i < 4; ++i) {
-            S v = A(i, j);
-            for (int k = 0; k < j; ++k) v -= L[i][k] * L[j][k];
-            L[i][j] = v * inv;
-        }
-    }
-    for (int c = 0; c < 4; ++c) {
-        S y[4];
-        for (int i = 0; i < 4; ++i) {  // L y = b
-            S v = B(i, c);
-            for (int k = 0; k < i; ++k) v -= L[i][k] * y[k];
-            y[i] = v / L[i][i];
-        }
-        for (int i = 3; i >= 0; --i) {  // Lᵀ x = y
-            S v = y[i];
-            for (int k = i + 1; k < 4; ++k) v -= L[k][i] * X(k, c);
-            X(i, c) = v / L[i][i];
-        }
-    }
+// The rotation by θ = ω Δt (eq. 5's exp(ω Δt / 2)) for the steps of every estimator (|θ| < 0.01 rad):
+// quaternion.hpp's series with its constants as products (a soft-float division costs as much as
+// a multiplication and an addition together), unnormalised: the frame it turns is renormalised
+// on every step anyway (predict). Larger steps take the exact form.
+template <typename S> Vector4T<S> rotationIncrement(const Vector3T<S>& theta) {
+    const S angle2 = theta.squaredNorm();
+    if (!(angle2 < S(1e-4))) return quat::fromRotationVector<S>(theta);
+    const S c = S(1) - angle2 * (S(1) / S(8)) + angle2 * angle2 * (S(1) / S(384));
+    const S k = S(0.5) - angle2 * (S(1) / S(48));
+    return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
+}
+
+// One scalar measurement y = hᵀx with noise variance r, taken by the linear Kalman filter (eqs.
+// 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). P is symmetric; only its upper triangle
+// is computed and mirrored. False when hᵀPh + r is not positive (P has lost its meaning).
+template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Vector4T<S>& h, S r) {
+    const Vector4T<S> Ph = P * h;
+    const S s = h.dot(Ph) + r;
+    if (!(s > S(0)) || !std::isfinite(s)) return false;
+    const S inverse = S(1) / s;
+    const Vector4T<S> k = Ph * inverse;  // eq. 7
+    x -= k * h.dot(x);                   // eq. 8: x + k (0 − hᵀx)
+    for (int j = 0; j < 4; ++j)          // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P
+        for (int i = 0; i <= j; ++i) P(i, j) -= k(i) * Ph(j);
+    for (int j = 0; j < 4; ++j)
+        for (int i = j + 1; i < 4; ++i) P(i, j) = P(j, i);
     return true;
 }
 
@@ -54,7 +50,15 @@ template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>&
     return Vector3T<S>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
 }
 
-template <typename S> Matrix4T<S> symmetrised(const Matrix4T<S>& m) { return (m + m.transpose()) * S(0.5); }
+// [c]_R P [c]_Rᵀ: the covariance in the filter's quaternion coordinates from the one kept in the
+// gyroscope's frame (header comment).
+template <typename S> Matrix4T<S> fromGyroscopeFrame(const Matrix4T<S>& P, const Vector4T<S>& frame) {
+    const Matrix4T<S> c = quat::rightMatrix<S>(frame);
+    Matrix4T<S> m = c * P * c.transpose();
+    for (int j = 0; j < 4; ++j)
+        for (int i = j + 1; i < 4; ++i) m(i, j) = m(j, i);  // symmetric to the last bit, as P̃ is
+    return m;
+}
 
 }  // namespace
 
@@ -79,6 +83,8 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
 
 template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.q = quat::identity<S>();
+    state_.frame = quat::identity<S>();
+    state_.qInFrame = quat::identity<S>();
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.accLowPass.setZero();
     state_.deviationLowPass = S(0);
@@ -94,9 +100,18 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
 template <typename S> bool AquaKalmanFilterT<S>::setQuaternion(const Vector4& q) {
     const S norm = q.norm();
     if (!std::isfinite(norm) || !(norm > S(0))) return false;
-    state_.q = q / norm;
+    setAttitude(q / norm);
     state_.initialized = true;
     return true;
+}
+
+template <typename S> void AquaKalmanFilterT<S>::setAttitude(const Vector4& q) {
+    state_.q = q;
+    state_.qInFrame = quat::multiply<S>(q, quat::conjugate<S>(state_.frame));  // x̃ = x ⊗ c*
+}
+
+template <typename S> typename AquaKalmanFilterT<S>::Matrix4 AquaKalmanFilterT<S>::covariance() const {
+    return fromGyroscopeFrame<S>(state_.P, state_.frame);
 }
 
 template <typename S>
@@ -138,10 +153,14 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
 }
 
 template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
-    // Eq. 5: q⁻ = q ⊗ exp(ω Δt / 2) = [exp(ω Δt / 2)]_R q; the exact transition is orthogonal.
-    const Vector4 increment = quat::fromRotationVector<S>(gyr * dt);
-    const Matrix4 A = quat::rightMatrix<S>(increment);
-    state_.q = (A * state_.q).normalized();
+    // Eq. 5: x⁻ = x ⊗ exp(ω Δt / 2) = A x, A = [exp(ω Δt / 2)]_R. The filter keeps x and P in the
+    // frame c that the gyroscope turns (header comment): c ← c ⊗ δq, and x̃ = x ⊗ c*, P̃ do not move.
+    const Vector4 increment = rotationIncrement<S>(gyr * dt);
+    Vector4 frame = quat::multiply<S>(state_.frame, increment);
+    // Back onto the unit sphere by one Newton step for 1/|c| (|c|² is 1 to float rounding).
+    frame *= S(1.5) - S(0.5) * frame.squaredNorm();
+    state_.frame = frame;
+    state_.q = quat::multiply<S>(state_.qInFrame, frame);
     // The low-passed specific force is held fixed in inertial space: in body axes it turns
     // against the body's rotation, v ← R(δq)ᵀ v (header comment).
     if (state_.accLowPassValid) {
@@ -150,14 +169,16 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
         const Vector3 t = cross<S>(u, state_.accLowPass);
         state_.accLowPass += S(2) * (cross<S>(u, t) - increment(0) * t);
     }
-    // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I.
-    // Ξ's columns are orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ, added to
-    // A P Aᵀ term by term (Q itself is never formed).
+    // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I. Ξ's columns are
+    // orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ; in the frame c,
+    // [c]_Rᵀ (I − x xᵀ) [c]_R = I − x̃ x̃ᵀ, added to P̃ term by term (upper triangle, mirrored).
     const S halfDt = dt / S(2);
     const S c = halfDt * halfDt * coefficients_.gyroscopeVariance;
-    state_.P = symmetrised<S>(A * state_.P * A.transpose());
-    state_.P.noalias() -= (c * state_.q) * state_.q.transpose();
-    state_.P.diagonal().array() += c + processNoiseFloor<S>();
+    const Vector4 cq = c * state_.qInFrame;
+    for (int j = 0; j < 4; ++j) {
+        for (int i = 0; i < j; ++i) state_.P(j, i) = state_.P(i, j) -= cq(i) * state_.qInFrame(j);
+        state_.P(j, j) += c + processNoiseFloor<S>() - cq(j) * state_.qInFrame(j);
+    }
 }
 
 template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3& acc, S dt) {
@@ -184,91 +205,91 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     uint16_t flags = 0;
     const S deviation2 = lowPassAccelerometer(rawAcc, dt);
     const Vector3& acc = state_.accLowPass;
-    const Matrix3T<S> predicted = quat::toRotationMatrix<S>(state_.q);  // body → earth, at x⁻
-    Vector4 z;
-    Matrix43T<S> dzda, dzdm;
-    S fieldVariance = coefficients_.headingVariance6D;
+    // The predicted earth axes in body coordinates: rows of R(x⁻) (body → earth).
+    const Vector4& x = state_.q;
+    const S w = x(0), qx = x(1), qy = x(2), qz = x(3);
+    const Vector3 up(S(2) * (qx * qz - w * qy), S(2) * (qy * qz + w * qx), S(1) - S(2) * (qx * qx + qy * qy));
+    AquaSolutionT<S> aqua;
+    S fieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const S fieldNorm = mag->norm();
-        const Vector3 l = predicted * (*mag);  // the field in the predicted earth frame
-        const S horizontal = std::sqrt(l(0) * l(0) + l(1) * l(1));
-        if (horizontal > aquaMinimumHorizontalFieldRatio<S>() * fieldNorm) {
+        const S fieldNorm2 = mag->squaredNorm();
+        const S vertical = up.dot(*mag);  // the field's up component in the predicted earth frame
+        const S horizontal2 = fieldNorm2 - vertical * vertical;
+        const S ratio = aquaMinimumHorizontalFieldRatio<S>();
+        if (horizontal2 > ratio * ratio * fieldNorm2) {
             bool disturbed = false;
             const S disturbance = magneticDisturbance_.update(acc, *mag, dt, disturbed);  // ā: up
             if (disturbed) flags |= kFlagMagnetometerDisturbed;
+            fieldVariance = coefficients_.magnetometerVariance * disturbance;
             if (parameters_.levelFieldWithPrediction) {
-                // The field's horizontal direction in the predicted earth frame, as a unit vector in
-                // the body frame: AQUA with it takes heading from the magnetometer and tilt from the
-                // accelerometer alone (header comment). Its heading variance is σ_m² / |l_h|².
-                const Vector3 field = predicted.transpose() * Vector3(l(0) / horizontal, l(1) / horizontal, S(0));
-                fieldVariance = coefficients_.magnetometerVariance / (horizontal * horizontal);
-                haveField = aqua9D<S>(acc, field, z, &dzda, &dzdm) == AquaStatus::Ok;
+                // The field's horizontal part in the predicted earth frame, in body axes: AQUA with it
+                // takes heading from the magnetometer and tilt from the accelerometer alone (header
+                // comment). Its heading variance, σ_m² / |m_h|², follows from its length (below).
+                haveField = aquaUnnormalised<S>(acc, *mag - vertical * up, aqua) == AquaStatus::Ok;
             } else {
-                fieldVariance = coefficients_.magnetometerVariance;  // Valenti: the raw field
-                haveField = aqua9D<S>(acc, *mag, z, &dzda, &dzdm) == AquaStatus::Ok;
+                haveField = aquaUnnormalised<S>(acc, *mag, aqua) == AquaStatus::Ok;  // Valenti: the raw field
             }
-            // A direction variance of 1 rad² already says "no information"; beyond it, a strongly
-            // disturbed field (a magnet at 1 cm: factor 10⁴–10⁵) only spreads P + R over more
-            // decades than float's 24 bits hold, and the Cholesky below returned garbage (BROAD
-            // attached magnet, float: one step turned the estimate upside down).
-            fieldVariance = std::min(fieldVariance * disturbance, maximumDirectionVariance<S>());
         }
         if (!haveField) flags |= kFlagMagnetometerDegenerate;
     }
     if (!haveField) {
         // 6D: the predicted north in the body frame stands in for the field (header comment).
-        const Vector3 north = predicted.transpose() * Vector3::UnitY();
+        const Vector3 north(S(2) * (qx * qy + w * qz), S(1) - S(2) * (qx * qx + qz * qz), S(2) * (qy * qz - w * qx));
         fieldVariance = coefficients_.headingVariance6D;
-        haveField = aqua9D<S>(acc, north, z, &dzda, &dzdm) == AquaStatus::Ok;
+        haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;
     }
     if (!haveField) return flags | kFlagCorrectionSkipped;
 
-    if (z.dot(state_.q) < S(0)) {  // q and −q: measure on the side of the prediction
-        z = -z;
-        dzda = -dzda;
-        dzdm = -dzdm;
-    }
+    // R_k in the tangent basis of z_k (header comment): earth-frame rotation errors E of AQUA's
+    // z = exp(E/2) ⊗ z_true. Tilt (E_east, E_north): variance σ_a²/|ā|² each, independent; heading
+    // E_up = γ E_north + η, γ = l_z/|l_h| (the levelled field's slope) and var η = σ_f²/|l_h|².
+    // Each clipped at 1 rad², which says "no information" (more only spreads P + R beyond float).
     S accVariance = coefficients_.accelerometerVariance;
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
         accVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
     }
-    accVariance = std::min(accVariance, maximumDirectionVariance<S>() * acc.squaredNorm());  // as for the field
-    Matrix4 R = accVariance * dzda * dzda.transpose() + fieldVariance * dzdm * dzdm.transpose();
-    // z is a unit quaternion: its own direction carries no attitude information, and R from the
-    // Jacobians is zero along it. Left so, the filter would treat z's direction as exact, and for a
-    // large innovation that direction has a sizeable tangent part at x⁻ which it would then pull
-    // hard (on BROAD a 30° disturbance moved the estimate by 0.7° per sample). One unit of
-    // variance along z says "no information there".
-    R += z * z.transpose();
-    R.diagonal().array() += measurementNoiseFloor<S>();
+    const S tiltVariance = std::min(accVariance / acc.squaredNorm(), maximumDirectionVariance<S>());
+    const S inverseHorizontal = S(1) / aqua.levelledFieldHorizontal;
+    const S slope = aqua.levelledFieldVertical * inverseHorizontal;
+    const S fieldScale = aqua.accelerometerScale * inverseHorizontal;  // 1/|l_h| in f's units
+    const S headingVariance = std::min(fieldVariance * fieldScale * fieldScale, maximumDirectionVariance<S>());
 
-    // Eq. 7 with C_k = I: K = P (P + R)⁻¹, i.e. Kᵀ = (P + R)⁻¹ P for symmetric P and R.
-    Matrix4 Kt;
-    if (!solveSymmetricPositiveDefinite<S>(state_.P + R, state_.P, Kt)) {
-        // P + R is not positive definite in this precision: P has lost its meaning. Start it
-        // again from P₀ (the attitude is kept) rather than skip every correction from now on.
+    // Three scalar updates along h_i = e_i ⊗ z̃ (e_i the earth axes as pure quaternions), in the
+    // frame c: z̃ = z ⊗ c*. z is AQUA's up to a positive scale n² = |z̃|²; hᵀz̃ = 0, and scaling h
+    // by n scales the noise variance (δz = ½ E ⊗ z: var/4, plus the floor) by n². The noise of
+    // (y_north, y_up) is correlated by the slope, [[t, s], [s, u]] with t = ¼ var_tilt + floor,
+    // s = ¼ γ var_tilt, u = ¼ (γ² var_tilt + var η) + floor: y_up − (s/t) y_north is independent of
+    // y_north, with variance u − s²/t. Independent scalar measurements, taken one after the other,
+    // are the batch update exactly.
+    const Vector4 zt = quat::multiply<S>(aqua.q, quat::conjugate<S>(state_.frame));
+    const S n2 = zt.squaredNorm();
+    const S a = zt(0), b = zt(1), c = zt(2), d = zt(3);
+    const Vector4 east(-b, a, -d, c), north(-c, d, a, -b), upAxis(-d, -c, b, a);
+    const S quarterTilt = S(0.25) * tiltVariance;
+    const S tiltNoise = quarterTilt + measurementNoiseFloor<S>();
+    const S coupling = slope * quarterTilt;
+    const S decorrelation = coupling / tiltNoise;
+    const S headingNoise = (slope - decorrelation) * coupling + S(0.25) * headingVariance + measurementNoiseFloor<S>();
+    Vector4 q = state_.qInFrame;
+    if (!scalarUpdate<S>(state_.P, q, east, tiltNoise * n2) || !scalarUpdate<S>(state_.P, q, north, tiltNoise * n2) ||
+        !scalarUpdate<S>(state_.P, q, Vector4(upAxis - decorrelation * north), headingNoise * n2)) {
+        // P has lost its meaning in this precision: start it again from P₀ (the attitude is kept)
+        // rather than skip every correction from now on.
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const Matrix4 K = Kt.transpose();
-    // Eq. 8, then back onto the unit sphere.
-    const Vector4 q = state_.q + K * (z - state_.q);
     const S norm = q.norm();
     if (!std::isfinite(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
-    state_.q = q / norm;
-    // Eq. 9 in Joseph form.
-    // (I − K) P (I − K)ᵀ + K R Kᵀ = M + (K R − M) Kᵀ with M = (I − K) P: the same form, valid for
-    // any gain, with one 4×4 product fewer.
-    const Matrix4 M = state_.P - K * state_.P;
-    state_.P = symmetrised<S>(M + (K * R - M) * Kt);
+    state_.qInFrame = q / norm;
+    state_.q = quat::multiply<S>(state_.qInFrame, state_.frame);
     return flags;
 }
 
 template <typename S> bool AquaKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
     if (!aquaAttitude<S>(acc, mag, q)) return false;
-    state_.q = q;
+    setAttitude(q);
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.initialized = true;
     return true;

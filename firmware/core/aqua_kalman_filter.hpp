@@ -111,7 +111,7 @@ public:
     bool initialized() const { return state_.initialized; }
     const Vector4& quaternion() const { return state_.q; }
     Vector3 eulerAngles() const { return quat::toEulerZYX<Scalar>(state_.q); }  // (roll, pitch, yaw), rad
-    const Matrix4& covariance() const { return state_.P; }
+    Matrix4 covariance() const;  // of x, in its (w, x, y, z) coordinates
     const Vector3& gyroscopeBias() const { return rest_.bias(); }  // rad/s, from rest (eq. 3)
     bool atRest() const { return rest_.atRest(); }
     uint16_t flags() const { return state_.flags; }
@@ -127,8 +127,10 @@ private:
         Scalar headingVariance6D;
     };
     struct State {
-        Vector4 q;
-        Matrix4 P;
+        Vector4 q;          // x, the attitude
+        Vector4 frame;      // c: the rotation the gyroscope has integrated since reset (header comment)
+        Vector4 qInFrame;   // x̃ = x ⊗ c*
+        Matrix4 P;          // P̃ = [c]_Rᵀ P [c]_R: the covariance in the frame c
         Vector3 accLowPass;         // specific force low-passed in a non-rotating frame, body axes, m/s²
         Scalar deviationLowPass;    // Δ² low-passed, (m/s²)²
         Scalar accAlphaDt;          // the Δt accAlpha was computed for
@@ -143,6 +145,7 @@ private:
     uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
     Scalar lowPassAccelerometer(const Vector3& acc, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
+    void setAttitude(const Vector4& q);  // x = q (unit), x̃ to match; P kept
 
     AquaKalmanFilterParameters parameters_;
     Coefficients coefficients_;

@@ -149,3 +149,75 @@ TEST_CASE("AQUA in float agrees with double") {
     REQUIRE(aqua9D<float>(acc.cast<float>(), mag.cast<float>(), qf) == AquaStatus::Ok);
     CHECK(attitudeError(qf.cast<double>(), truth) < 1e-5);
 }
+
+namespace {
+
+// e ⊗ q for the earth axis e (east, north, up as pure quaternions): the tangent direction at q of
+// an earth-frame rotation about e, exp(E e / 2) ⊗ q ≈ q + ½ E (e ⊗ q).
+Vec4 earthTangent(int axis, const Vec4& q) {
+    Vec4 e = Vec4::Zero();
+    e(1 + axis) = 1;
+    return quat::multiply<double>(e, q);
+}
+
+}  // namespace
+
+TEST_CASE("aquaUnnormalised is aqua9D up to a positive scale, with the levelled field it reports") {
+    Noise noise(7);
+    for (int i = 0; i < 2000; ++i) {
+        const Vec3 acc = noise.vec(5.0), mag = noise.vec(30.0);
+        AquaSolutionT<double> s;
+        Vec4 q;
+        const AquaStatus status = aquaUnnormalised<double>(acc, mag, s);
+        REQUIRE(aqua9D<double>(acc, mag, q) == status);
+        if (status != AquaStatus::Ok) continue;
+        CHECK((s.q / s.q.norm() - q).norm() < 1e-12);
+        // R(q) maps â to up and the field into the north-up plane, north positive.
+        const Vec3 field = quat::toRotationMatrix<double>(q) * mag;
+        const double scale = s.accelerometerScale;
+        CHECK(std::abs(field(0)) < 1e-9 * mag.norm());
+        CHECK(field(1) * scale == doctest::Approx(s.levelledFieldHorizontal).epsilon(1e-10));
+        CHECK(field(2) * scale == doctest::Approx(s.levelledFieldVertical).epsilon(1e-10).scale(field.norm() * scale));
+    }
+}
+
+// The measurement covariance the AQUA Kalman filter takes its correction with (its header comment):
+// instead of R = σ_a² J_a J_aᵀ + σ_f² J_f J_fᵀ from AQUA's Jacobians (Valenti et al. 2016, IV-B),
+// the same R from what AQUA's two vectors fix: z = exp(E/2) ⊗ z_true with earth-frame errors
+// E_east, E_north (tilt) of variance σ_a²/|a|² each, and E_up = γ E_north + η (heading, the levelled
+// field's slope γ = l_z/l_h couples the tilt into it) with var η = σ_f²/l_h²; δz = ½ E ⊗ z. They are
+// one matrix, to first order, on any attitude and any pair of samples: this is what lets the
+// filter take its correction as three scalar updates without a Jacobian.
+TEST_CASE("AQUA's noise covariance from its Jacobians equals the earth-frame tilt/heading model") {
+    Noise noise(11);
+    double worst = 0;
+    int cases = 0;
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 acc = noise.vec(5.0), mag = noise.vec(30.0);
+        const double sa2 = std::exp(noise.n(noise.rng)), sf2 = std::exp(noise.n(noise.rng));
+        Vec4 z;
+        Matrix43T<double> ja, jf;
+        if (aqua9D<double>(acc, mag, z, &ja, &jf) != AquaStatus::Ok) continue;
+        AquaSolutionT<double> s;
+        REQUIRE(aquaUnnormalised<double>(acc, mag, s) == AquaStatus::Ok);
+        // Far from the heading's singularity only (field within 10° of the accelerometer's axis):
+        // the first-order model and the Jacobians both hold there, but the check is relative.
+        if (s.levelledFieldHorizontal < 0.17 * mag.norm() * s.accelerometerScale) continue;
+        const Eigen::Matrix4d jacobianR = sa2 * ja * ja.transpose() + sf2 * jf * jf.transpose();
+        const double tilt = sa2 / acc.squaredNorm();
+        const double slope = s.levelledFieldVertical / s.levelledFieldHorizontal;
+        const double horizontal = s.levelledFieldHorizontal / s.accelerometerScale;  // l_h in m's units
+        const double heading = sf2 / (horizontal * horizontal);
+        const Vec4 east = earthTangent(0, z), north = earthTangent(1, z), up = earthTangent(2, z);
+        const Eigen::Matrix4d modelR =
+            0.25 * (tilt * (east * east.transpose() + north * north.transpose()) +
+                    tilt * slope * (north * up.transpose() + up * north.transpose()) +
+                    (slope * slope * tilt + heading) * up * up.transpose());
+        worst = std::max(worst, (modelR - jacobianR).norm() / jacobianR.norm());
+        // z's own direction carries nothing in either (the filter's z zᵀ term stands for that).
+        CHECK((jacobianR * z).norm() < 1e-12 * jacobianR.norm());
+        ++cases;
+    }
+    CHECK(cases > 2000);
+    CHECK(worst < 1e-10);
+}

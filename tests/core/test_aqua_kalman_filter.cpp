@@ -292,3 +292,108 @@ TEST_CASE("the paper's levelling (field levelled by the accelerometer) tracks co
     p.levelFieldWithPrediction = false;
     CHECK(worstTrackingError(p) < 1e-6);
 }
+
+namespace {
+
+// One step of the filter as the paper writes its correction (eqs. 5-9 with C_k = I, the seed's
+// form before the three scalar updates): R_k = σ_a² J_a J_aᵀ + σ_f² J_f J_fᵀ + w z zᵀ + 1e-7 I from
+// AQUA's Jacobians, K = P⁻ (P⁻ + R)⁻¹, x⁺ = x⁻ + K (z − x⁻) normalised, P⁺ in Joseph form.
+// w = 1 is the seed's "no information along z"; w = 0 here means none at all (z's direction
+// left out of the measurement).
+struct PaperStep {
+    Vec4 q;
+    Eigen::Matrix4d P;
+};
+PaperStep paperStep(const AquaKalmanFilterParameters& p, const Vec4& q0, const Eigen::Matrix4d& P0,
+                    const Vec3& gyr, const Vec3& acc, const Vec3& mag, double dt, double alongZ) {
+    const Eigen::Matrix4d A = quat::rightMatrix<double>(quat::fromRotationVector<double>(gyr * dt));
+    const Vec4 qp = (A * q0).normalized();
+    const double c = dt * dt / 4 * double(p.gyroscopeNoise) * double(p.gyroscopeNoise);
+    Eigen::Matrix4d P = A * P0 * A.transpose() - c * qp * qp.transpose();
+    P.diagonal().array() += c + 1e-14;
+    const Eigen::Matrix3d predicted = quat::toRotationMatrix<double>(qp);
+    const Vec3 l = predicted * mag;
+    const double h = std::hypot(l(0), l(1));
+    const Vec3 field = predicted.transpose() * Vec3(l(0) / h, l(1) / h, 0);
+    Vec4 z;
+    Matrix43T<double> ja, jf;
+    REQUIRE(aqua9D<double>(acc, field, z, &ja, &jf) == AquaStatus::Ok);
+    if (z.dot(qp) < 0) z = -z;
+    const double sa2 = double(p.accelerometerNoise) * double(p.accelerometerNoise);
+    const double sf2 = double(p.magnetometerNoise) * double(p.magnetometerNoise) / (h * h);
+    Eigen::Matrix4d R = sa2 * ja * ja.transpose() + sf2 * jf * jf.transpose();
+    R.diagonal().array() += 1e-7;
+    if (alongZ > 0) {
+        R += alongZ * z * z.transpose();
+        const Eigen::Matrix4d K = P * (P + R).inverse();
+        const Eigen::Matrix4d I = Eigen::Matrix4d::Identity();
+        return {(qp + K * (z - qp)).normalized(), (I - K) * P * (I - K).transpose() + K * R * K.transpose()};
+    }
+    // No information along z: the measurement is Cz = C x + v with C = Bᵀ, B z's tangent basis
+    // (Cz = 0), R₃ = C R Cᵀ; the same eqs. 7-9 with this C.
+    const Eigen::Matrix<double, 3, 4> C = quat::leftMatrix<double>(z).rightCols<3>().transpose();
+    const Eigen::Matrix3d R3 = C * R * C.transpose();
+    const Eigen::Matrix<double, 4, 3> K = P * C.transpose() * (C * P * C.transpose() + R3).inverse();
+    const Eigen::Matrix4d IKC = Eigen::Matrix4d::Identity() - K * C;
+    return {(qp - K * (C * qp)).normalized(), IKC * P * IKC.transpose() + K * R3 * K.transpose()};
+}
+
+// The covariance of the attitude error in the tangent space at q (Ξ(q)ᵀ P Ξ(q), Ξ(q) v = q ⊗ (0, v)).
+Eigen::Matrix3d tangentCovariance(const Eigen::Matrix4d& P, const Vec4& q) {
+    const Eigen::Matrix<double, 4, 3> xi = quat::leftMatrix<double>(q).rightCols<3>();
+    return xi.transpose() * P * xi;
+}
+
+}  // namespace
+
+// The filter takes R_k's three tangent directions as three scalar updates (header comment); the
+// direction of z itself it leaves out (no information, where the seed's form had unit variance).
+// Against the paper's full-matrix form, one step from the same state, with the estimate moved off
+// by 0-20° every 50 steps (the offsets add up): with no information along z it is the same filter
+// to rounding (measured 4e-13°); with the seed's unit variance there the attitude differs by less
+// than 1% of the correction (measured 6e-5° at 5°, 0.006° on a 1.1° correction).
+TEST_CASE("the three scalar updates are the paper's matrix correction with AQUA's Jacobian R") {
+    AquaKalmanFilterParameters p;
+    p.accelerometerTimeConstant = 0;     // AQUA sees the sample itself
+    p.accelerationDeviationScale = 0;    // Σ_a not inflated
+    p.magneticNormDeviationScale = 0;    // Σ_f not inflated
+    p.magneticDipDeviationScale = 0;
+    p.restBiasEstimation = false;
+    Noise noise(5);
+    const Vec3 omega(0.5, -0.3, 0.8);
+    const double dt = 0.01;
+    for (double offsetDeg : {0.0, 1.0, 5.0, 20.0}) {
+        CAPTURE(offsetDeg);
+        FilterD f(p);
+        Vec4 truth = quat::fromEulerZYX<double>(0.4, -0.3, 1.2);
+        double worstExact = 0, worstSeed = 0, worstCovariance = 0, smallestCorrection = 1e9;
+        for (int i = 0; i < 400; ++i) {
+            truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+            const Vec3 gyr = omega + noise.vec(0.01), acc = bodyAccelerometer(truth) + noise.vec(0.3),
+                       mag = bodyMagnetometer(truth) + noise.vec(1.0);
+            if (i >= 100 && i % 50 == 0) {
+                // From a converged P, the estimate moved off by the offset: one step compared.
+                const Vec4 off = quat::fromRotationVector<double>(noise.vec(1.0).normalized() * offsetDeg * kDeg);
+                REQUIRE(f.setQuaternion(quat::multiply<double>(off, f.quaternion())));
+                const Vec4 q0 = f.quaternion();
+                const Eigen::Matrix4d P0 = f.covariance();
+                f.update(gyr, acc, mag, dt);
+                const PaperStep exact = paperStep(p, q0, P0, gyr, acc, mag, dt, 0);
+                const PaperStep seed = paperStep(p, q0, P0, gyr, acc, mag, dt, 1.0);
+                worstExact = std::max(worstExact, attitudeError(f.quaternion(), exact.q));
+                worstSeed = std::max(worstSeed, attitudeError(f.quaternion(), seed.q));
+                const Vec4 predicted = (quat::rightMatrix<double>(quat::fromRotationVector<double>(gyr * dt)) * q0);
+                smallestCorrection = std::min(smallestCorrection, attitudeError(exact.q, predicted.normalized()));
+                const Eigen::Matrix3d t = tangentCovariance(exact.P, exact.q);
+                worstCovariance = std::max(worstCovariance, (tangentCovariance(f.covariance(), exact.q) - t).norm() / t.norm());
+            } else {
+                f.update(gyr, acc, mag, dt);
+            }
+        }
+        MESSAGE("offset " << offsetDeg << "°: vs exact " << worstExact / kDeg << "°, vs seed " << worstSeed / kDeg
+                << "°, smallest correction " << smallestCorrection / kDeg << "°, covariance " << worstCovariance);
+        CHECK(worstExact < 1e-9 * kDeg);
+        CHECK(worstCovariance < 1e-10);
+        CHECK(worstSeed < 0.01 * smallestCorrection + 1e-6 * kDeg);
+    }
+}
