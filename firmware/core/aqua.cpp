@@ -116,43 +116,54 @@ AquaStatus aquaUnnormalised(const Vector3T<S>& acc, const Vector3T<S>& mag, Aqua
     if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
     const S accNorm = std::sqrt(acc.squaredNorm());
     if (!(accNorm > S(0)) || !std::isfinite(accNorm)) return AquaStatus::AccelerometerInvalid;
-    // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised.
+    // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
+    // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
+    // written out without its zero component of r.
     const S ax = acc(0), ay = acc(1), az = acc(2);
-    S w, x, y, z;  // q_acc' = (w, x, y, z), one of x, y or z zero
+    const S magNorm2 = allFinite3(mag) ? mag.squaredNorm() : S(0);
+    const bool magOk = magNorm2 > S(0) && std::isfinite(magNorm2);
+    const S m0 = mag(0), m1 = mag(1), m2 = mag(2);
+    S w, x, y, z, lx, ly, lz, accScale;
     if (az >= S(0)) {
-        w = accNorm + az, x = ay, y = -ax, z = S(0);
+        w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
+        const S ww = w * w, rr = x * x + y * y;
+        accScale = ww + rr;
+        const S k = ww - rr, d2 = S(2) * (x * m0 + y * m1), w2 = S(2) * w;
+        lx = k * m0 + d2 * x + w2 * (y * m2);
+        ly = k * m1 + d2 * y - w2 * (x * m2);
+        lz = k * m2 + w2 * (x * m1 - y * m0);
     } else {
-        w = ay, x = accNorm - az, y = S(0), z = ax;
+        w = ay, x = accNorm - az, y = S(0), z = ax;  // r = (x, 0, z)
+        const S ww = w * w, rr = x * x + z * z;
+        accScale = ww + rr;
+        const S k = ww - rr, d2 = S(2) * (x * m0 + z * m2), w2 = S(2) * w;
+        lx = k * m0 + d2 * x - w2 * (z * m1);
+        ly = k * m1 + w2 * (z * m0 - x * m2);
+        lz = k * m2 + d2 * z + w2 * (x * m1);
     }
-    const S accScale = w * w + x * x + y * y + z * z;
     out.q = Vector4T<S>(w, x, y, z);
     out.accelerometerScale = accScale;
     out.levelledFieldVertical = S(0);
     out.levelledFieldHorizontal = S(0);
-
-    const S magNorm2 = allFinite3(mag) ? mag.squaredNorm() : S(0);
-    if (!(magNorm2 > S(0)) || !std::isfinite(magNorm2)) return AquaStatus::MagnetometerInvalid;
-    // Eq. 26: l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m), r = (x, y, z).
-    const S k = w * w - x * x - y * y - z * z;
-    const S d2 = S(2) * (x * mag(0) + y * mag(1) + z * mag(2));
-    const S w2 = S(2) * w;
-    const S lx = k * mag(0) + d2 * x + w2 * (y * mag(2) - z * mag(1));
-    const S ly = k * mag(1) + d2 * y + w2 * (z * mag(0) - x * mag(2));
-    const S lz = k * mag(2) + d2 * z + w2 * (x * mag(1) - y * mag(0));
+    if (!magOk) return AquaStatus::MagnetometerInvalid;
     const S horizontal2 = lx * lx + ly * ly;
     // |l'| = |q_acc'|² |m|: the ratio test of aquaMinimumHorizontalFieldRatio, squared.
-    const S ratio = aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > ratio * ratio * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
+    const S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
+    if (!(horizontal2 > ratio2 * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
     const S horizontal = std::sqrt(horizontal2);
     // Eq. 35 times its denominator: q_mag' = (G + l'_y, 0, 0, l'_x) or (l'_x, 0, 0, G − l'_y); then
-    // eq. 36, q' = q_mag' ⊗ q_acc', written out for q_mag' = (m0, 0, 0, m3).
-    S m0, m3;
+    // eq. 36, q' = q_mag' ⊗ q_acc', written out without the zero components.
+    S h0, h3;  // q_mag' = (h0, 0, 0, h3)
     if (ly >= S(0)) {
-        m0 = horizontal + ly, m3 = lx;
+        h0 = horizontal + ly, h3 = lx;
     } else {
-        m0 = lx, m3 = horizontal - ly;
+        h0 = lx, h3 = horizontal - ly;
     }
-    out.q = Vector4T<S>(m0 * w - m3 * z, m0 * x - m3 * y, m0 * y + m3 * x, m0 * z + m3 * w);
+    if (az >= S(0)) {  // z = 0
+        out.q = Vector4T<S>(h0 * w, h0 * x - h3 * y, h0 * y + h3 * x, h3 * w);
+    } else {           // y = 0
+        out.q = Vector4T<S>(h0 * w - h3 * z, h0 * x, h3 * x, h0 * z + h3 * w);
+    }
     out.levelledFieldVertical = lz;
     out.levelledFieldHorizontal = horizontal;
     return AquaStatus::Ok;

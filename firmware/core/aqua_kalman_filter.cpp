@@ -39,15 +39,29 @@ template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Ve
     const S inverse = S(1) / s;
     const Vector4T<S> k = Ph * inverse;  // eq. 7
     x -= k * h.dot(x);                   // eq. 8: x + k (0 − hᵀx)
-    for (int j = 0; j < 4; ++j)          // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P
-        for (int i = 0; i <= j; ++i) P(i, j) -= k(i) * Ph(j);
-    for (int j = 0; j < 4; ++j)
-        for (int i = j + 1; i < 4; ++i) P(i, j) = P(j, i);
+    for (int j = 0; j < 4; ++j)          // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P, the upper triangle mirrored
+        for (int i = 0; i <= j; ++i) P(j, i) = P(i, j) -= k(i) * Ph(j);
     return true;
 }
 
-template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
-    return Vector3T<S>(a(1) * b(2) - a(2) * b(1), a(2) * b(0) - a(0) * b(2), a(0) * b(1) - a(1) * b(0));
+// Eigen's allFinite tests x − x == 0, a subtraction per entry (in software on the small cores).
+template <typename M> bool allFinite(const M& m) {
+    for (int i = 0; i < m.size(); ++i)
+        if (!std::isfinite(m.data()[i])) return false;
+    return true;
+}
+
+// R(q) for a unit q (quaternion.hpp's), with the factors 2 taken once.
+template <typename S> Matrix3T<S> rotationMatrix(const Vector4T<S>& q) {
+    const S w = q(0), x = q(1), y = q(2), z = q(3);
+    const S x2 = x + x, y2 = y + y, z2 = z + z;
+    const S xx = x * x2, yy = y * y2, zz = z * z2, xy = x * y2, xz = x * z2, yz = y * z2;
+    const S wx = w * x2, wy = w * y2, wz = w * z2;
+    Matrix3T<S> r;
+    r << S(1) - yy - zz, xy - wz, xz + wy,
+         xy + wz, S(1) - xx - zz, yz - wx,
+         xz - wy, yz + wx, S(1) - xx - yy;
+    return r;
 }
 
 // [c]_R P [c]_Rᵀ: the covariance in the filter's quaternion coordinates from the one kept in the
@@ -77,6 +91,7 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
     coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
     coefficients_.accelerometerTimeConstant = p.accelerometerTimeConstant > 0.0f ? S(p.accelerometerTimeConstant) : S(0);
     state_.accAlphaDt = S(-1);
+    state_.processNoiseDt = S(-1);
     magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
     rest_.setParameters(restDetectionParameters(p));
 }
@@ -85,6 +100,9 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.q = quat::identity<S>();
     state_.frame = quat::identity<S>();
     state_.qInFrame = quat::identity<S>();
+    state_.frameSteps = 0;
+    state_.processNoiseDt = S(-1);
+    state_.processNoise = S(0);
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.accLowPass.setZero();
     state_.deviationLowPass = S(0);
@@ -141,7 +159,8 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
         predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
     }
     if (accOk) flags |= correct(acc, usableMag, dtOk ? dt : S(0));
-    if (!state_.q.allFinite() || !state_.P.allFinite()) {
+    state_.q = quat::multiply<S>(state_.qInFrame, state_.frame);  // x = x̃ ⊗ c
+    if (!allFinite(state_.q) || !allFinite(state_.P)) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -156,24 +175,21 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     // Eq. 5: x⁻ = x ⊗ exp(ω Δt / 2) = A x, A = [exp(ω Δt / 2)]_R. The filter keeps x and P in the
     // frame c that the gyroscope turns (header comment): c ← c ⊗ δq, and x̃ = x ⊗ c*, P̃ do not move.
     const Vector4 increment = rotationIncrement<S>(gyr * dt);
-    Vector4 frame = quat::multiply<S>(state_.frame, increment);
-    // Back onto the unit sphere by one Newton step for 1/|c| (|c|² is 1 to float rounding).
-    frame *= S(1.5) - S(0.5) * frame.squaredNorm();
-    state_.frame = frame;
-    state_.q = quat::multiply<S>(state_.qInFrame, frame);
-    // The low-passed specific force is held fixed in inertial space: in body axes it turns
-    // against the body's rotation, v ← R(δq)ᵀ v (header comment).
-    if (state_.accLowPassValid) {
-        // R(δq)ᵀ v for δq = (w, u): v − 2w (u × v) + 2 u × (u × v), cheaper than forming R(δq).
-        const Vector3 u = increment.template tail<3>();
-        const Vector3 t = cross<S>(u, state_.accLowPass);
-        state_.accLowPass += S(2) * (cross<S>(u, t) - increment(0) * t);
-    }
+    state_.frame = quat::multiply<S>(state_.frame, increment);
+    // Back onto the unit sphere by one Newton step for 1/|c|, every 16th step: each product moves
+    // |c|² from 1 by float rounding only (~1e-7), and the step removes the drift to second order.
+    if ((++state_.frameSteps & 15u) == 0) state_.frame *= S(1.5) - S(0.5) * state_.frame.squaredNorm();
+    // The low-passed specific force ā is kept in the frame c, where what is fixed in inertial space
+    // stays put (header comment): nothing to do here.
     // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I. Ξ's columns are
     // orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ; in the frame c,
     // [c]_Rᵀ (I − x xᵀ) [c]_R = I − x̃ x̃ᵀ, added to P̃ term by term (upper triangle, mirrored).
-    const S halfDt = dt / S(2);
-    const S c = halfDt * halfDt * coefficients_.gyroscopeVariance;
+    if (dt != state_.processNoiseDt) {
+        const S halfDt = dt / S(2);
+        state_.processNoise = halfDt * halfDt * coefficients_.gyroscopeVariance;
+        state_.processNoiseDt = dt;
+    }
+    const S c = state_.processNoise;
     const Vector4 cq = c * state_.qInFrame;
     for (int j = 0; j < 4; ++j) {
         for (int i = 0; i < j; ++i) state_.P(j, i) = state_.P(i, j) -= cq(i) * state_.qInFrame(j);
@@ -203,39 +219,44 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
 template <typename S>
 uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
-    const S deviation2 = lowPassAccelerometer(rawAcc, dt);
+    // The correction is taken in the frame c (header comment): the samples turned into it, the
+    // predicted earth axes there the rows of R(x̃), and AQUA of the turned samples is z ⊗ c* (the
+    // attitude two vectors fix does not depend on the frame they are given in).
+    const Matrix3T<S> toFrame = rotationMatrix<S>(state_.frame);
+    const S deviation2 = lowPassAccelerometer(toFrame * rawAcc, dt);
     const Vector3& acc = state_.accLowPass;
-    // The predicted earth axes in body coordinates: rows of R(x⁻) (body → earth).
-    const Vector4& x = state_.q;
-    const S w = x(0), qx = x(1), qy = x(2), qz = x(3);
-    const Vector3 up(S(2) * (qx * qz - w * qy), S(2) * (qy * qz + w * qx), S(1) - S(2) * (qx * qx + qy * qy));
+    const Vector4& x = state_.qInFrame;
+    const S w2 = S(2) * x(0), x2 = S(2) * x(1), y2 = S(2) * x(2);
+    const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));
     AquaSolutionT<S> aqua;
     S fieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const S fieldNorm2 = mag->squaredNorm();
-        const S vertical = up.dot(*mag);  // the field's up component in the predicted earth frame
+        const Vector3 field = toFrame * (*mag);
+        const S fieldNorm2 = field.squaredNorm();
+        const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;
         const S ratio = aquaMinimumHorizontalFieldRatio<S>();
         if (horizontal2 > ratio * ratio * fieldNorm2) {
             bool disturbed = false;
-            const S disturbance = magneticDisturbance_.update(acc, *mag, dt, disturbed);  // ā: up
+            const S disturbance = magneticDisturbance_.update(acc, field, dt, disturbed);  // ā: up
             if (disturbed) flags |= kFlagMagnetometerDisturbed;
             fieldVariance = coefficients_.magnetometerVariance * disturbance;
             if (parameters_.levelFieldWithPrediction) {
-                // The field's horizontal part in the predicted earth frame, in body axes: AQUA with it
-                // takes heading from the magnetometer and tilt from the accelerometer alone (header
+                // The field's horizontal part in the predicted earth frame: AQUA with it takes
+                // heading from the magnetometer and tilt from the accelerometer alone (header
                 // comment). Its heading variance, σ_m² / |m_h|², follows from its length (below).
-                haveField = aquaUnnormalised<S>(acc, *mag - vertical * up, aqua) == AquaStatus::Ok;
+                haveField = aquaUnnormalised<S>(acc, field - vertical * up, aqua) == AquaStatus::Ok;
             } else {
-                haveField = aquaUnnormalised<S>(acc, *mag, aqua) == AquaStatus::Ok;  // Valenti: the raw field
+                haveField = aquaUnnormalised<S>(acc, field, aqua) == AquaStatus::Ok;  // Valenti: the raw field
             }
         }
         if (!haveField) flags |= kFlagMagnetometerDegenerate;
     }
     if (!haveField) {
-        // 6D: the predicted north in the body frame stands in for the field (header comment).
-        const Vector3 north(S(2) * (qx * qy + w * qz), S(1) - S(2) * (qx * qx + qz * qz), S(2) * (qy * qz - w * qx));
+        // 6D: the predicted north stands in for the field (header comment).
+        const S z2 = S(2) * x(3);
+        const Vector3 north(x2 * x(2) + z2 * x(0), S(1) - x2 * x(1) - z2 * x(3), y2 * x(3) - w2 * x(1));
         fieldVariance = coefficients_.headingVariance6D;
         haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;
     }
@@ -262,7 +283,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // s = ¼ γ var_tilt, u = ¼ (γ² var_tilt + var η) + floor: y_up − (s/t) y_north is independent of
     // y_north, with variance u − s²/t. Independent scalar measurements, taken one after the other,
     // are the batch update exactly.
-    const Vector4 zt = quat::multiply<S>(aqua.q, quat::conjugate<S>(state_.frame));
+    const Vector4& zt = aqua.q;
     const S n2 = zt.squaredNorm();
     const S a = zt(0), b = zt(1), c = zt(2), d = zt(3);
     const Vector4 east(-b, a, -d, c), north(-c, d, a, -b), upAxis(-d, -c, b, a);
@@ -281,8 +302,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     }
     const S norm = q.norm();
     if (!std::isfinite(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
-    state_.qInFrame = q / norm;
-    state_.q = quat::multiply<S>(state_.qInFrame, state_.frame);
+    state_.qInFrame = q * (S(1) / norm);
     return flags;
 }
 

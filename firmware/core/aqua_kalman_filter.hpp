@@ -135,6 +135,9 @@ private:
         Scalar deviationLowPass;    // Δ² low-passed, (m/s²)²
         Scalar accAlphaDt;          // the Δt accAlpha was computed for
         Scalar accAlpha;            // 1 − exp(−Δt/τ_a)
+        Scalar processNoiseDt;      // the Δt processNoise was computed for
+        Scalar processNoise;        // (Δt/2)² σ_ω²
+        uint8_t frameSteps;         // predictions since reset, modulo 256: c is renormalised every 16th
         bool accLowPassValid;
         bool initialized;
         uint16_t flags;
