@@ -19,8 +19,8 @@ template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
 // The rotation by θ = ω Δt (eq. 5's exp(ω Δt / 2)) for the steps of every estimator (|θ| < 0.01 rad):
 // quaternion.hpp's series with its constants as products (a soft-float division costs as much as
-// a multiplication and an addition together), unnormalised: the frame it turns is renormalised
-// on every step anyway (predict). Larger steps take the exact form.
+// a multiplication and an addition together), unnormalised (|δq|² = 1 + O(θ⁶)): the frame it turns
+// is renormalised every 16th step anyway (predict). Larger steps take the exact form.
 template <typename S> Vector4T<S> rotationIncrement(const Vector3T<S>& theta) {
     const S angle2 = theta.squaredNorm();
     if (!(angle2 < S(1e-4))) return quat::fromRotationVector<S>(theta);

@@ -5,17 +5,42 @@
 //   state        x_k = q_EB (Hamilton, w x y z, body → ENU earth; see quaternion.hpp)
 //   prediction   x⁻ = A_k x⁺                          (eq. 5)  A_k = [exp((ω − b) Δt / 2)]_R, exact
 //                P⁻ = A_k P⁺ A_kᵀ + Q_k               (eq. 6)  Q_k = (Δt/2)² Ξ(q) Σ_ω Ξ(q)ᵀ
-//   measurement  z_k = AQUA(a, f), C_k = I, sign chosen so that z_k · x⁻ ≥ 0 (q and −q are one attitude)
-//                R_k = J_a Σ_a J_aᵀ + J_f Σ_f J_fᵀ + z_k z_kᵀ   (noise through the AQUA Jacobians)
+//   measurement  z_k = AQUA(a, f), C_k = I
+//                R_k = J_a Σ_a J_aᵀ + J_f Σ_f J_fᵀ, no information along z_k (noise through AQUA)
 //   correction   K = P⁻ (P⁻ + R_k)⁻¹                  (eq. 7)
 //                x⁺ = x⁻ + K (z_k − x⁻)               (eq. 8), then normalised
-//                P⁺ = (I − K) P⁻ (I − K)ᵀ + K R_k Kᵀ  (eq. 9 in Joseph form, kept SPD), symmetrised
+//                P⁺ = (I − K) P⁻                      (eq. 9)
+//
+// How it is computed (the same filter, each step tested against the formulas above; the cost per
+// update fell from 216,000 to under 70,000 instructions on RV32IMC, 429,000 to 117,000 cycles on
+// the ATmega2560, measured with tests/bench/rv32_bench.py and tests/avr/bench_avr.py):
+//   * R_k without Jacobians. AQUA's z fixes two things: R(z) â = up and R(z) f in the north-up
+//     plane. To first order, z = exp(E/2) ⊗ z_true with earth-frame errors E_east, E_north (tilt)
+//     of variance σ_a²/|a|² each and E_up = γ E_north + η (heading), γ = l_z/l_h the slope of the
+//     field levelled by a, var η = σ_f²/l_h². With h_i = e_i ⊗ z (e_i the earth axes as pure
+//     quaternions) and z, an orthonormal basis, R_k = ¼ Σ (that covariance) h_i h_jᵀ exactly
+//     (test_aqua.cpp: 5e-15 relative against the Jacobians, any attitude and samples).
+//   * Eqs. 7-9 as three scalar updates. In that basis C_k = I is three measurements h_iᵀ z = 0 of
+//     h_iᵀ x; with y_up − (s/t) y_north for the correlated pair (t, s their noise (co)variances,
+//     the floor included) they are independent, and independent scalar measurements taken one after
+//     the other are the batch update exactly: per update P h, one reciprocal, P − k (Ph)ᵀ on the
+//     upper triangle; no 4×4 solve, no Joseph products (test_aqua_kalman_filter.cpp: 4e-13° and
+//     1e-14 in P against the matrix form). The standard form of eq. 9 is kept symmetric by
+//     construction and stays positive definite (the 10⁷-step float test).
+//   * A P Aᵀ never formed. [u]_R [v]_R = [v ⊗ u]_R, so for the frame c that the gyroscope alone
+//     turns (c ← c ⊗ δq), P̃ = [c]_Rᵀ P [c]_R and x̃ = x ⊗ c* do not move in eq. 5-6: the filter keeps
+//     those, adds Q̃ = (Δt/2)² σ_ω² (I − x̃ x̃ᵀ), and takes the correction there (the samples turned
+//     into c; AQUA of them is z ⊗ c*, the attitude two vectors fix not depending on the frame
+//     they are given in). x = x̃ ⊗ c once per step. AQUA's quaternion is used unnormalised (its
+//     scale n² multiplies the noise variances instead): no division or square root but its two.
 //
 // Where this differs from the paper, and why (each measured on the BROAD dev set, README):
-//   * z_k z_kᵀ in R_k. AQUA's output is a unit quaternion, so R from the Jacobians is zero along
-//     z_k itself; the filter then takes that direction as exact, and for a large innovation it has
-//     a sizeable tangent part at x⁻ that gets pulled hard. Unit variance along z_k removes that
-//     (mean BROAD error 45.7° → 9.8° before any tuning).
+//   * No information along z_k. AQUA's output is a unit quaternion, so R from the Jacobians is zero
+//     along z_k itself; the filter would take that direction as exact, and for a large innovation it
+//     has a sizeable tangent part at x⁻ that gets pulled hard (mean BROAD error 45.7° before any
+//     tuning). The seed gave z_k unit variance (9.8°); here the direction is left out of the
+//     measurement: one step differs from the seed's by < 1% of its correction (test), BROAD 9D
+//     dev/dev-CV 1.92/1.92° → 1.91/1.91°, 6D unchanged at 5.69/5.71°.
 //   * The field f. Valenti levels the magnetometer with the accelerometer's tilt; with the steep
 //     dip of most places (BROAD: 71°) every accelerometer disturbance then turns into a heading
 //     error about three times larger. Here f is the unit horizontal direction of the measured field
@@ -40,6 +65,11 @@
 //     under sustained acceleration it takes for gravity: BROAD's held-out fast-translation trials
 //     reached 9–11° inclination error, a 2 g turntable converges on a 63° tilt. The MEKF low-passes
 //     the same way (VQF's idea, Laidig & Seel, Information Fusion 91, 2023). τ_a = 0 is the paper's.
+//     (Computed in the frame c above, where it is simply ā ← ā + α (R(c) a − ā).)
+//   * Each direction's variance (tilt σ_a²/|ā|², heading) is clipped at 1 rad², "no information":
+//     more only spreads P + R over more decades than float holds (a magnet at 1 cm inflates Σ_f by
+//     10⁴–10⁵). The seed clipped Σ_f itself, which with the paper's raw field (in µT²) capped the
+//     disturbance weighting far too low: levelFieldWithPrediction = false, BROAD 9D 3.65° → 1.95°.
 //
 // Without a magnetometer (6D), f is the predicted north direction in the body frame: the
 // correction levels the attitude and leaves the heading to the gyroscope, whose uncertainty grows.
