@@ -51,17 +51,14 @@ template <typename M> bool allFinite(const M& m) {
     return true;
 }
 
-// R(q) for a unit q (quaternion.hpp's), with the factors 2 taken once.
-template <typename S> Matrix3T<S> rotationMatrix(const Vector4T<S>& q) {
+// R(q) v for a unit q = (w, r): v + w t + r × t with t = 2 r × v (15 products; forming R(q) and
+// multiplying costs 21 for one vector, 30 for two).
+template <typename S> Vector3T<S> rotated(const Vector4T<S>& q, const Vector3T<S>& v) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S x2 = x + x, y2 = y + y, z2 = z + z;
-    const S xx = x * x2, yy = y * y2, zz = z * z2, xy = x * y2, xz = x * z2, yz = y * z2;
-    const S wx = w * x2, wy = w * y2, wz = w * z2;
-    Matrix3T<S> r;
-    r << S(1) - yy - zz, xy - wz, xz + wy,
-         xy + wz, S(1) - xx - zz, yz - wx,
-         xz - wy, yz + wx, S(1) - xx - yy;
-    return r;
+    S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
+    tx += tx, ty += ty, tz += tz;
+    return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
+                       v(2) + w * tz + (x * ty - y * tx));
 }
 
 // [c]_R P [c]_Rᵀ: the covariance in the filter's quaternion coordinates from the one kept in the
@@ -222,8 +219,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // The correction is taken in the frame c (header comment): the samples turned into it, the
     // predicted earth axes there the rows of R(x̃), and AQUA of the turned samples is z ⊗ c* (the
     // attitude two vectors fix does not depend on the frame they are given in).
-    const Matrix3T<S> toFrame = rotationMatrix<S>(state_.frame);
-    const S deviation2 = lowPassAccelerometer(toFrame * rawAcc, dt);
+    const S deviation2 = lowPassAccelerometer(rotated<S>(state_.frame, rawAcc), dt);
     const Vector3& acc = state_.accLowPass;
     const Vector4& x = state_.qInFrame;
     const S w2 = S(2) * x(0), x2 = S(2) * x(1), y2 = S(2) * x(2);
@@ -232,7 +228,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     S fieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const Vector3 field = toFrame * (*mag);
+        const Vector3 field = rotated<S>(state_.frame, *mag);
         const S fieldNorm2 = field.squaredNorm();
         const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;
