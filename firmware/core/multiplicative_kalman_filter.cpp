@@ -22,11 +22,11 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     parameters_ = p;
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
     coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
-    const S tiltSigma = S(p.accelerometerNoise) / S(p.gravity);
-    coefficients_.accelerometerVariance = tiltSigma * tiltSigma;
+    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
+    state_.noiseDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
@@ -42,6 +42,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
     state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
     state_.accAlpha = S(0);
+    state_.noiseDt = S(-1);
+    state_.attitudeNoise = S(0);
+    state_.biasNoise = S(0);
     state_.accLowPass.setZero();
     state_.initialized = false;
     state_.flags = 0;
@@ -96,11 +99,14 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
-    if (motionOk) predict(gyr, dt);
+    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
+    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>((gyr - state_.b) * dt));
+    // R(q⁻), formed once: the prediction's Φ and both corrections use it.
+    const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
+    if (motionOk) predictCovariance(R, dt);
 
     if (accOk) {
         // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
-        const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
         flags |= correctTilt(R, acc, dtOk ? dt : S(0), usableMag == nullptr);
         if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, dtOk ? dt : S(0));
         if (motionOk && rest_.update(gyr, acc, dt)) {
@@ -110,7 +116,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     }
     inject();
 
-    if (!state_.q.allFinite() || !state_.b.allFinite() || !state_.P.allFinite()) {
+    if (!finite()) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -121,30 +127,62 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     return flags;
 }
 
-template <typename S> void MultiplicativeKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
-    state_.q = quat::multiply<S>(state_.q, quat::fromRotationVector<S>((gyr - state_.b) * dt)).normalized();
-    // Φ = [[I, G], [0, I]] with G = −R(q) Δt, written out by blocks of P.
-    const Matrix3T<S> G = quat::toRotationMatrix<S>(state_.q) * (-dt);
-    auto Ptt = state_.P.template topLeftCorner<3, 3>();
-    auto Ptb = state_.P.template topRightCorner<3, 3>();
-    auto Pbt = state_.P.template bottomLeftCorner<3, 3>();
-    auto Pbb = state_.P.template bottomRightCorner<3, 3>();
-    const Matrix3T<S> GPbb = G * Pbb;
-    const Matrix3T<S> GPbt = G * Pbt;
-    const Matrix3T<S> newPtt = Ptt + GPbt + GPbt.transpose() + GPbb * G.transpose();
-    const Matrix3T<S> newPtb = Ptb + GPbb;
-    Ptt = newPtt;
-    Ptb = newPtb;
-    Pbt = newPtb.transpose();
-    Ptt.diagonal().array() += coefficients_.gyroscopeVariance * dt * dt;
-    Pbb.diagonal().array() += coefficients_.biasVariancePerSecond * dt;
+template <typename S> bool MultiplicativeKalmanFilterT<S>::finite() const {
+    // std::isfinite tests the bits; Eigen's allFinite() would subtract each coefficient from itself
+    // (43 software-float subtractions and comparisons on a core without an FPU).
+    bool ok = true;
+    for (int i = 0; i < 4; ++i) ok = ok && std::isfinite(state_.q(i));
+    for (int i = 0; i < 3; ++i) ok = ok && std::isfinite(state_.b(i));
+    for (int i = 0; i < 6; ++i)
+        for (int j = i; j < 6; ++j) ok = ok && std::isfinite(state_.P(i, j));
+    return ok;
+}
+
+template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt) {
+    // P = [[A, B], [Bᵀ, C]], Φ = [[I, G], [0, I]] with G = −R(q) Δt:
+    //   Φ P Φᵀ = [[A + G Bᵀ + M Gᵀ, M], [Mᵀ, C]],  M = B + G C
+    // (M Gᵀ = B Gᵀ + G C Gᵀ). Plain loops over the upper triangle, mirrored: P is symmetric,
+    // and fixed-size loops cost less than Eigen's unrolled block products, on the host as on a
+    // core without an FPU.
+    Matrix6& P = state_.P;
+    S G[3][3], M[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) G[i][j] = -dt * R(i, j);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            S m = P(i, 3 + j);
+            for (int k = 0; k < 3; ++k) m += G[i][k] * P(3 + k, 3 + j);
+            M[i][j] = m;
+        }
+    if (dt != state_.noiseDt) {
+        state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;
+        state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
+        state_.noiseDt = dt;
+    }
+    for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) {
+            S a = P(i, j);
+            for (int k = 0; k < 3; ++k) a += G[i][k] * P(j, 3 + k) + M[i][k] * G[j][k];
+            if (i == j) a += state_.attitudeNoise;
+            P(i, j) = a;
+            P(j, i) = a;
+        }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            P(i, 3 + j) = M[i][j];
+            P(3 + j, i) = M[i][j];
+        }
+    for (int i = 3; i < 6; ++i) P(i, i) += state_.biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
-    if (state_.P(2, 2) > cap) {
-        const S scale = std::sqrt(cap / state_.P(2, 2));
-        state_.P.row(2) *= scale;
-        state_.P.col(2) *= scale;
+    if (P(2, 2) > cap) {
+        const S scale = std::sqrt(cap / P(2, 2));
+        for (int i = 0; i < 6; ++i) {
+            P(2, i) *= scale;
+            if (i != 2) P(i, 2) = P(2, i);
+        }
+        P(2, 2) *= scale;
     }
 }
 
@@ -153,42 +191,64 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
                                                   bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first.
+    Matrix6& P = state_.P;
     const S nu = innovation - state_.dx(index);
-    const S prior = state_.P(index, index);
-    const S r = variance;
-    const bool outlier = outlierTest && nu * nu > S(9) * (prior + r);  // beyond 3 σ
-    const S s = prior + r;
+    const S s = P(index, index) + variance;
+    const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
-    Vector6 k = state_.P.col(index) / s;
+    const S inverse = S(1) / s;  // one division; the gain is c / s = c × (1/s)
+    S c[6];  // P h, h = e_index (a copy: P is written below)
+    for (int i = 0; i < 6; ++i) c[i] = P(index, i);
     // A field sample may only turn heading: zero inclination rows, and zero bias rows too, since a
     // bias learned from a disturbed field would tilt the attitude once the body turns (the bias is
     // observable from the accelerometer and at rest). An outlier's error is not white: it may
-    // nudge the attitude, never the bias, which would keep it.
-    const bool zeroTilt = headingOnly, zeroBias = outlier || keepBias;
-    const Vector6 c = state_.P.col(index);  // P h (a copy: P is written below)
-    if (!zeroTilt && !zeroBias && fixedBiasDirection == nullptr) {
-        state_.dx += k * nu;
-        state_.P -= (c * c.transpose()) / s;  // optimal gain: P − P h hᵀ P / s
+    // nudge the attitude, never the bias, which would keep it. Without heading information
+    // (fixedBiasDirection) the heading stays the gyroscope's.
+    const bool zeroBias = outlier || keepBias;
+    bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+    S k[6];
+    for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
+    if (fixedBiasDirection == nullptr || zeroBias) {
+        // The optimal gain with some rows set to zero (a mask m): the Joseph form
+        // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ reduces, with k = m ∘ c / s, to
+        // P_ij −= c_i c_j / s where m_i or m_j (the optimal P − c cᵀ / s when no row is zeroed).
+        for (int i = 0; i < 6; ++i) {
+            if (use[i]) state_.dx(i) += k[i] * nu;
+            for (int j = i; j < 6; ++j) {
+                if (!use[i] && !use[j]) continue;
+                const S p = P(i, j) - (use[i] ? k[i] * c[j] : c[i] * k[j]);
+                P(i, j) = p;
+                P(j, i) = p;
+            }
+        }
         return outlier;
     }
-    if (zeroTilt) k(0) = k(1) = S(0);
-    if (zeroBias) k.template tail<3>().setZero();
-    if (fixedBiasDirection != nullptr) {
-        k(2) = S(0);  // no heading information: the heading stays the gyroscope's
-        const Vector3& v = *fixedBiasDirection;
-        const Vector3 kb = k.template tail<3>();
-        k.template tail<3>() = kb - v * v.dot(kb);
+    // The bias gain without its part along the fixed direction v: k_b ← (I − v vᵀ) k_b.
+    const Vector3& v = *fixedBiasDirection;
+    const S along = v(0) * k[3] + v(1) * k[4] + v(2) * k[5];
+    for (int i = 0; i < 3; ++i) k[3 + i] -= v(i) * along;
+    // Any gain: the Joseph form P + k dᵀ − c kᵀ with d = s k − c, symmetric as a whole, so its
+    // upper triangle is computed and mirrored. d = 0 on the rows that keep the optimal gain (0, 1).
+    S d[6];
+    d[0] = d[1] = S(0);
+    d[2] = -c[2];
+    for (int i = 3; i < 6; ++i) d[i] = s * k[i] - c[i];
+    for (int i = 0; i < 6; ++i) {
+        state_.dx(i) += k[i] * nu;
+        for (int j = i; j < 6; ++j) {
+            S p = P(i, j) - c[i] * k[j];
+            if (j >= 2) p += k[i] * d[j];
+            P(i, j) = p;
+            P(j, i) = p;
+        }
     }
-    state_.dx += k * nu;
-    // Any gain: the Joseph form (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ,
-    // which is symmetric term by term, so P stays exactly symmetric without a correction.
-    state_.P += s * (k * k.transpose()) - k * c.transpose() - c * k.transpose();
     return outlier;
 }
 
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S dt,
                                                      bool withoutHeading) {
-    const S norm = acc.norm();
+    const S norm2 = acc.squaredNorm();
+    const S norm = std::sqrt(norm2);
     const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
@@ -203,12 +263,13 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         }
         state_.accLowPass += state_.accAlpha * (accEarth - state_.accLowPass);
     }
-    const Vector3 up = state_.accLowPass.normalized();  // measured up, earth frame
+    const Vector3& f = state_.accLowPass;
+    const S inverseLength = S(1) / std::sqrt(f.squaredNorm());  // up = f / |f|, measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
     // and it is the same to first order.
-    S variance = coefficients_.accelerometerVariance * S(parameters_.gravity) * S(parameters_.gravity) / (norm * norm);
+    S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
         const S deviation = norm - S(parameters_.gravity);
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
@@ -220,8 +281,8 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
-    const bool gx = scalarUpdate(0, up(1), variance, false, keepBias, true, fixed);
-    const bool gy = scalarUpdate(1, -up(0), variance, false, keepBias, true, fixed);
+    const bool gx = scalarUpdate(0, f(1) * inverseLength, variance, false, keepBias, true, fixed);
+    const bool gy = scalarUpdate(1, -f(0) * inverseLength, variance, false, keepBias, true, fixed);
     return (gx || gy) ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
 
@@ -237,8 +298,10 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     const S factor = magneticDisturbance_.update(Vector3(R.row(2).transpose()), mag, dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
-    const S sinPsi = l(0) / std::sqrt(horizontal2);
-    const bool outlier = scalarUpdate(2, sinPsi, coefficients_.magnetometerVariance * factor / horizontal2, true, disturbed, true, nullptr);
+    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
+    const S sinPsi = l(0) * inverseHorizontal;
+    const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
+    const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
 
@@ -251,14 +314,18 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
     if (dtheta.squaredNorm() > S(0)) {
-        const Vector4 correction = quat::fromRotationVector<S>(dtheta);
-        state_.q = quat::multiply<S>(correction, state_.q).normalized();
+        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta);
+        state_.q = quat::multiply<S>(correction, state_.q);
         // The low-passed specific force was expressed with the old estimate: turn it alike.
-        state_.accLowPass = quat::rotate<S>(correction, state_.accLowPass);
+        state_.accLowPass = quat::rotateByUnit<S>(correction, state_.accLowPass);
     }
-    state_.b += state_.dx.template tail<3>();
+    // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
+    state_.q = quat::normalisedNearUnit<S>(state_.q);
     const S limit = S(parameters_.maximumGyroscopeBias);
-    for (int i = 0; i < 3; ++i) state_.b(i) = state_.b(i) > limit ? limit : (state_.b(i) < -limit ? -limit : state_.b(i));
+    for (int i = 0; i < 3; ++i) {
+        const S b = state_.b(i) + state_.dx(3 + i);
+        state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
+    }
     state_.dx.setZero();
 }
 

@@ -108,7 +108,7 @@ private:
     struct Coefficients {  // derived from the parameters once
         Scalar gyroscopeVariance;
         Scalar biasVariancePerSecond;
-        Scalar accelerometerVariance;  // rad² (σ_a / g)²
+        Scalar accelerometerVariance;  // σ_a², m²/s⁴ (R_a = σ_a² / |a|², rad²)
         Scalar inverseDeviationScaleSquared;
         Scalar accelerometerTimeConstant;
         Scalar magnetometerVariance;  // µT²
@@ -122,6 +122,9 @@ private:
         Vector3 accLowPass;  // low-passed specific force in the earth frame, m/s²
         Scalar accAlphaDt;   // the Δt accAlpha was computed for
         Scalar accAlpha;     // 1 − exp(−Δt/τ_a)
+        Scalar noiseDt;            // the Δt the two process noises below were computed for
+        Scalar attitudeNoise;      // σ_ω² Δt²
+        Scalar biasNoise;          // σ_b² Δt
         bool accLowPassValid;
         bool initialized;
         uint16_t flags;
@@ -129,13 +132,14 @@ private:
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
-    void predict(const Vector3& gyr, Scalar dt);
+    void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt);
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
     bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
                       const Vector3* fixedBiasDirection);
     void inject();
+    bool finite() const;
 
     MultiplicativeKalmanFilterParameters parameters_;
     Coefficients coefficients_;

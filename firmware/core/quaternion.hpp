@@ -94,6 +94,38 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
     return fromAxisAngle<S>(theta / angle, angle);
 }
 
+// fromRotationVector without its final normalisation, for a caller that normalises once per step
+// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12, and a longer θ takes the exact
+// sin/cos of fromAxisAngle, so the result is unit to rounding either way.
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta) {
+    const S angle2 = theta.squaredNorm();
+    if (angle2 < S(1e-4)) {
+        const S c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+        const S k = S(0.5) - angle2 * (S(1) / S(48));
+        return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
+    }
+    const S angle = std::sqrt(angle2);
+    return fromAxisAngle<S>(theta / angle, angle);
+}
+
+// q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
+// square root or a division: (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − …, |e| < 1e-5 leaves < 4e-16;
+// anything farther from unit takes the square root.
+template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
+    const S n2 = q.squaredNorm();
+    const S e = n2 - S(1);
+    if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
+    return q / std::sqrt(n2);
+}
+
+// R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
+template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, const Vector3T<S>& v) {
+    const S w = q(0), x = q(1), y = q(2), z = q(3);
+    const S tx = S(2) * (y * v(2) - z * v(1)), ty = S(2) * (z * v(0) - x * v(2)), tz = S(2) * (x * v(1) - y * v(0));
+    return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
+                       v(2) + w * tz + (x * ty - y * tx));
+}
+
 // Rotation angle of q in [0, π] [rad].
 template <typename S> inline S angle(const Vector4T<S>& q) {
     using std::abs;
