@@ -21,21 +21,29 @@ S inverseDeviationScaleSquared(const Parameters& p) {
 }
 
 // Screens the accelerometer and magnetometer of one step: sets `accOk`, adds the flags and returns
-// the magnetometer to use (nullptr when absent or refused).
+// the magnetometer to use (nullptr when absent or refused). `acc2` and `mag2` receive |a|² and
+// |m|² of the samples accepted, for a filter that uses them too.
 template <typename Parameters, typename S>
 const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
-                                      bool& accOk, uint16_t& flags) {
-    accOk = normWithin<S>(acc, p.minimumAcceleration, p.maximumAcceleration);
+                                      bool& accOk, uint16_t& flags, S& acc2, S& mag2) {
+    accOk = normWithin<S>(acc, p.minimumAcceleration, p.maximumAcceleration, acc2);
     if (!accOk) flags |= kFlagAccelerometerRejected;
     if (mag == nullptr) {
         flags |= kFlagMagnetometerAbsent;
         return nullptr;
     }
-    if (!normWithin<S>(*mag, p.minimumMagneticField, p.maximumMagneticField)) {
+    if (!normWithin<S>(*mag, p.minimumMagneticField, p.maximumMagneticField, mag2)) {
         flags |= kFlagMagnetometerRejected;
         return nullptr;
     }
     return mag;
+}
+
+template <typename Parameters, typename S>
+const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
+                                      bool& accOk, uint16_t& flags) {
+    S acc2, mag2;
+    return screenFieldSamples<Parameters, S>(p, acc, mag, accOk, flags, acc2, mag2);
 }
 
 // Screens the gyroscope and the time step of one step; returns whether a prediction may run.

@@ -24,9 +24,19 @@ template <typename S> void MagneticDisturbanceT<S>::reset() {
 
 template <typename S> S MagneticDisturbanceT<S>::update(const Vector3& up, const Vector3& mag, S dt, bool& disturbed) {
     disturbed = false;
-    if (inverseNormScaleSquared_ <= S(0) && inverseDipScaleSquared_ <= S(0)) return S(1);
+    if (!enabled()) return S(1);
     const S norm = mag.norm();
-    const S sinDip = -mag.dot(up) / (norm * up.norm());
+    return weigh(norm, -mag.dot(up) / (norm * up.norm()), dt, disturbed);
+}
+
+template <typename S>
+S MagneticDisturbanceT<S>::updateUnitUp(const Vector3& unitUp, const Vector3& mag, S magNorm, S dt, bool& disturbed) {
+    disturbed = false;
+    if (!enabled()) return S(1);
+    return weigh(magNorm, -mag.dot(unitUp) / magNorm, dt, disturbed);
+}
+
+template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, bool& disturbed) {
     if (!referenceValid_) {
         normReference_ = norm;
         sinDipReference_ = sinDip;

@@ -39,12 +39,17 @@ public:
     // Variance factor (≥ 1) for one finite sample: `up` (any length > 0) and m [µT] in the body
     // frame; Δt [s]. Updates the reference. `disturbed` is set when d > 1 (one deviation scale).
     Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
+    // The same for a unit `up` and a known |m| = magNorm [µT] (no square root here).
+    Scalar updateUnitUp(const Vector3& unitUp, const Vector3& mag, Scalar magNorm, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
     Scalar normReference() const { return normReference_; }  // µT
     Scalar sinDipReference() const { return sinDipReference_; }
 
 private:
+    Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
+    bool enabled() const { return inverseNormScaleSquared_ > Scalar(0) || inverseDipScaleSquared_ > Scalar(0); }
+
     Scalar inverseNormScaleSquared_ = Scalar(0);
     Scalar inverseDipScaleSquared_ = Scalar(0);
     Scalar timeConstant_ = Scalar(1);

@@ -90,7 +90,8 @@ template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
     bool accOk = false;
-    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags);
+    S acc2 = S(0), mag2 = S(0);  // |a|², |m|², computed once by the screening
+    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags, acc2, mag2);
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
         state_.flags = flags;
@@ -107,8 +108,8 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 
     if (accOk) {
         // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
-        flags |= correctTilt(R, acc, dtOk ? dt : S(0), usableMag == nullptr);
-        if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, dtOk ? dt : S(0));
+        flags |= correctTilt(R, acc, acc2, dtOk ? dt : S(0), usableMag == nullptr);
+        if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, mag2, dtOk ? dt : S(0));
         if (motionOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
@@ -116,7 +117,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     }
     inject();
 
-    if (!finite()) {
+    if (!stateFinite()) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -127,50 +128,62 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     return flags;
 }
 
-template <typename S> bool MultiplicativeKalmanFilterT<S>::finite() const {
-    // std::isfinite tests the bits; Eigen's allFinite() would subtract each coefficient from itself
-    // (43 software-float subtractions and comparisons on a core without an FPU).
+template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
+    // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
+    // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
     bool ok = true;
-    for (int i = 0; i < 4; ++i) ok = ok && std::isfinite(state_.q(i));
-    for (int i = 0; i < 3; ++i) ok = ok && std::isfinite(state_.b(i));
+    for (int i = 0; i < 4; ++i) ok = ok && isFiniteValue(state_.q(i));
+    for (int i = 0; i < 3; ++i) ok = ok && isFiniteValue(state_.b(i));
     for (int i = 0; i < 6; ++i)
-        for (int j = i; j < 6; ++j) ok = ok && std::isfinite(state_.P(i, j));
+        for (int j = i; j < 6; ++j) ok = ok && isFiniteValue(state_.P(i, j));
     return ok;
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt) {
     // P = [[A, B], [Bᵀ, C]], Φ = [[I, G], [0, I]] with G = −R(q) Δt:
-    //   Φ P Φᵀ = [[A + G Bᵀ + M Gᵀ, M], [Mᵀ, C]],  M = B + G C
-    // (M Gᵀ = B Gᵀ + G C Gᵀ). Plain loops over the upper triangle, mirrored: P is symmetric,
-    // and fixed-size loops cost less than Eigen's unrolled block products, on the host as on a
-    // core without an FPU.
+    //   Φ P Φᵀ = [[A + G Bᵀ + B Gᵀ + G C Gᵀ, M], [Mᵀ, C]],  M = B + G C.
+    // With H = G/2 and N = B + H C (so M = N + H C): G Bᵀ + B Gᵀ + G C Gᵀ = 2 (H Nᵀ + N Hᵀ), one
+    // 3×3 product fewer than the textbook form. Plain loops over the upper triangle, mirrored:
+    // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
+    // without an FPU.
     Matrix6& P = state_.P;
-    S G[3][3], M[3][3];
+    const S halfDt = S(0.5) * dt;
+    S H[3][3], HC[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) G[i][j] = -dt * R(i, j);
+        for (int j = 0; j < 3; ++j) H[i][j] = -halfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            S m = P(i, 3 + j);
-            for (int k = 0; k < 3; ++k) m += G[i][k] * P(3 + k, 3 + j);
-            M[i][j] = m;
+            // Sums start from their first term: 0 + x is a real addition in software float.
+            S m = H[i][0] * P(3, 3 + j);
+            for (int k = 1; k < 3; ++k) m += H[i][k] * P(3 + k, 3 + j);
+            HC[i][j] = m;
+            N[i][j] = P(i, 3 + j) + m;
         }
     if (dt != state_.noiseDt) {
         state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;
         state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
         state_.noiseDt = dt;
     }
+    S X[3][3];  // H Nᵀ
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            S x = H[i][0] * N[j][0];
+            for (int k = 1; k < 3; ++k) x += H[i][k] * N[j][k];
+            X[i][j] = x;
+        }
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            S a = P(i, j);
-            for (int k = 0; k < 3; ++k) a += G[i][k] * P(j, 3 + k) + M[i][k] * G[j][k];
+            S sum = X[i][j] + X[j][i];
+            S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
             if (i == j) a += state_.attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
         }
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            P(i, 3 + j) = M[i][j];
-            P(3 + j, i) = M[i][j];
+            const S m = N[i][j] + HC[i][j];
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
         }
     for (int i = 3; i < 6; ++i) P(i, i) += state_.biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
@@ -245,9 +258,8 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     return outlier;
 }
 
-template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S dt,
+template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
-    const S norm2 = acc.squaredNorm();
     const S norm = std::sqrt(norm2);
     const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
@@ -287,15 +299,16 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 }
 
 template <typename S>
-uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S dt) {
+uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
     const Vector3 l = R * mag;  // field in the earth frame
     const S horizontal2 = l(0) * l(0) + l(1) * l(1);
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > minimum * minimum * mag.squaredNorm())) return kFlagMagnetometerDegenerate;
+    if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
-    const S factor = magneticDisturbance_.update(Vector3(R.row(2).transpose()), mag, dt, disturbed);
+    // R's last row is the estimate's up in the body frame, a unit vector.
+    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R.row(2).transpose()), mag, std::sqrt(mag2), dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
@@ -313,11 +326,20 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    if (dtheta.squaredNorm() > S(0)) {
+    const S dtheta2 = dtheta.squaredNorm();
+    if (dtheta2 > S(0)) {
         const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta);
         state_.q = quat::multiply<S>(correction, state_.q);
-        // The low-passed specific force was expressed with the old estimate: turn it alike.
-        state_.accLowPass = quat::rotateByUnit<S>(correction, state_.accLowPass);
+        // The low-passed specific force was expressed with the old estimate: turn it alike. For
+        // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
+        // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
+        Vector3& f = state_.accLowPass;
+        if (dtheta2 < S(1e-8)) {
+            f = Vector3(f(0) + (dtheta(1) * f(2) - dtheta(2) * f(1)), f(1) + (dtheta(2) * f(0) - dtheta(0) * f(2)),
+                        f(2) + (dtheta(0) * f(1) - dtheta(1) * f(0)));
+        } else {
+            f = quat::rotateByUnit<S>(correction, f);
+        }
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);

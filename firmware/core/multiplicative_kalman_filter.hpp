@@ -133,13 +133,13 @@ private:
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
     void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt);
-    uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar dt, bool withoutHeading);
-    uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar dt);
+    uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
+    uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
     bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
                       const Vector3* fixedBiasDirection);
     void inject();
-    bool finite() const;
+    bool stateFinite() const;
 
     MultiplicativeKalmanFilterParameters parameters_;
     Coefficients coefficients_;

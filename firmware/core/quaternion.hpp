@@ -58,13 +58,24 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
     return m;
 }
 
-// R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB.
+// R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB. Doubling is exact in binary
+// floating point, so the doubled components taken first (t = 2x, …, by additions) give the same
+// bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
+    const S tx = x + x, ty = y + y, tz = z + z;
+    const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
+    const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
-    r << S(1) - S(2) * (y * y + z * z), S(2) * (x * y - w * z), S(2) * (x * z + w * y),
-         S(2) * (x * y + w * z), S(1) - S(2) * (x * x + z * z), S(2) * (y * z - w * x),
-         S(2) * (x * z - w * y), S(2) * (y * z + w * x), S(1) - S(2) * (x * x + y * y);
+    r(0, 0) = S(1) - (yy + zz);
+    r(0, 1) = xy - wz;
+    r(0, 2) = xz + wy;
+    r(1, 0) = xy + wz;
+    r(1, 1) = S(1) - (xx + zz);
+    r(1, 2) = yz - wx;
+    r(2, 0) = xz - wy;
+    r(2, 1) = yz + wx;
+    r(2, 2) = S(1) - (xx + yy);
     return r;
 }
 
@@ -121,7 +132,10 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
 // R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
 template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, const Vector3T<S>& v) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S tx = S(2) * (y * v(2) - z * v(1)), ty = S(2) * (z * v(0) - x * v(2)), tz = S(2) * (x * v(1) - y * v(0));
+    S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
+    tx += tx;  // doubled by addition: exact, and cheaper than a multiplication in software float
+    ty += ty;
+    tz += tz;
     return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
                        v(2) + w * tz + (x * ty - y * tx));
 }

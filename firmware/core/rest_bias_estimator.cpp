@@ -5,14 +5,26 @@
 namespace strapdown {
 
 template <typename S>
-RestBiasEstimatorT<S>::RestBiasEstimatorT(const RestDetectionParameters& parameters) : parameters_(parameters) {
+RestBiasEstimatorT<S>::RestBiasEstimatorT(const RestDetectionParameters& parameters) {
+    setParameters(parameters);
     reset();
+}
+
+template <typename S> void RestBiasEstimatorT<S>::setParameters(const RestDetectionParameters& parameters) {
+    parameters_ = parameters;
+    alphaDt_ = S(-1);  // recompute the low-pass coefficient
+    const S thG = S(parameters.gyroscopeThreshold), thA = S(parameters.accelerometerThreshold), g = S(parameters.gravity);
+    gyroscopeThreshold2_ = thG * thG;
+    accelerometerThreshold2_ = thA * thA;
+    accelerometerLowPassMin2_ = (g - thA) * (g - thA);
+    accelerometerLowPassMax2_ = (g + thA) * (g + thA);
 }
 
 template <typename S> void RestBiasEstimatorT<S>::reset() {
     gyrLowPass_.setZero();
     accLowPass_.setZero();
     bias_.setZero();
+    biasPending_ = false;
     restMean_.reset();
     restTime_ = S(0);
     filtersStarted_ = false;
@@ -36,14 +48,13 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
         gyrLowPass_ += alpha_ * (gyr - gyrLowPass_);
         accLowPass_ += alpha_ * (acc - accLowPass_);
     }
-    const S thG2 = S(parameters_.gyroscopeThreshold) * S(parameters_.gyroscopeThreshold);
-    const S thA = S(parameters_.accelerometerThreshold);
-    const S g = S(parameters_.gravity);
+    const S thG2 = gyroscopeThreshold2_;
     const S accLowPassNorm2 = accLowPass_.squaredNorm();
     const bool still = (gyr - gyrLowPass_).squaredNorm() < thG2 && gyrLowPass_.squaredNorm() < thG2 &&
-                       (acc - accLowPass_).squaredNorm() < thA * thA &&
-                       accLowPassNorm2 > (g - thA) * (g - thA) && accLowPassNorm2 < (g + thA) * (g + thA);
+                       (acc - accLowPass_).squaredNorm() < accelerometerThreshold2_ &&
+                       accLowPassNorm2 > accelerometerLowPassMin2_ && accLowPassNorm2 < accelerometerLowPassMax2_;
     if (!still) {
+        if (biasPending_) takeMean();  // the mean of the rest that ends is kept
         restTime_ = S(0);
         atRest_ = false;
         restMean_.reset();
@@ -53,15 +64,19 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
     // Eq. 3 over the whole still period, so the first published mean already spans minimumTime.
     restMean_.addSample(float(gyr(0)), float(gyr(1)), float(gyr(2)));
     atRest_ = restTime_ >= S(parameters_.minimumTime);
-    float mean[3];
-    if (atRest_ && restMean_.bias(mean)) {
-        const S limit = S(parameters_.maximumBias);
-        for (int i = 0; i < 3; ++i) {
-            const S b = S(mean[i]);
-            bias_(i) = b > limit ? limit : (b < -limit ? -limit : b);
-        }
-    }
+    if (atRest_) biasPending_ = true;
     return atRest_;
+}
+
+template <typename S> void RestBiasEstimatorT<S>::takeMean() const {
+    biasPending_ = false;
+    float mean[3];
+    if (!restMean_.bias(mean)) return;
+    const S limit = S(parameters_.maximumBias);
+    for (int i = 0; i < 3; ++i) {
+        const S b = S(mean[i]);
+        bias_(i) = b > limit ? limit : (b < -limit ? -limit : b);
+    }
 }
 
 template class RestBiasEstimatorT<float>;

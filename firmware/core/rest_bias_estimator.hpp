@@ -28,10 +28,7 @@ public:
     using Vector3 = Vector3T<Scalar>;
 
     explicit RestBiasEstimatorT(const RestDetectionParameters& parameters = RestDetectionParameters());
-    void setParameters(const RestDetectionParameters& parameters) {
-        parameters_ = parameters;
-        alphaDt_ = Scalar(-1);  // recompute the low-pass coefficient
-    }
+    void setParameters(const RestDetectionParameters& parameters);
 
     // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
     // Returns whether the sensor is at rest after this sample.
@@ -39,14 +36,26 @@ public:
     void reset();
 
     bool atRest() const { return atRest_; }
-    const Vector3& bias() const { return bias_; }  // rad/s; zero until the first rest
+    // rad/s; zero until the first rest. The mean is taken when asked for (or when the rest ends),
+    // so a caller that never asks (the MEKF measures the bias itself) pays no division per sample.
+    const Vector3& bias() const {
+        if (biasPending_) takeMean();
+        return bias_;
+    }
     Scalar restTime() const { return restTime_; }  // s, of the current still period
 
 private:
+    void takeMean() const;
+
     RestDetectionParameters parameters_;
+    Scalar gyroscopeThreshold2_;        // thresholds squared, from the parameters once
+    Scalar accelerometerThreshold2_;
+    Scalar accelerometerLowPassMin2_;  // (g − threshold)²
+    Scalar accelerometerLowPassMax2_;  // (g + threshold)²
     Vector3 gyrLowPass_;
     Vector3 accLowPass_;
-    Vector3 bias_;
+    mutable Vector3 bias_;
+    mutable bool biasPending_;    // restMean_ has samples that bias_ does not show yet
     GyroBiasEstimator restMean_;  // eq. 3 over the current rest period
     Scalar restTime_;
     Scalar alphaDt_;  // the Δt alpha_ was computed for

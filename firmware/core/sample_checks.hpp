@@ -2,26 +2,49 @@
 // norm lies in the sensor's plausible range (compared squared: no square root per sample).
 #pragma once
 
-#include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/quaternion.hpp"
 
 namespace strapdown {
 
-template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
-    return std::isfinite(v(0)) && std::isfinite(v(1)) && std::isfinite(v(2));
+// Finite: the exponent bits are not all ones (IEEE 754 binary32/binary64). A bit test, where
+// std::isfinite compiles, without an FPU, to a software comparison of |x| with the largest float.
+template <typename S> inline bool isFiniteValue(S x) {
+    if constexpr (sizeof(S) == 4) {  // float; double too on AVR
+        uint32_t bits;
+        std::memcpy(&bits, &x, 4);
+        return (bits & 0x7f800000u) != 0x7f800000u;
+    } else {
+        static_assert(sizeof(S) == 8, "IEEE 754 binary32 or binary64");
+        uint64_t bits;
+        std::memcpy(&bits, &x, 8);
+        return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
+    }
 }
 
-// Finite, and minimum ≤ |v| ≤ maximum.
-template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum) {
+template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
+    return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
+}
+
+// Finite, and minimum ≤ |v| ≤ maximum; `norm2` receives |v|² when v is finite (for a caller that
+// needs it too).
+template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
     if (!allFinite3(v)) return false;
     const S n2 = v.squaredNorm();
+    norm2 = n2;
     return n2 >= S(minimum) * S(minimum) && n2 <= S(maximum) * S(maximum);
+}
+
+template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum) {
+    S norm2;
+    return normWithin<S>(v, minimum, maximum, norm2);
 }
 
 // Finite, positive and not above the limit.
 template <typename S> inline bool timeStepValid(S dt, float maximum) {
-    return std::isfinite(dt) && dt > S(0) && dt <= S(maximum);
+    return isFiniteValue(dt) && dt > S(0) && dt <= S(maximum);
 }
 
 }  // namespace strapdown
