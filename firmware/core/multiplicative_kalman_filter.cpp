@@ -26,7 +26,6 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
-    state_.noiseDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
@@ -42,9 +41,6 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
     state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
     state_.accAlpha = S(0);
-    state_.noiseDt = S(-1);
-    state_.attitudeNoise = S(0);
-    state_.biasNoise = S(0);
     state_.accLowPass.setZero();
     state_.initialized = false;
     state_.flags = 0;
@@ -147,6 +143,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
     // without an FPU.
     Matrix6& P = state_.P;
+    const S attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
     const S halfDt = S(0.5) * dt;
     S H[3][3], HC[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
@@ -159,11 +156,6 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             HC[i][j] = m;
             N[i][j] = P(i, 3 + j) + m;
         }
-    if (dt != state_.noiseDt) {
-        state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;
-        state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
-        state_.noiseDt = dt;
-    }
     S X[3][3];  // H Nᵀ
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
@@ -175,7 +167,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
             S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
-            if (i == j) a += state_.attitudeNoise;
+            if (i == j) a += attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
         }
@@ -185,7 +177,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
-    for (int i = 3; i < 6; ++i) P(i, i) += state_.biasNoise;
+    const S biasNoise = coefficients_.biasVariancePerSecond * dt;
+    for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();

@@ -122,9 +122,6 @@ private:
         Vector3 accLowPass;  // low-passed specific force in the earth frame, m/s²
         Scalar accAlphaDt;   // the Δt accAlpha was computed for
         Scalar accAlpha;     // 1 − exp(−Δt/τ_a)
-        Scalar noiseDt;            // the Δt the two process noises below were computed for
-        Scalar attitudeNoise;      // σ_ω² Δt²
-        Scalar biasNoise;          // σ_b² Δt
         bool accLowPassValid;
         bool initialized;
         uint16_t flags;

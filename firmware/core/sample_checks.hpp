@@ -11,18 +11,23 @@ namespace strapdown {
 
 // Finite: the exponent bits are not all ones (IEEE 754 binary32/binary64). A bit test, where
 // std::isfinite compiles, without an FPU, to a software comparison of |x| with the largest float.
-template <typename S> inline bool isFiniteValue(S x) {
-    if constexpr (sizeof(S) == 4) {  // float; double too on AVR
+// By size, not type: avr-gcc's double is binary32 (and avr-gcc 5 has no `if constexpr`).
+template <unsigned Bytes> struct FloatBits;
+template <> struct FloatBits<4> {
+    static bool finite(const void* x) {
         uint32_t bits;
-        std::memcpy(&bits, &x, 4);
-        return (bits & 0x7f800000u) != 0x7f800000u;
-    } else {
-        static_assert(sizeof(S) == 8, "IEEE 754 binary32 or binary64");
+        std::memcpy(&bits, x, 4);
+        return (bits & 0x7f800000ul) != 0x7f800000ul;
+    }
+};
+template <> struct FloatBits<8> {
+    static bool finite(const void* x) {
         uint64_t bits;
-        std::memcpy(&bits, &x, 8);
+        std::memcpy(&bits, x, 8);
         return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
     }
-}
+};
+template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(&x); }
 
 template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
     return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
