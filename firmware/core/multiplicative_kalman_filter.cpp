@@ -10,6 +10,17 @@ namespace {
 
 template <typename S> constexpr S pi() { return S(3.14159265358979323846); }
 
+// κ, the gyroscope's residual scale-factor error (relative): a rotation by θ is integrated with an
+// error of about κ |θ|, so a fast rotation makes the attitude less certain than a slow one. It
+// enters the inclination's process noise only (σ_ω² Δt² + κ² |θ|² on δθ_x, δθ_y): the
+// accelerometer, which no magnet disturbs, then corrects the inclination sooner after a fast
+// turn, while heading keeps the gyroscope's trust, so a disturbed field cannot turn it sooner
+// (with the same term on heading too, BROAD's attached-magnet trials lost more than fast rotation
+// gained). 0.15 %: calibrated MEMS gyroscopes keep a few 0.1 % (the MPU-9250's datasheet gives
+// ±3 % before calibration); BROAD dev CV is flat over 0.1–0.5 % in 9D (1.99–2.01°) and best at
+// ≤ 0.2 % in 6D.
+constexpr float kGyroscopeScaleFactorError = 0.0015f;
+
 }  // namespace
 
 template <typename S>
@@ -97,10 +108,12 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>((gyr - state_.b) * dt));
+    const Vector3 theta = (gyr - state_.b) * dt;  // the step's rotation vector, body frame
+    const S theta2 = theta.squaredNorm();
+    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
-    if (motionOk) predictCovariance(R, dt);
+    if (motionOk) predictCovariance(R, dt, theta2);
 
     if (accOk) {
         // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
@@ -135,7 +148,7 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     return ok;
 }
 
-template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt) {
+template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {
     // P = [[A, B], [Bᵀ, C]], Φ = [[I, G], [0, I]] with G = −R(q) Δt:
     //   Φ P Φᵀ = [[A + G Bᵀ + B Gᵀ + G C Gᵀ, M], [Mᵀ, C]],  M = B + G C.
     // With H = G/2 and N = B + H C (so M = N + H C): G Bᵀ + B Gᵀ + G C Gᵀ = 2 (H Nᵀ + N Hᵀ), one
@@ -144,6 +157,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // without an FPU.
     Matrix6& P = state_.P;
     const S attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+    const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S halfDt = S(0.5) * dt;
     S H[3][3], HC[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
@@ -167,7 +181,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
             S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
-            if (i == j) a += attitudeNoise;
+            if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
         }
@@ -321,7 +335,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
     const S dtheta2 = dtheta.squaredNorm();
     if (dtheta2 > S(0)) {
-        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta);
+        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
         state_.q = quat::multiply<S>(correction, state_.q);
         // The low-passed specific force was expressed with the old estimate: turn it alike. For
         // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is

@@ -7,7 +7,8 @@
 //   error state    δx = (δθ, δb), q_true = exp(δθ/2) ⊗ q: δθ is a small rotation in the *earth*
 //                  frame, so δθ_z is the heading error and (δθ_x, δθ_y) the inclination error
 //   prediction     q ← q ⊗ exp((ω − b) Δt / 2);  Φ = [[I, −R(q) Δt], [0, I]]
-//                  P ← Φ P Φᵀ + diag(σ_ω² Δt² I, σ_b² Δt I)
+//                  P ← Φ P Φᵀ + diag(σ_ω² Δt² + κ² |θ|², σ_ω² Δt² + κ² |θ|², σ_ω² Δt², σ_b² Δt I),
+//                  θ = (ω − b) Δt, κ the gyroscope's scale-factor error (inclination only, see the .cpp)
 //   accelerometer  f = low-pass (τ_a) of R(q) a, the specific force in the earth frame, so that
 //                  linear accelerations that come and go average out while gravity stays (VQF's
 //                  idea, Laidig & Seel, Information Fusion 91, 2023); when a correction turns the
@@ -129,7 +130,7 @@ private:
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
-    void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt);
+    void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt, Scalar theta2);
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);

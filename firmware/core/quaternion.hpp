@@ -108,8 +108,8 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 // fromRotationVector without its final normalisation, for a caller that normalises once per step
 // (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12, and a longer θ takes the exact
 // sin/cos of fromAxisAngle, so the result is unit to rounding either way.
-template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta) {
-    const S angle2 = theta.squaredNorm();
+// `angle2` = |θ|², which the caller has already.
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
     if (angle2 < S(1e-4)) {
         const S c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
         const S k = S(0.5) - angle2 * (S(1) / S(48));
@@ -138,6 +138,10 @@ template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, cons
     tz += tz;
     return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
                        v(2) + w * tz + (x * ty - y * tx));
+}
+
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta) {
+    return fromRotationVectorUnnormalised<S>(theta, theta.squaredNorm());
 }
 
 // Rotation angle of q in [0, π] [rad].
