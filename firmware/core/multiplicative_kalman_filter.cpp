@@ -225,10 +225,10 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // nudge the attitude, never the bias, which would keep it. Without heading information
     // (fixedBiasDirection) the heading stays the gyroscope's.
     const bool zeroBias = outlier || keepBias;
-    bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
-    S k[6];
-    for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
     if (fixedBiasDirection == nullptr || zeroBias) {
+        const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+        S k[6];
+        for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
         // The optimal gain with some rows set to zero (a mask m): the Joseph form
         // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ reduces, with k = m ∘ c / s, to
         // P_ij −= c_i c_j / s where m_i or m_j (the optimal P − c cᵀ / s when no row is zeroed).
@@ -243,21 +243,22 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
         }
         return outlier;
     }
-    // The bias gain without its part along the fixed direction v: k_b ← (I − v vᵀ) k_b.
+    // No heading information (6D): k = W c / s with W = diag(1, 1, 0, I − v vᵀ), the bias gain
+    // without its part along the fixed direction v. With e = (I − W) c = (0, 0, c_2, v (v · c_b)),
+    // the Joseph form P − W c cᵀ/s − c cᵀ Wᵀ/s + W c cᵀ Wᵀ/s + r k kᵀ = P − (c cᵀ − e eᵀ) / s,
+    // symmetric, and e is zero on the inclination rows.
     const Vector3& v = *fixedBiasDirection;
-    const S along = v(0) * k[3] + v(1) * k[4] + v(2) * k[5];
-    for (int i = 0; i < 3; ++i) k[3 + i] -= v(i) * along;
-    // Any gain: the Joseph form P + k dᵀ − c kᵀ with d = s k − c, symmetric as a whole, so its
-    // upper triangle is computed and mirrored. d = 0 on the rows that keep the optimal gain (0, 1).
-    S d[6];
-    d[0] = d[1] = S(0);
-    d[2] = -c[2];
-    for (int i = 3; i < 6; ++i) d[i] = s * k[i] - c[i];
+    const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+    S cs[6], e[6], es[6];  // c / s; e (from index 2 on) and e / s
+    for (int i = 0; i < 6; ++i) cs[i] = c[i] * inverse;
+    e[2] = c[2];
+    for (int i = 0; i < 3; ++i) e[3 + i] = v(i) * along;
+    for (int i = 2; i < 6; ++i) es[i] = e[i] * inverse;
     for (int i = 0; i < 6; ++i) {
-        state_.dx(i) += k[i] * nu;
+        state_.dx(i) += (i >= 2 ? cs[i] - es[i] : cs[i]) * nu;  // k = W c / s
         for (int j = i; j < 6; ++j) {
-            S p = P(i, j) - c[i] * k[j];
-            if (j >= 2) p += k[i] * d[j];
+            S p = P(i, j) - cs[i] * c[j];
+            if (i >= 2) p += es[i] * e[j];
             P(i, j) = p;
             P(j, i) = p;
         }
