@@ -10,6 +10,17 @@ namespace {
 
 template <typename S> constexpr S pi() { return S(3.14159265358979323846); }
 
+// κ, the gyroscope's residual scale-factor error (relative): a rotation by θ is integrated with an
+// error of about κ |θ|, so a fast rotation makes the attitude less certain than a slow one. It
+// enters the inclination's process noise only (σ_ω² Δt² + κ² |θ|² on δθ_x, δθ_y): the
+// accelerometer, which no magnet disturbs, then corrects the inclination sooner after a fast
+// turn, while heading keeps the gyroscope's trust, so a disturbed field cannot turn it sooner
+// (with the same term on heading too, BROAD's attached-magnet trials lost more than fast rotation
+// gained). 0.15 %: calibrated MEMS gyroscopes keep a few 0.1 % (the MPU-9250's datasheet gives
+// ±3 % before calibration); BROAD dev CV is flat over 0.1–0.5 % in 9D (1.99–2.01°) and best at
+// ≤ 0.2 % in 6D.
+constexpr float kGyroscopeScaleFactorError = 0.0015f;
+
 }  // namespace
 
 template <typename S>
@@ -22,8 +33,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     parameters_ = p;
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
     coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
-    const S tiltSigma = S(p.accelerometerNoise) / S(p.gravity);
-    coefficients_.accelerometerVariance = tiltSigma * tiltSigma;
+    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
@@ -87,7 +97,8 @@ template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
     bool accOk = false;
-    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags);
+    S acc2 = S(0), mag2 = S(0);  // |a|², |m|², computed once by the screening
+    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags, acc2, mag2);
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
         state_.flags = flags;
@@ -96,13 +107,18 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
-    if (motionOk) predict(gyr, dt);
+    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
+    const Vector3 theta = (gyr - state_.b) * dt;  // the step's rotation vector, body frame
+    const S theta2 = theta.squaredNorm();
+    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
+    // R(q⁻), formed once: the prediction's Φ and both corrections use it.
+    const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
+    if (motionOk) predictCovariance(R, dt, theta2);
 
     if (accOk) {
         // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
-        const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
-        flags |= correctTilt(R, acc, dtOk ? dt : S(0), usableMag == nullptr);
-        if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, dtOk ? dt : S(0));
+        flags |= correctTilt(R, acc, acc2, dtOk ? dt : S(0), usableMag == nullptr);
+        if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, mag2, dtOk ? dt : S(0));
         if (motionOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
@@ -110,7 +126,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     }
     inject();
 
-    if (!state_.q.allFinite() || !state_.b.allFinite() || !state_.P.allFinite()) {
+    if (!stateFinite()) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -121,30 +137,72 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     return flags;
 }
 
-template <typename S> void MultiplicativeKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
-    state_.q = quat::multiply<S>(state_.q, quat::fromRotationVector<S>((gyr - state_.b) * dt)).normalized();
-    // Φ = [[I, G], [0, I]] with G = −R(q) Δt, written out by blocks of P.
-    const Matrix3T<S> G = quat::toRotationMatrix<S>(state_.q) * (-dt);
-    auto Ptt = state_.P.template topLeftCorner<3, 3>();
-    auto Ptb = state_.P.template topRightCorner<3, 3>();
-    auto Pbt = state_.P.template bottomLeftCorner<3, 3>();
-    auto Pbb = state_.P.template bottomRightCorner<3, 3>();
-    const Matrix3T<S> GPbb = G * Pbb;
-    const Matrix3T<S> GPbt = G * Pbt;
-    const Matrix3T<S> newPtt = Ptt + GPbt + GPbt.transpose() + GPbb * G.transpose();
-    const Matrix3T<S> newPtb = Ptb + GPbb;
-    Ptt = newPtt;
-    Ptb = newPtb;
-    Pbt = newPtb.transpose();
-    Ptt.diagonal().array() += coefficients_.gyroscopeVariance * dt * dt;
-    Pbb.diagonal().array() += coefficients_.biasVariancePerSecond * dt;
+template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
+    // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
+    // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
+    bool ok = true;
+    for (int i = 0; i < 4; ++i) ok = ok && isFiniteValue(state_.q(i));
+    for (int i = 0; i < 3; ++i) ok = ok && isFiniteValue(state_.b(i));
+    for (int i = 0; i < 6; ++i)
+        for (int j = i; j < 6; ++j) ok = ok && isFiniteValue(state_.P(i, j));
+    return ok;
+}
+
+template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {
+    // P = [[A, B], [Bᵀ, C]], Φ = [[I, G], [0, I]] with G = −R(q) Δt:
+    //   Φ P Φᵀ = [[A + G Bᵀ + B Gᵀ + G C Gᵀ, M], [Mᵀ, C]],  M = B + G C.
+    // With H = G/2 and N = B + H C (so M = N + H C): G Bᵀ + B Gᵀ + G C Gᵀ = 2 (H Nᵀ + N Hᵀ), one
+    // 3×3 product fewer than the textbook form. Plain loops over the upper triangle, mirrored:
+    // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
+    // without an FPU.
+    Matrix6& P = state_.P;
+    const S attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+    const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
+    const S halfDt = S(0.5) * dt;
+    S H[3][3], HC[3][3], N[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) H[i][j] = -halfDt * R(i, j);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            // Sums start from their first term: 0 + x is a real addition in software float.
+            S m = H[i][0] * P(3, 3 + j);
+            for (int k = 1; k < 3; ++k) m += H[i][k] * P(3 + k, 3 + j);
+            HC[i][j] = m;
+            N[i][j] = P(i, 3 + j) + m;
+        }
+    S X[3][3];  // H Nᵀ
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            S x = H[i][0] * N[j][0];
+            for (int k = 1; k < 3; ++k) x += H[i][k] * N[j][k];
+            X[i][j] = x;
+        }
+    for (int i = 0; i < 3; ++i)
+        for (int j = i; j < 3; ++j) {
+            S sum = X[i][j] + X[j][i];
+            S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
+            if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
+            P(i, j) = a;
+            P(j, i) = a;
+        }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const S m = N[i][j] + HC[i][j];
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
+        }
+    const S biasNoise = coefficients_.biasVariancePerSecond * dt;
+    for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
-    if (state_.P(2, 2) > cap) {
-        const S scale = std::sqrt(cap / state_.P(2, 2));
-        state_.P.row(2) *= scale;
-        state_.P.col(2) *= scale;
+    if (P(2, 2) > cap) {
+        const S scale = std::sqrt(cap / P(2, 2));
+        for (int i = 0; i < 6; ++i) {
+            P(2, i) *= scale;
+            if (i != 2) P(i, 2) = P(2, i);
+        }
+        P(2, 2) *= scale;
     }
 }
 
@@ -153,42 +211,64 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
                                                   bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first.
+    Matrix6& P = state_.P;
     const S nu = innovation - state_.dx(index);
-    const S prior = state_.P(index, index);
-    const S r = variance;
-    const bool outlier = outlierTest && nu * nu > S(9) * (prior + r);  // beyond 3 σ
-    const S s = prior + r;
+    const S s = P(index, index) + variance;
+    const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
-    Vector6 k = state_.P.col(index) / s;
+    const S inverse = S(1) / s;  // one division; the gain is c / s = c × (1/s)
+    S c[6];  // P h, h = e_index (a copy: P is written below)
+    for (int i = 0; i < 6; ++i) c[i] = P(index, i);
     // A field sample may only turn heading: zero inclination rows, and zero bias rows too, since a
     // bias learned from a disturbed field would tilt the attitude once the body turns (the bias is
     // observable from the accelerometer and at rest). An outlier's error is not white: it may
-    // nudge the attitude, never the bias, which would keep it.
-    const bool zeroTilt = headingOnly, zeroBias = outlier || keepBias;
-    const Vector6 c = state_.P.col(index);  // P h (a copy: P is written below)
-    if (!zeroTilt && !zeroBias && fixedBiasDirection == nullptr) {
-        state_.dx += k * nu;
-        state_.P -= (c * c.transpose()) / s;  // optimal gain: P − P h hᵀ P / s
+    // nudge the attitude, never the bias, which would keep it. Without heading information
+    // (fixedBiasDirection) the heading stays the gyroscope's.
+    const bool zeroBias = outlier || keepBias;
+    if (fixedBiasDirection == nullptr || zeroBias) {
+        const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+        S k[6];
+        for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
+        // The optimal gain with some rows set to zero (a mask m): the Joseph form
+        // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ reduces, with k = m ∘ c / s, to
+        // P_ij −= c_i c_j / s where m_i or m_j (the optimal P − c cᵀ / s when no row is zeroed).
+        for (int i = 0; i < 6; ++i) {
+            if (use[i]) state_.dx(i) += k[i] * nu;
+            for (int j = i; j < 6; ++j) {
+                if (!use[i] && !use[j]) continue;
+                const S p = P(i, j) - (use[i] ? k[i] * c[j] : c[i] * k[j]);
+                P(i, j) = p;
+                P(j, i) = p;
+            }
+        }
         return outlier;
     }
-    if (zeroTilt) k(0) = k(1) = S(0);
-    if (zeroBias) k.template tail<3>().setZero();
-    if (fixedBiasDirection != nullptr) {
-        k(2) = S(0);  // no heading information: the heading stays the gyroscope's
-        const Vector3& v = *fixedBiasDirection;
-        const Vector3 kb = k.template tail<3>();
-        k.template tail<3>() = kb - v * v.dot(kb);
+    // No heading information (6D): k = W c / s with W = diag(1, 1, 0, I − v vᵀ), the bias gain
+    // without its part along the fixed direction v. With e = (I − W) c = (0, 0, c_2, v (v · c_b)),
+    // the Joseph form P − W c cᵀ/s − c cᵀ Wᵀ/s + W c cᵀ Wᵀ/s + r k kᵀ = P − (c cᵀ − e eᵀ) / s,
+    // symmetric, and e is zero on the inclination rows.
+    const Vector3& v = *fixedBiasDirection;
+    const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+    S cs[6], e[6], es[6];  // c / s; e (from index 2 on) and e / s
+    for (int i = 0; i < 6; ++i) cs[i] = c[i] * inverse;
+    e[2] = c[2];
+    for (int i = 0; i < 3; ++i) e[3 + i] = v(i) * along;
+    for (int i = 2; i < 6; ++i) es[i] = e[i] * inverse;
+    for (int i = 0; i < 6; ++i) {
+        state_.dx(i) += (i >= 2 ? cs[i] - es[i] : cs[i]) * nu;  // k = W c / s
+        for (int j = i; j < 6; ++j) {
+            S p = P(i, j) - cs[i] * c[j];
+            if (i >= 2) p += es[i] * e[j];
+            P(i, j) = p;
+            P(j, i) = p;
+        }
     }
-    state_.dx += k * nu;
-    // Any gain: the Joseph form (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ,
-    // which is symmetric term by term, so P stays exactly symmetric without a correction.
-    state_.P += s * (k * k.transpose()) - k * c.transpose() - c * k.transpose();
     return outlier;
 }
 
-template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S dt,
+template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
-    const S norm = acc.norm();
+    const S norm = std::sqrt(norm2);
     const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
@@ -203,12 +283,13 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         }
         state_.accLowPass += state_.accAlpha * (accEarth - state_.accLowPass);
     }
-    const Vector3 up = state_.accLowPass.normalized();  // measured up, earth frame
+    const Vector3& f = state_.accLowPass;
+    const S inverseLength = S(1) / std::sqrt(f.squaredNorm());  // up = f / |f|, measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
     // and it is the same to first order.
-    S variance = coefficients_.accelerometerVariance * S(parameters_.gravity) * S(parameters_.gravity) / (norm * norm);
+    S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
         const S deviation = norm - S(parameters_.gravity);
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
@@ -220,25 +301,28 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
-    const bool gx = scalarUpdate(0, up(1), variance, false, keepBias, true, fixed);
-    const bool gy = scalarUpdate(1, -up(0), variance, false, keepBias, true, fixed);
+    const bool gx = scalarUpdate(0, f(1) * inverseLength, variance, false, keepBias, true, fixed);
+    const bool gy = scalarUpdate(1, -f(0) * inverseLength, variance, false, keepBias, true, fixed);
     return (gx || gy) ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
 
 template <typename S>
-uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S dt) {
+uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
     const Vector3 l = R * mag;  // field in the earth frame
     const S horizontal2 = l(0) * l(0) + l(1) * l(1);
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > minimum * minimum * mag.squaredNorm())) return kFlagMagnetometerDegenerate;
+    if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
-    const S factor = magneticDisturbance_.update(Vector3(R.row(2).transpose()), mag, dt, disturbed);
+    // R's last row is the estimate's up in the body frame, a unit vector.
+    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R.row(2).transpose()), mag, std::sqrt(mag2), dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
-    const S sinPsi = l(0) / std::sqrt(horizontal2);
-    const bool outlier = scalarUpdate(2, sinPsi, coefficients_.magnetometerVariance * factor / horizontal2, true, disturbed, true, nullptr);
+    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
+    const S sinPsi = l(0) * inverseHorizontal;
+    const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
+    const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
 
@@ -250,15 +334,28 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    if (dtheta.squaredNorm() > S(0)) {
-        const Vector4 correction = quat::fromRotationVector<S>(dtheta);
-        state_.q = quat::multiply<S>(correction, state_.q).normalized();
-        // The low-passed specific force was expressed with the old estimate: turn it alike.
-        state_.accLowPass = quat::rotate<S>(correction, state_.accLowPass);
+    const S dtheta2 = dtheta.squaredNorm();
+    if (dtheta2 > S(0)) {
+        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
+        state_.q = quat::multiply<S>(correction, state_.q);
+        // The low-passed specific force was expressed with the old estimate: turn it alike. For
+        // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
+        // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
+        Vector3& f = state_.accLowPass;
+        if (dtheta2 < S(1e-8)) {
+            f = Vector3(f(0) + (dtheta(1) * f(2) - dtheta(2) * f(1)), f(1) + (dtheta(2) * f(0) - dtheta(0) * f(2)),
+                        f(2) + (dtheta(0) * f(1) - dtheta(1) * f(0)));
+        } else {
+            f = quat::rotateByUnit<S>(correction, f);
+        }
     }
-    state_.b += state_.dx.template tail<3>();
+    // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
+    state_.q = quat::normalisedNearUnit<S>(state_.q);
     const S limit = S(parameters_.maximumGyroscopeBias);
-    for (int i = 0; i < 3; ++i) state_.b(i) = state_.b(i) > limit ? limit : (state_.b(i) < -limit ? -limit : state_.b(i));
+    for (int i = 0; i < 3; ++i) {
+        const S b = state_.b(i) + state_.dx(3 + i);
+        state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
+    }
     state_.dx.setZero();
 }
 

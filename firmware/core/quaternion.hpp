@@ -58,13 +58,24 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
     return m;
 }
 
-// R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB.
+// R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB. Doubling is exact in binary
+// floating point, so the doubled components taken first (t = 2x, …, by additions) give the same
+// bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
+    const S tx = x + x, ty = y + y, tz = z + z;
+    const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
+    const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
-    r << S(1) - S(2) * (y * y + z * z), S(2) * (x * y - w * z), S(2) * (x * z + w * y),
-         S(2) * (x * y + w * z), S(1) - S(2) * (x * x + z * z), S(2) * (y * z - w * x),
-         S(2) * (x * z - w * y), S(2) * (y * z + w * x), S(1) - S(2) * (x * x + y * y);
+    r(0, 0) = S(1) - (yy + zz);
+    r(0, 1) = xy - wz;
+    r(0, 2) = xz + wy;
+    r(1, 0) = xy + wz;
+    r(1, 1) = S(1) - (xx + zz);
+    r(1, 2) = yz - wx;
+    r(2, 0) = xz - wy;
+    r(2, 1) = yz + wx;
+    r(2, 2) = S(1) - (xx + yy);
     return r;
 }
 
@@ -92,6 +103,45 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
     }
     const S angle = std::sqrt(angle2);
     return fromAxisAngle<S>(theta / angle, angle);
+}
+
+// fromRotationVector without its final normalisation, for a caller that normalises once per step
+// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12, and a longer θ takes the exact
+// sin/cos of fromAxisAngle, so the result is unit to rounding either way.
+// `angle2` = |θ|², which the caller has already.
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
+    if (angle2 < S(1e-4)) {
+        const S c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+        const S k = S(0.5) - angle2 * (S(1) / S(48));
+        return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
+    }
+    const S angle = std::sqrt(angle2);
+    return fromAxisAngle<S>(theta / angle, angle);
+}
+
+// q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
+// square root or a division: (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − …, |e| < 1e-5 leaves < 4e-16;
+// anything farther from unit takes the square root.
+template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
+    const S n2 = q.squaredNorm();
+    const S e = n2 - S(1);
+    if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
+    return q / std::sqrt(n2);
+}
+
+// R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
+template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, const Vector3T<S>& v) {
+    const S w = q(0), x = q(1), y = q(2), z = q(3);
+    S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
+    tx += tx;  // doubled by addition: exact, and cheaper than a multiplication in software float
+    ty += ty;
+    tz += tz;
+    return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
+                       v(2) + w * tz + (x * ty - y * tx));
+}
+
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta) {
+    return fromRotationVectorUnnormalised<S>(theta, theta.squaredNorm());
 }
 
 // Rotation angle of q in [0, π] [rad].
