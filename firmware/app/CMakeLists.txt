@@ -12,7 +12,9 @@ set(STRAPDOWN_IN_USE "full" CACHE STRING "firmware/app/in_use/<choice>: full or 
 target_include_directories(strapdown_app PUBLIC "${PROJECT_SOURCE_DIR}/firmware"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/estimators/${STRAPDOWN_ESTIMATORS}"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/radio/${STRAPDOWN_RADIO}"
-                                                "${PROJECT_SOURCE_DIR}/firmware/app/in_use/${STRAPDOWN_IN_USE}")
+                                                "${PROJECT_SOURCE_DIR}/firmware/app/in_use/${STRAPDOWN_IN_USE}"
+                                                # constant tables and texts: in ordinary memory (flash: the AVR)
+                                                "${PROJECT_SOURCE_DIR}/firmware/app/read_only/ram")
 target_link_libraries(strapdown_app PUBLIC strapdown_core strapdown_protocol strapdown_mavlink)
 set_target_properties(strapdown_app PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(strapdown_app PRIVATE EIGEN_NO_MALLOC)

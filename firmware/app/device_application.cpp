@@ -1,5 +1,6 @@
 #include "app/device_application.hpp"
 
+#include <cstddef>
 #include <cstring>
 
 #include "app/device_commands.hpp"
@@ -27,14 +28,15 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
 
 void DeviceApplication::finishGyroCalibration(GyroCalibrationStep result, const float bias[3]) {
     if (result == GyroCalibrationStep::Moved)
-        outbox_.statusText(MAV_SEVERITY_WARNING, "gyro bias not measured: the board moved (keep it still)");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("gyro bias not measured: the board moved (keep it still)"));
     if (result != GyroCalibrationStep::Measured) return;
     std::memcpy(settings_.calibration.gyroscope.bias, bias, sizeof settings_.calibration.gyroscope.bias);
     StatusText text;
     gyroBiasText(text, bias);
     outbox_.statusText(MAV_SEVERITY_INFO, text);
-    for (const char* name : {"CAL_GYR_BX", "CAL_GYR_BY", "CAL_GYR_BZ"})
-        parameters_.sendParameter(settings_, size_t(findParameter(name)));
+    for (size_t axis = 0; axis < 3; ++axis)
+        parameters_.sendParameter(
+            settings_, size_t(findParameterAt(offsetof(DeviceSettings, calibration.gyroscope.bias) + axis * sizeof(float))));
 }
 
 // What the in-use calibrations did, told to the host: a STATUSTEXT, and the parameters changed.
@@ -43,8 +45,9 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
     if (events & InUseCalibration::kHardIronAccepted) {
         inUse_.describe(InUseCalibration::kHardIronAccepted, text, sizeof text, appendText, appendNumber);
         outbox_.statusText(MAV_SEVERITY_NOTICE, text);
-        for (const char* name : {"CAL_MAG_BX", "CAL_MAG_BY", "CAL_MAG_BZ"})
-            parameters_.sendParameter(settings_, size_t(findParameter(name)));
+        for (size_t axis = 0; axis < 3; ++axis)
+            parameters_.sendParameter(settings_, size_t(findParameterAt(offsetof(DeviceSettings, calibration.magnetometer.bias) +
+                                                                        axis * sizeof(float))));
     }
     if (events & InUseCalibration::kThermalProgress) {
         inUse_.describe(InUseCalibration::kThermalProgress, text, sizeof text, appendText, appendNumber);
@@ -61,14 +64,14 @@ void DeviceApplication::handleSetupSigning(const mavlink_message_t& message) {
     const SigningSetup result = MessageSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
         ++refusedSigningSetups_;
-        outbox_.statusText(MAV_SEVERITY_WARNING, "signing key refused: only over USB serial");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));
         return;
     }
     const bool saved = saveSettings(storage_, settings_);
     applySigning();
     outbox_.statusText(MAV_SEVERITY_INFO, result == SigningSetup::On
-                                              ? (saved ? "signing on, key saved" : "signing on, key NOT saved: no storage")
-                                              : "signing off");
+                                              ? (saved ? SD_TEXT("signing on, key saved") : SD_TEXT("signing on, key NOT saved: no storage"))
+                                              : SD_TEXT("signing off"));
 }
 
 void DeviceApplication::applySettings(uint8_t previousEstimator, int stream) {
@@ -297,28 +300,28 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::SaveSettings: {
             if (settings_.signingEnabled) settings_.signingTimestamp = signing_.timestamp();
             const bool ok = saveSettings(storage_, settings_);
-            outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? "settings saved" : "settings NOT saved: no storage");
+            outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? SD_TEXT("settings saved") : SD_TEXT("settings NOT saved: no storage"));
             return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
         }
         case DeviceAction::ResetSettings: {
             const uint8_t previousEstimator = settings_.estimator;
             settings_ = config_.defaults;
             applySettings(previousEstimator, StreamSchedule::kAll);
-            outbox_.statusText(MAV_SEVERITY_INFO, "settings reset to defaults (not yet saved)");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
             return MAV_RESULT_ACCEPTED;
         }
         case DeviceAction::CalibrateGyroscope:
             gyroCalibration_.start();
-            outbox_.statusText(MAV_SEVERITY_INFO, "gyro calibration: keep the board still for 2 s");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("gyro calibration: keep the board still for 2 s"));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::CalibrateGyroscopeTemperature: {
             if (!InUseCalibration::kThermalCapture) {
-                outbox_.statusText(MAV_SEVERITY_WARNING, "gyro-temp: not on this board");
+                outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("gyro-temp: not on this board"));
                 return MAV_RESULT_UNSUPPORTED;
             }
             if (!inUse_.thermalCapturing()) {
                 inUse_.startThermalCapture();
-                outbox_.statusText(MAV_SEVERITY_INFO, "gyro-temp: capture started, keep still while warming");
+                outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("gyro-temp: capture started, keep still while warming"));
                 return MAV_RESULT_ACCEPTED;
             }
             const ThermalFitResult fit = inUse_.finishThermalCapture(settings_.inUse);
@@ -339,7 +342,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         }
         case DeviceAction::ResetEstimator:
             estimators_.reset();
-            outbox_.statusText(MAV_SEVERITY_INFO, "estimator reset");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("estimator reset"));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::Reboot:
             rebootRequested_ = true;

@@ -52,6 +52,13 @@ void appendText(char* text, size_t capacity, const char* part) {
     std::strncat(text, part, capacity - used - 1);
 }
 
+void appendReadOnly(char* text, size_t capacity, const ReadOnlyText* part) {
+    const size_t used = std::strlen(text);
+    if (used + 1 >= capacity) return;
+    readOnlyTextCopy(text + used, part, capacity - used - 1);
+    text[capacity - 1] = '\0';
+}
+
 void appendNumber(char* text, size_t capacity, float value) {
     char number[24];
     formatNumber(number, sizeof number, value);

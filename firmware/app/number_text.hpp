@@ -4,6 +4,8 @@
 
 #include <cstddef>
 
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
+
 namespace strapdown {
 
 // "12.3456" or "-0.000123" style (up to six decimals, trailing zeros dropped; "huge" from 1e9 on);
@@ -13,5 +15,7 @@ size_t formatNumber(char* out, size_t capacity, float value);
 // Appends `part` (or `value`, formatted as above) to the zero-terminated `text`, cut at `capacity`.
 void appendText(char* text, size_t capacity, const char* part);
 void appendNumber(char* text, size_t capacity, float value);
+// Appends a fixed text kept with the constant data (SD_TEXT).
+void appendReadOnly(char* text, size_t capacity, const ReadOnlyText* part);
 
 }  // namespace strapdown

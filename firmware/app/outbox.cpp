@@ -20,12 +20,11 @@ void Outbox::send(const uint8_t* frame, size_t length) {
     send(frame, mavlink_msg_to_send_buffer(frame, &message));
 }
 
-void Outbox::statusText(uint8_t severity, const char* text) {
+void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool readOnly) {
     // MAVLink 2 chunks a text longer than one frame's 50 characters: frames with one non-zero `id`
     // and `chunk_seq` 0, 1, …; a chunk shorter than 50 (NUL-terminated) ends it — an empty one when
     // the text fills its last chunk exactly. A text of one frame keeps id 0 ("the only chunk").
     constexpr size_t kChunk = MAVLINK_MSG_STATUSTEXT_FIELD_TEXT_LEN;
-    const size_t length = std::strlen(text);
     uint16_t id = 0;
     if (length > kChunk) {
         if (++statusTextId_ == 0) statusTextId_ = 1;
@@ -34,7 +33,13 @@ void Outbox::statusText(uint8_t severity, const char* text) {
     for (uint8_t seq = 0;; ++seq) {
         const size_t offset = size_t(seq) * kChunk;
         char chunk[kChunk + 1] = {};
-        if (offset < length) std::strncpy(chunk, text + offset, kChunk);
+        if (offset < length) {
+            const char* part = static_cast<const char*>(text) + offset;
+            if (readOnly)
+                readOnlyTextCopy(chunk, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
+            else
+                std::strncpy(chunk, part, kChunk);
+        }
         mavlink_message_t message;
         mavlink_msg_statustext_pack_chan(systemId_, componentId_, channel_, &message, severity, chunk, id, seq);
         uint8_t frame[kMaximumFrameLength];

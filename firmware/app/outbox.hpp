@@ -4,9 +4,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "ports/link.hpp"
 #include "protocol/mavlink.hpp"
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
 
 namespace strapdown {
 
@@ -18,7 +20,11 @@ public:
     void send(const uint8_t* frame, size_t length);
     void send(const mavlink_message_t& message);
     // STATUSTEXT: a text longer than its 50 characters in chunks (id, chunk_seq), as MAVLink 2 has it.
-    void statusText(uint8_t severity, const char* text);
+    void statusText(uint8_t severity, const char* text) { statusText(severity, text, std::strlen(text), false); }
+    // A fixed line, kept with the constant data (SD_TEXT: in flash on the AVR).
+    void statusText(uint8_t severity, const ReadOnlyText* text) {
+        statusText(severity, text, readOnlyLength(text), true);
+    }
 
     // Whether a message addressed to `targetSystem` is ours (0: every system).
     bool addressedToUs(uint8_t targetSystem) const { return targetSystem == systemId_ || targetSystem == 0; }
@@ -30,6 +36,8 @@ public:
     uint32_t bytesDropped() const { return bytesDropped_; }
 
 private:
+    void statusText(uint8_t severity, const void* text, size_t length, bool readOnly);
+
     Link& link_;
     uint8_t systemId_, componentId_, channel_;
     uint32_t bytesDropped_ = 0;

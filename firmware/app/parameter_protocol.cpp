@@ -57,9 +57,9 @@ void ParameterProtocol::continueList(const DeviceSettings& settings) {
 }
 
 void ParameterProtocol::sendParameter(const DeviceSettings& settings, size_t index) {
-    const ParameterInfo& info = parameterInfo(index);
+    const ParameterInfo info = parameterInfo(index);
     char id[17] = {};
-    std::strncpy(id, info.name, 16);
+    std::memcpy(id, info.name, 16);  // NUL-padded in the table (kParameterNameCapacity)
     mavlink_message_t message;
     mavlink_msg_param_value_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message, id,
                                       encodeParameter(settings, index), mavParameterType(info.type),
@@ -96,14 +96,14 @@ int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, Devi
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
         settings.radio = previousRadio;  // valid, but not a radio this chip has (DeviceConfig::radioLinks)
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)
-                                                     ? "LNK_RADIO 2 refused: chip has no Classic Bluetooth"
-                                                     : "LNK_RADIO refused: this chip has no such radio");
+                                                     ? SD_TEXT("LNK_RADIO 2 refused: chip has no Classic Bluetooth")
+                                                     : SD_TEXT("LNK_RADIO refused: this chip has no such radio"));
         sendParameter(settings, size_t(index));
         return -1;
     }
     if (result == ParameterSet::Ok && !EstimatorBank::supports(settings.estimator)) {
         settings.estimator = previousEstimator;  // valid, but not in this build (estimator_bank.hpp)
-        outbox_.statusText(MAV_SEVERITY_WARNING, "SD_ESTIMATOR refused: not in this build");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("SD_ESTIMATOR refused: not in this build"));
         sendParameter(settings, size_t(index));
         return -1;
     }

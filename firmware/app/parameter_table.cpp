@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstring>
 
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
+
 namespace strapdown {
 namespace {
 
@@ -17,11 +19,11 @@ namespace {
         SD_FLOAT(prefix "20", member[6], lo, hi), SD_FLOAT(prefix "21", member[7], lo, hi),                \
         SD_FLOAT(prefix "22", member[8], lo, hi)
 // A stream's interval, named in the stream table (stream_table.hpp).
-#define SD_STREAM(id) SD_FLOAT(kStreams[id].parameter, streamIntervalUs[id], -1.0f, 1e7f)
+#define SD_STREAM(id, message, parameter, interval) SD_FLOAT(parameter, streamIntervalUs[id], -1.0f, 1e7f),
 #define SD_VECTOR(prefix, member, lo, hi) \
     SD_FLOAT(prefix "X", member[0], lo, hi), SD_FLOAT(prefix "Y", member[1], lo, hi), SD_FLOAT(prefix "Z", member[2], lo, hi)
 
-const ParameterInfo kParameters[] = {
+const ParameterInfo kParameters[] SD_READ_ONLY = {
     {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
     {"SD_GYRO_BOOT", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, gyroBiasAtBoot)), 0.0f, 1.0f},
     // MEKF (multiplicative_kalman_filter.hpp): units as there.
@@ -59,14 +61,7 @@ const ParameterInfo kParameters[] = {
     STRAPDOWN_IN_USE_PARAMETERS(SD_FLOAT, SD_BOOL)
     // Sampling and streams (µs between frames; 0 every estimator step; −1 off).
     SD_FLOAT("SD_RATE_HZ", sampleRateHz, 1.0f, 5000.0f),
-    SD_STREAM(kStreamHeartbeat),
-    SD_STREAM(kStreamSysStatus),
-    SD_STREAM(kStreamAttitudeQuaternion),
-    SD_STREAM(kStreamAttitude),
-    SD_STREAM(kStreamHighresImu),
-    SD_STREAM(kStreamRawImu),
-    SD_STREAM(kStreamScaledImu),
-    SD_STREAM(kStreamEstimatorStatus),
+    STRAPDOWN_STREAMS(SD_STREAM)
     // Links.
     {"LNK_UDP_PORT", ParameterType::Uint16, uint16_t(offsetof(DeviceSettings, udpPort)), 1.0f, 65535.0f},
     {"LNK_BAUD", ParameterType::Uint32, uint16_t(offsetof(DeviceSettings, serialBaud)), 9600.0f, 4000000.0f},
@@ -78,17 +73,28 @@ const ParameterInfo kParameters[] = {
 #undef SD_UINT8
 #undef SD_MATRIX
 #undef SD_VECTOR
+#undef SD_STREAM
 
 constexpr size_t kCount = sizeof kParameters / sizeof kParameters[0];
 
 }  // namespace
 
 size_t parameterCount() { return kCount; }
-const ParameterInfo& parameterInfo(size_t index) { return kParameters[index < kCount ? index : 0]; }
+ParameterInfo parameterInfo(size_t index) {
+    ParameterInfo info;
+    readOnlyCopy(&info, &kParameters[index < kCount ? index : 0], sizeof info);
+    return info;
+}
 
 int findParameter(const char* name) {
     for (size_t i = 0; i < kCount; ++i)
-        if (std::strncmp(kParameters[i].name, name, 16) == 0) return int(i);
+        if (readOnlyCompare(name, kParameters[i].name, 16) == 0) return int(i);
+    return -1;
+}
+
+int findParameterAt(size_t offset) {
+    for (size_t i = 0; i < kCount; ++i)
+        if (parameterInfo(i).offset == offset) return int(i);
     return -1;
 }
 
@@ -136,7 +142,7 @@ bool decodeWireValue(float wireValue, uint8_t mavType, float& value) {
 }
 
 float getParameter(const DeviceSettings& settings, size_t index) {
-    const ParameterInfo& p = parameterInfo(index);
+    const ParameterInfo p = parameterInfo(index);
     const uint8_t* base = reinterpret_cast<const uint8_t*>(&settings) + p.offset;
     switch (p.type) {
         case ParameterType::Real32: {
@@ -161,7 +167,7 @@ float getParameter(const DeviceSettings& settings, size_t index) {
 
 ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType) {
     if (index >= kCount) return ParameterSet::UnknownName;
-    const ParameterInfo& p = kParameters[index];
+    const ParameterInfo p = parameterInfo(index);
     if (mavType != 0 && mavType != mavParameterType(p.type)) return ParameterSet::WrongType;
     if (!std::isfinite(value)) return ParameterSet::NotFinite;
     if (value < p.minimum || value > p.maximum) return ParameterSet::OutOfRange;

@@ -20,8 +20,11 @@ namespace strapdown {
 // How a parameter is held in DeviceSettings (its wire type is mavParameterType's).
 enum class ParameterType : uint8_t { Real32, Uint8, Uint16, Uint32 };
 
+// One entry of the table, which is kept with the constant data (read_only_data.hpp: in flash on
+// the AVR), so it is read out by value.
+constexpr size_t kParameterNameCapacity = 17;  // MAVLink's 16 characters and a NUL
 struct ParameterInfo {
-    const char* name;
+    char name[kParameterNameCapacity];
     ParameterType type;
     uint16_t offset;  // into DeviceSettings
     float minimum;
@@ -31,9 +34,11 @@ struct ParameterInfo {
 enum class ParameterSet : uint8_t { Ok, UnknownName, WrongType, NotFinite, OutOfRange, NotInteger };
 
 size_t parameterCount();
-const ParameterInfo& parameterInfo(size_t index);
+ParameterInfo parameterInfo(size_t index);
 // Index of the parameter called `name` (up to 16 characters, NUL-terminated or not), or −1.
 int findParameter(const char* name);
+// Index of the parameter held at `offset` in DeviceSettings (offsetof), or −1.
+int findParameterAt(size_t offset);
 float getParameter(const DeviceSettings& settings, size_t index);  // the value (an integer's, as a float)
 // PARAM_VALUE.param_value: the value in the parameter's wire encoding (bytewise for integers).
 float encodeParameter(const DeviceSettings& settings, size_t index);

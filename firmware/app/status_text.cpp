@@ -7,46 +7,46 @@ namespace strapdown {
 
 void versionText(StatusText& text, const char* boardName, const char* imuName) {
     text[0] = '\0';
-    appendText(text, sizeof text, "strapdown ");
+    appendReadOnly(text, sizeof text, SD_TEXT("strapdown "));
     appendNumber(text, sizeof text, float(kFirmwareMajor));
-    appendText(text, sizeof text, ".");
+    appendReadOnly(text, sizeof text, SD_TEXT("."));
     appendNumber(text, sizeof text, float(kFirmwareMinor));
-    appendText(text, sizeof text, ".");
+    appendReadOnly(text, sizeof text, SD_TEXT("."));
     appendNumber(text, sizeof text, float(kFirmwarePatch));
-    appendText(text, sizeof text, " ");
+    appendReadOnly(text, sizeof text, SD_TEXT(" "));
     appendText(text, sizeof text, boardName);
-    appendText(text, sizeof text, ", IMU ");
+    appendReadOnly(text, sizeof text, SD_TEXT(", IMU "));
     appendText(text, sizeof text, imuName);
 }
 
 void gyroBiasText(StatusText& text, const float bias[3]) {
     text[0] = '\0';
-    appendText(text, sizeof text, "gyro bias measured (save to keep): ");
+    appendReadOnly(text, sizeof text, SD_TEXT("gyro bias measured (save to keep): "));
     for (int i = 0; i < 3; ++i) {
         appendNumber(text, sizeof text, bias[i]);
-        if (i < 2) appendText(text, sizeof text, " ");
+        if (i < 2) appendReadOnly(text, sizeof text, SD_TEXT(" "));
     }
 }
 
 void unknownParameterText(StatusText& text, const char* id) {
     text[0] = '\0';
-    appendText(text, sizeof text, "unknown parameter ");
+    appendReadOnly(text, sizeof text, SD_TEXT("unknown parameter "));
     appendText(text, sizeof text, id);
 }
 
 void parameterRefusedText(StatusText& text, const char* id, float value, ParameterSet result, const ParameterInfo& info) {
     text[0] = '\0';
     appendText(text, sizeof text, id);
-    appendText(text, sizeof text, " ");
+    appendReadOnly(text, sizeof text, SD_TEXT(" "));
     appendNumber(text, sizeof text, value);
     switch (result) {
-        case ParameterSet::WrongType: appendText(text, sizeof text, ": wrong type"); break;
-        case ParameterSet::NotFinite: appendText(text, sizeof text, ": not a number"); break;
-        case ParameterSet::NotInteger: appendText(text, sizeof text, ": not an integer"); break;
+        case ParameterSet::WrongType: appendReadOnly(text, sizeof text, SD_TEXT(": wrong type")); break;
+        case ParameterSet::NotFinite: appendReadOnly(text, sizeof text, SD_TEXT(": not a number")); break;
+        case ParameterSet::NotInteger: appendReadOnly(text, sizeof text, SD_TEXT(": not an integer")); break;
         default:
-            appendText(text, sizeof text, " not in ");
+            appendReadOnly(text, sizeof text, SD_TEXT(" not in "));
             appendNumber(text, sizeof text, info.minimum);
-            appendText(text, sizeof text, "..");
+            appendReadOnly(text, sizeof text, SD_TEXT(".."));
             appendNumber(text, sizeof text, info.maximum);
             break;
     }
@@ -55,7 +55,7 @@ void parameterRefusedText(StatusText& text, const char* id, float value, Paramet
 void stringParameterRefusedText(StatusText& text, const char* id, StringSet result) {
     text[0] = '\0';
     appendText(text, sizeof text, id);
-    appendText(text, sizeof text, ": ");
+    appendReadOnly(text, sizeof text, SD_TEXT(": "));
     appendText(text, sizeof text, describe(result));
 }
 

@@ -13,10 +13,16 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
     }
 }
 
+// A switch of the table's lines, not a search of kStreams: the table (with its parameter names)
+// then needs no copy in the program's data, which on the AVR is RAM.
 int StreamSchedule::find(uint32_t messageId) {
-    for (size_t i = 0; i < kStreamCount; ++i)
-        if (kStreams[i].messageId == messageId) return int(i);
-    return -1;
+#define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
+    case message: return int(id);
+    switch (messageId) {
+        STRAPDOWN_STREAMS(STRAPDOWN_STREAM_CASE)
+        default: return -1;
+    }
+#undef STRAPDOWN_STREAM_CASE
 }
 
 bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {

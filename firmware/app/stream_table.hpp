@@ -36,18 +36,25 @@ struct StreamInfo {
     float defaultIntervalUs;
 };
 
-constexpr StreamInfo kStreams[kStreamCount] = {
-    {kStreamHeartbeat, MAVLINK_MSG_ID_HEARTBEAT, "SR_HEARTBEAT", 1e6f},
-    {kStreamSysStatus, MAVLINK_MSG_ID_SYS_STATUS, "SR_SYS_STATUS", 1e6f},
-    {kStreamAttitudeQuaternion, MAVLINK_MSG_ID_ATTITUDE_QUATERNION, "SR_ATT_QUAT", kEveryEstimatorStep},
-    {kStreamAttitude, MAVLINK_MSG_ID_ATTITUDE, "SR_ATTITUDE", kEveryEstimatorStep},
-    {kStreamHighresImu, MAVLINK_MSG_ID_HIGHRES_IMU, "SR_HIGHRES_IMU", kEveryEstimatorStep},
-    {kStreamRawImu, MAVLINK_MSG_ID_RAW_IMU, "SR_RAW_IMU", kStreamOff},        // on request, for calibration
-    {kStreamScaledImu, MAVLINK_MSG_ID_SCALED_IMU, "SR_SCALED_IMU", kStreamOff},  // on request: nominal scale, no calibration
-    // Off: not of MAVLink's standard set, which stock ground stations would count as loss; a
-    // Strapdown host asks for it on connect (SET_MESSAGE_INTERVAL, host/strapdown/protocol/dialect_streams.py).
-    {kStreamEstimatorStatus, MAVLINK_MSG_ID_STRAPDOWN_ESTIMATOR_STATUS, "SR_EST_STATUS", kStreamOff},
-};
+// The table, one line per stream in StreamId order: (id, message, SR_* parameter, default interval).
+// Expanded here, and by the parameter table for its SR_* entries, so each is written once.
+#define STRAPDOWN_STREAMS(STREAM)                                                                          \
+    STREAM(kStreamHeartbeat, MAVLINK_MSG_ID_HEARTBEAT, "SR_HEARTBEAT", 1e6f)                               \
+    STREAM(kStreamSysStatus, MAVLINK_MSG_ID_SYS_STATUS, "SR_SYS_STATUS", 1e6f)                             \
+    STREAM(kStreamAttitudeQuaternion, MAVLINK_MSG_ID_ATTITUDE_QUATERNION, "SR_ATT_QUAT", kEveryEstimatorStep) \
+    STREAM(kStreamAttitude, MAVLINK_MSG_ID_ATTITUDE, "SR_ATTITUDE", kEveryEstimatorStep)                   \
+    STREAM(kStreamHighresImu, MAVLINK_MSG_ID_HIGHRES_IMU, "SR_HIGHRES_IMU", kEveryEstimatorStep)           \
+    /* on request, for calibration */                                                                      \
+    STREAM(kStreamRawImu, MAVLINK_MSG_ID_RAW_IMU, "SR_RAW_IMU", kStreamOff)                                \
+    /* on request: nominal scale, no calibration */                                                        \
+    STREAM(kStreamScaledImu, MAVLINK_MSG_ID_SCALED_IMU, "SR_SCALED_IMU", kStreamOff)                       \
+    /* Off: not of MAVLink's standard set, which stock ground stations would count as loss; a      */      \
+    /* Strapdown host asks for it on connect (SET_MESSAGE_INTERVAL, host/strapdown/protocol/dialect_streams.py). */ \
+    STREAM(kStreamEstimatorStatus, MAVLINK_MSG_ID_STRAPDOWN_ESTIMATOR_STATUS, "SR_EST_STATUS", kStreamOff)
+
+#define STRAPDOWN_STREAM_INFO(id, message, parameter, interval) {id, message, parameter, interval},
+constexpr StreamInfo kStreams[kStreamCount] = {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_INFO)};
+#undef STRAPDOWN_STREAM_INFO
 
 constexpr bool streamsInIdOrder() {
     for (uint8_t i = 0; i < kStreamCount; ++i)

@@ -227,7 +227,8 @@ TEST_CASE("a board whose chip has no Classic Bluetooth refuses LNK_RADIO = SPP i
 
 TEST_CASE("parameter names fit MAVLink and are unique") {
     for (size_t i = 0; i < parameterCount(); ++i) {
-        const char* name = parameterInfo(i).name;
+        const ParameterInfo info = parameterInfo(i);
+        const char* name = info.name;
         CHECK(std::strlen(name) <= 16);
         CHECK(findParameter(name) == int(i));
     }

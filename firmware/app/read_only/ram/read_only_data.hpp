@@ -1,0 +1,33 @@
+// Where the application's constant tables and texts live (the parameter table, the fixed
+// STATUSTEXT lines), and how it reads them: here, on every board with one address space, in
+// ordinary memory, read as it is. The AVR keeps them in flash instead (../flash/), where avr-gcc
+// would otherwise copy every one into its 2-8 KB of RAM at boot. The build selects one of the two
+// folders on its include path, so the application reads both the same way without an #ifdef.
+#pragma once
+
+#include <cstddef>
+#include <cstring>
+
+// On the definition of a constant table: where it is kept (nothing to say here).
+#define SD_READ_ONLY
+// A text literal kept with the constant data: a `const ReadOnlyText*`.
+#define SD_TEXT(literal) (reinterpret_cast<const ::strapdown::ReadOnlyText*>(literal))
+
+namespace strapdown {
+
+// A zero-terminated text in read-only data, which only the functions below may read (on the AVR
+// it is not in the data address space).
+struct ReadOnlyText;
+
+inline void readOnlyCopy(void* to, const void* from, size_t size) { std::memcpy(to, from, size); }
+inline size_t readOnlyLength(const ReadOnlyText* text) { return std::strlen(reinterpret_cast<const char*>(text)); }
+// strncpy of the read-only text into `to`.
+inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
+    std::strncpy(to, reinterpret_cast<const char*>(text), size);
+}
+// strncmp of `name` (ordinary memory) with a read-only one.
+inline int readOnlyCompare(const char* name, const char* readOnlyName, size_t size) {
+    return std::strncmp(name, readOnlyName, size);
+}
+
+}  // namespace strapdown
