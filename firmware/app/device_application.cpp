@@ -12,6 +12,8 @@
 
 namespace strapdown {
 
+DeviceConfig::DeviceConfig() = default;
+
 DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
                                      Storage* storage)
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(config.defaults),

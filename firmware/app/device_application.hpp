@@ -36,6 +36,8 @@
 namespace strapdown {
 
 struct DeviceConfig {
+    DeviceConfig();  // out of line, as DeviceSettings' (device_settings.hpp)
+
     uint8_t systemId = 1;
     uint8_t componentId = 1;
     uint8_t channel = 0;  // MAVLink channel of the link

@@ -23,6 +23,10 @@ constexpr uint8_t kAllRadioLinks = 0x1F;
 enum class EstimatorKind : uint8_t { Mekf = 0, AquaKalmanFilter = 1 };  // = STRAPDOWN_ESTIMATOR
 
 struct DeviceSettings {
+    // Out of line (settings_store.cpp): the defaults below are some 450 bytes of stores, which
+    // inlined at every place a DeviceSettings is made cost the AVR kilobytes of flash.
+    DeviceSettings();
+
     uint8_t estimator = 0;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
     uint8_t gyroBiasAtBoot = 1;  // measure the gyroscope bias at start-up when the board is still
     MultiplicativeKalmanFilterParameters mekf;

@@ -16,6 +16,8 @@ struct RecordHeader {
 
 }  // namespace
 
+DeviceSettings::DeviceSettings() = default;
+
 uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
     // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
     crc = ~crc;
