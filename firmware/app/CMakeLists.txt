@@ -13,6 +13,8 @@ target_include_directories(strapdown_app PUBLIC "${PROJECT_SOURCE_DIR}/firmware"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/estimators/${STRAPDOWN_ESTIMATORS}"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/radio/${STRAPDOWN_RADIO}"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/in_use/${STRAPDOWN_IN_USE}"
+                                                # message signing (none: the ATmega328P)
+                                                "${PROJECT_SOURCE_DIR}/firmware/app/signing/mavlink"
                                                 # constant tables and texts: in ordinary memory (flash: the AVR)
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/read_only/ram")
 target_link_libraries(strapdown_app PUBLIC strapdown_core strapdown_protocol strapdown_mavlink)

@@ -63,7 +63,11 @@ void DeviceApplication::handleSetupSigning(const mavlink_message_t& message) {
     mavlink_setup_signing_t setup;
     mavlink_msg_setup_signing_decode(&message, &setup);
     if (!outbox_.addressedToUs(setup.target_system)) return;
-    const SigningSetup result = MessageSigning::setup(setup, wired(), settings_);
+    if (!DeviceSigning::kAvailable) {
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing: not in this build (USB serial only)"));
+        return;
+    }
+    const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
         ++refusedSigningSetups_;
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));

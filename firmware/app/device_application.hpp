@@ -20,7 +20,7 @@
 #include "app/device_settings.hpp"
 #include "app/gyro_calibration.hpp"
 #include "in_use_calibration.hpp"  // this build's: firmware/app/in_use/<full|none>/, on the include path
-#include "app/message_signing.hpp"
+#include "device_signing.hpp"  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
 #include "app/outbox.hpp"
 #include "app/parameter_protocol.hpp"
 #include "app/settings_store.hpp"
@@ -118,7 +118,7 @@ private:
     Outbox outbox_;
     TelemetryFrames frames_;
     ParameterProtocol parameters_;
-    MessageSigning signing_;
+    DeviceSigning signing_;
     StreamSchedule streams_;
     GyroCalibration gyroCalibration_;
     InUseCalibration inUse_;  // gyroscope b(T), hard iron learnt in use (issue 18)

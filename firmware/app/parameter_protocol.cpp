@@ -44,7 +44,7 @@ int ParameterProtocol::handle(const mavlink_message_t& message, DeviceSettings& 
         case MAVLINK_MSG_ID_PARAM_SET:
             return handleParameterSet(message, settings);
         default:
-            handleStringParameter(message, settings, wired);
+            if (kHasStringParameters) handleStringParameter(message, settings, wired);
             return -1;
     }
 }

@@ -9,15 +9,15 @@ namespace strapdown {
 namespace {
 
 #define SD_FIELD(member) uint16_t(offsetof(DeviceSettings, member)), uint8_t(sizeof(static_cast<DeviceSettings*>(nullptr)->member))
-#define SD_TEXT(name, member) {name, StringKind::Text, SD_FIELD(member), 0}
+#define SD_PLAIN_TEXT(name, member) {name, StringKind::Text, SD_FIELD(member), 0}
 #define SD_SECRET(name, member) {name, StringKind::Secret, SD_FIELD(member), 0}
 #define SD_KEY(name, member, flag) {name, StringKind::HexKey16, SD_FIELD(member), uint16_t(offsetof(DeviceSettings, flag))}
 
 // This build's text parameters (radio_settings.hpp), and an end marker (a build without a radio has none).
-const StringParameterInfo kStrings[] = {STRAPDOWN_RADIO_STRINGS(SD_TEXT, SD_SECRET, SD_KEY){nullptr, StringKind::Text, 0, 0, 0}};
+const StringParameterInfo kStrings[] = {STRAPDOWN_RADIO_STRINGS(SD_PLAIN_TEXT, SD_SECRET, SD_KEY){nullptr, StringKind::Text, 0, 0, 0}};
 
 #undef SD_FIELD
-#undef SD_TEXT
+#undef SD_PLAIN_TEXT
 #undef SD_SECRET
 #undef SD_KEY
 

@@ -27,6 +27,13 @@ struct StringParameterInfo {
 enum class StringSet : uint8_t { Ok, UnknownName, TooLong, NotHex, NotOverUsb };
 
 size_t stringParameterCount();
+// The same, known to the compiler: a build without text parameters (no radio) leaves the PARAM_EXT
+// protocol out (parameter_protocol.cpp).
+#define STRAPDOWN_STRING_PARAMETER_ONE(...) 1
+constexpr int kStringParameterOnes[] = {STRAPDOWN_RADIO_STRINGS(STRAPDOWN_STRING_PARAMETER_ONE, STRAPDOWN_STRING_PARAMETER_ONE,
+                                                                STRAPDOWN_STRING_PARAMETER_ONE) 0};
+#undef STRAPDOWN_STRING_PARAMETER_ONE
+constexpr bool kHasStringParameters = sizeof kStringParameterOnes > sizeof(int);
 const StringParameterInfo& stringParameterInfo(size_t index);
 int findStringParameter(const char* name);  // up to 16 characters, NUL-terminated or not; −1 if none
 
