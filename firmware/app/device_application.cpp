@@ -14,9 +14,18 @@ namespace strapdown {
 
 DeviceConfig::DeviceConfig() = default;
 
+DeviceSettings defaultSettings(const BoardDefaults& defaults) {
+    DeviceSettings settings;
+    settings.estimator = defaults.estimator;
+    settings.sampleRateHz = defaults.sampleRateHz;
+    settings.serialBaud = defaults.serialBaud;
+    settings.calibration = defaults.calibration;
+    return settings;
+}
+
 DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
                                      Storage* storage)
-    : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(config.defaults),
+    : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
       frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), lastOutput_{}, lastRaw_{} {
@@ -203,15 +212,16 @@ bool DeviceApplication::step() {
 }
 
 void DeviceApplication::handleIncoming() {
-    uint8_t buffer[128];
-    for (int rounds = 0; rounds < 8; ++rounds) {  // bounded: the loop must keep its rate
+    // Small: it stays on the stack under every handler (the ATmega328P's deepest path).
+    uint8_t buffer[32];
+    for (int rounds = 0; rounds < 32; ++rounds) {  // bounded: the loop must keep its rate
         const size_t n = outbox_.link().read(buffer, sizeof buffer);
         if (n == 0) break;
         for (size_t i = 0; i < n; ++i) {
-            mavlink_message_t message;
-            mavlink_status_t status;
-            if (mavlink_parse_char(config_.channel, buffer[i], &message, &status) == MAVLINK_FRAMING_OK)
-                handleMessage(message);
+            // The message is handled where the parser assembled it, the channel's one receive
+            // buffer (no 291-byte copy on the stack): it stays intact until the next byte is parsed.
+            if (mavlink_parse_char(config_.channel, buffer[i], nullptr, nullptr) == MAVLINK_FRAMING_OK)
+                handleMessage(m_mavlink_buffer[config_.channel]);  // protocol/mavlink.hpp
         }
     }
 }
@@ -223,9 +233,7 @@ void DeviceApplication::handleIncoming() {
     version.capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
                            MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
     version.flight_sw_version = kFlightSoftwareVersion;
-    mavlink_message_t message;
-    mavlink_msg_autopilot_version_encode_chan(config_.systemId, config_.componentId, config_.channel, &message, &version);
-    outbox_.send(message);
+    outbox_.send(SD_MESSAGE(AUTOPILOT_VERSION), version);
 }
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
@@ -311,7 +319,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         }
         case DeviceAction::ResetSettings: {
             const uint8_t previousEstimator = settings_.estimator;
-            settings_ = config_.defaults;
+            settings_ = defaultSettings(config_.defaults);
             applySettings(previousEstimator, StreamSchedule::kAll);
             outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
             return MAV_RESULT_ACCEPTED;

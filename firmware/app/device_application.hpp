@@ -35,6 +35,21 @@
 
 namespace strapdown {
 
+// The settings whose defaults a board chooses (the rest are DeviceSettings' own). Only these, not
+// a whole DeviceSettings: the application keeps its configuration for MAV_CMD_PREFLIGHT_STORAGE's
+// reset and SCALED_IMU's nominal scale, and a second DeviceSettings (~450 bytes) would not fit
+// the ATmega328P's RAM.
+struct BoardDefaults {
+    uint8_t estimator = kDefaultEstimator;
+    float sampleRateHz = kDefaultSampleRateHz;
+    uint32_t serialBaud = kDefaultSerialBaud;
+    // The nominal sensitivities of the IMU's ranges (makeAccelerometerCalibration and the others).
+    SensorCalibration calibration{};
+};
+
+// DeviceSettings() with a board's defaults.
+DeviceSettings defaultSettings(const BoardDefaults& defaults);
+
 struct DeviceConfig {
     DeviceConfig();  // out of line, as DeviceSettings' (device_settings.hpp)
 
@@ -48,9 +63,9 @@ struct DeviceConfig {
     // The links LNK_RADIO may choose (radioLinkBit): the chip's radios (the ESP32-S3/C3 have no
     // Classic Bluetooth: firmware/platform/esp32/chip/), every link elsewhere.
     uint8_t radioLinks = kAllRadioLinks;
-    // Defaults of every setting, before storage: the platform fills the calibration with the
-    // nominal sensitivities of its IMU's ranges.
-    DeviceSettings defaults;
+    // The board's defaults, before storage: the platform fills the calibration with the nominal
+    // sensitivities of its IMU's ranges.
+    BoardDefaults defaults;
 };
 
 class DeviceApplication {

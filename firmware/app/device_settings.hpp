@@ -22,19 +22,24 @@ constexpr uint8_t kAllRadioLinks = 0x1F;
 
 enum class EstimatorKind : uint8_t { Mekf = 0, AquaKalmanFilter = 1 };  // = STRAPDOWN_ESTIMATOR
 
+// The defaults a board may change (DeviceConfig's BoardDefaults), written once for both.
+constexpr uint8_t kDefaultEstimator = 0;        // the MEKF
+constexpr float kDefaultSampleRateHz = 200.0f;  // the platform's IMU rate, applied at boot
+constexpr uint32_t kDefaultSerialBaud = 921600;
+
 struct DeviceSettings {
     // Out of line (settings_store.cpp): the defaults below are some 450 bytes of stores, which
     // inlined at every place a DeviceSettings is made cost the AVR kilobytes of flash.
     DeviceSettings();
 
-    uint8_t estimator = 0;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
+    uint8_t estimator = kDefaultEstimator;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
     uint8_t gyroBiasAtBoot = 1;  // measure the gyroscope bias at start-up when the board is still
     MultiplicativeKalmanFilterParameters mekf;
     AquaKalmanFilterParameters aquaKf;
     SensorCalibration calibration{};
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
-    float sampleRateHz = 200.0f;  // the platform's IMU rate, applied at boot
+    float sampleRateHz = kDefaultSampleRateHz;  // the platform's IMU rate, applied at boot
     // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp).
     float streamIntervalUs[kStreamCount] = {
         kStreams[0].defaultIntervalUs, kStreams[1].defaultIntervalUs, kStreams[2].defaultIntervalUs,
@@ -43,7 +48,7 @@ struct DeviceSettings {
     static_assert(kStreamCount == 8, "one default above per stream of the table");
     // Links, applied at boot by platforms that have them.
     uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
-    uint32_t serialBaud = 921600;  // USB serial
+    uint32_t serialBaud = kDefaultSerialBaud;  // USB serial
     RadioSettings radio;  // radio_settings.hpp of this build: empty on boards without a radio
     // MAVLink 2 signing: set over USB serial only (SETUP_SIGNING), kept with the settings.
     uint8_t signingEnabled = 0;

@@ -2,7 +2,28 @@
 
 #include <cstring>
 
+#include "protocol/telemetry_frames.hpp"
+
+// MAVLink's signing of one frame. Declared here for the builds whose MAVLink helpers are compiled
+// once (MAVLINK_SEPARATE_HELPERS, the AVR: protocol.h declares no signing helper there; defined in
+// firmware/platform/avr/mavlink_helpers.cpp); elsewhere this repeats the header's declaration.
+MAVLINK_HELPER uint8_t mavlink_sign_packet(mavlink_signing_t* signing, uint8_t signature[MAVLINK_SIGNATURE_BLOCK_LEN],
+                                           const uint8_t* header, uint8_t header_len, const uint8_t* packet,
+                                           uint8_t packet_len, const uint8_t crc[2]);
+
 namespace strapdown {
+namespace {
+
+// The signature of a frame packed with the signed flag (packFrame): SHA-256 of the secret key,
+// the header, payload, CRC, link id and timestamp (MAVLink's mavlink_sign_packet).
+void signFrame(uint8_t channel, uint8_t* frame, size_t length) {
+    mavlink_status_t* status = mavlink_get_channel_status(channel);
+    const uint8_t payloadLength = frame[1];
+    mavlink_sign_packet(status->signing, frame + length, frame, uint8_t(kFrameHeaderLength), frame + kFrameHeaderLength,
+                        payloadLength, frame + kFrameHeaderLength + payloadLength);
+}
+
+}  // namespace
 
 bool MessageSigning::acceptUnsigned(const mavlink_status_t* status, uint32_t messageId) {
     if (messageId == MAVLINK_MSG_ID_HEARTBEAT) return true;
@@ -28,6 +49,7 @@ void MessageSigning::apply(const DeviceSettings& settings, uint8_t channel, uint
     std::memcpy(state_.signing.secret_key, settings.signingKey, sizeof state_.signing.secret_key);
     state_.signing.accept_unsigned_callback = acceptUnsigned;
     baseUs_ = nowUs;
+    setFrameSigner(signFrame);
     status->signing = &state_.signing;
     status->signing_streams = &state_.streams;
 }

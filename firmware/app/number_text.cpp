@@ -52,6 +52,12 @@ void appendText(char* text, size_t capacity, const char* part) {
     std::strncat(text, part, capacity - used - 1);
 }
 
+void copyPadded(char* to, const char* from, size_t size) {
+    size_t i = 0;
+    for (; i < size && from[i] != '\0'; ++i) to[i] = from[i];
+    for (; i < size; ++i) to[i] = '\0';
+}
+
 void appendReadOnly(char* text, size_t capacity, const ReadOnlyText* part) {
     const size_t used = std::strlen(text);
     if (used + 1 >= capacity) return;

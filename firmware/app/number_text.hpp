@@ -15,6 +15,9 @@ size_t formatNumber(char* out, size_t capacity, float value);
 // Appends `part` (or `value`, formatted as above) to the zero-terminated `text`, cut at `capacity`.
 void appendText(char* text, size_t capacity, const char* part);
 void appendNumber(char* text, size_t capacity, float value);
+// Copies up to `size` characters of `from` and pads with zeros: MAVLink's fixed-width text fields,
+// which hold no terminating zero when full (strncpy's job, which compilers warn about there).
+void copyPadded(char* to, const char* from, size_t size);
 // Appends a fixed text kept with the constant data (SD_TEXT).
 void appendReadOnly(char* text, size_t capacity, const ReadOnlyText* part);
 

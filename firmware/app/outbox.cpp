@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "app/number_text.hpp"
 #include "protocol/telemetry_frames.hpp"
 
 namespace strapdown {
@@ -12,13 +13,6 @@ void Outbox::send(const uint8_t* frame, size_t length) {
     if (written < length) bytesDropped_ += uint32_t(length - written);
 }
 
-// Out of line, as are the application's other senders: a frame buffer (280 bytes) in a handler
-// would sit on the stack under every call it makes, and on an 8 KB AVR the deepest path (a signing
-// request) has no 280 bytes to spare.
-[[gnu::noinline]] void Outbox::send(const mavlink_message_t& message) {
-    uint8_t frame[kMaximumFrameLength];
-    send(frame, mavlink_msg_to_send_buffer(frame, &message));
-}
 
 void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool readOnly) {
     // MAVLink 2 chunks a text longer than one frame's 50 characters: frames with one non-zero `id`
@@ -32,18 +26,18 @@ void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool 
     }
     for (uint8_t seq = 0;; ++seq) {
         const size_t offset = size_t(seq) * kChunk;
-        char chunk[kChunk + 1] = {};
+        mavlink_statustext_t message{};
+        message.severity = severity;
+        message.id = id;
+        message.chunk_seq = seq;
         if (offset < length) {
             const char* part = static_cast<const char*>(text) + offset;
             if (readOnly)
-                readOnlyTextCopy(chunk, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
+                readOnlyTextCopy(message.text, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
             else
-                std::strncpy(chunk, part, kChunk);
+                copyPadded(message.text, part, kChunk);
         }
-        mavlink_message_t message;
-        mavlink_msg_statustext_pack_chan(systemId_, componentId_, channel_, &message, severity, chunk, id, seq);
-        uint8_t frame[kMaximumFrameLength];
-        send(frame, mavlink_msg_to_send_buffer(frame, &message));
+        send(SD_MESSAGE(STATUSTEXT), message);
         if (id == 0 || offset + kChunk > length) break;  // this chunk held the end (or a NUL after it)
     }
 }

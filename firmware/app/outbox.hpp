@@ -8,7 +8,11 @@
 
 #include "ports/link.hpp"
 #include "protocol/mavlink.hpp"
+#include "protocol/telemetry_frames.hpp"
 #include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
+
+// The id and CRC extra of MAVLink message NAME, for Outbox::send.
+#define SD_MESSAGE(NAME) MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC
 
 namespace strapdown {
 
@@ -18,7 +22,14 @@ public:
         : link_(link), systemId_(systemId), componentId_(componentId), channel_(channel) {}
 
     void send(const uint8_t* frame, size_t length);
-    void send(const mavlink_message_t& message);
+    // A message from its payload struct (mavgen's mavlink_*_t), packed straight into a frame sized
+    // for it (packFrame): `SD_MESSAGE(PARAM_VALUE)` gives the id and CRC extra.
+    template <typename Payload>
+    void send(uint32_t messageId, uint8_t crcExtra, const Payload& payload) {
+        uint8_t frame[frameLength(sizeof(Payload))];
+        send(frame, packFrame(frame, sizeof frame, systemId_, componentId_, channel_, messageId, crcExtra, &payload,
+                              sizeof payload));
+    }
     // STATUSTEXT: a text longer than its 50 characters in chunks (id, chunk_seq), as MAVLink 2 has it.
     void statusText(uint8_t severity, const char* text) { statusText(severity, text, std::strlen(text), false); }
     // A fixed line, kept with the constant data (SD_TEXT: in flash on the AVR).

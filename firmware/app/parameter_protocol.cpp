@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
 #include "app/status_text.hpp"
 #include "app/string_parameters.hpp"
@@ -58,13 +59,13 @@ void ParameterProtocol::continueList(const DeviceSettings& settings) {
 
 void ParameterProtocol::sendParameter(const DeviceSettings& settings, size_t index) {
     const ParameterInfo info = parameterInfo(index);
-    char id[17] = {};
-    std::memcpy(id, info.name, 16);  // NUL-padded in the table (kParameterNameCapacity)
-    mavlink_message_t message;
-    mavlink_msg_param_value_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message, id,
-                                      encodeParameter(settings, index), mavParameterType(info.type),
-                                      uint16_t(parameterCount()), uint16_t(index));
-    outbox_.send(message);
+    mavlink_param_value_t value{};
+    std::memcpy(value.param_id, info.name, sizeof value.param_id);  // NUL-padded in the table (kParameterNameCapacity)
+    value.param_value = encodeParameter(settings, index);
+    value.param_type = mavParameterType(info.type);
+    value.param_count = uint16_t(parameterCount());
+    value.param_index = uint16_t(index);
+    outbox_.send(SD_MESSAGE(PARAM_VALUE), value);
 }
 
 void ParameterProtocol::reportUnknownParameter(const char* id) {
@@ -92,7 +93,7 @@ int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, Devi
     const ParameterSet result = decodeWireValue(set.param_value, set.param_type, requested)
                                     ? setParameter(settings, size_t(index), requested, 0)
                                     : ParameterSet::WrongType;
-    if (result == ParameterSet::Ok && std::strcmp(id, "LNK_RADIO") == 0 &&
+    if (result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
         settings.radio = previousRadio;  // valid, but not a radio this chip has (DeviceConfig::radioLinks)
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)
@@ -119,20 +120,24 @@ int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, Devi
 
 void ParameterProtocol::sendStringParameter(const DeviceSettings& settings, size_t index, bool ack, uint8_t result) {
     const StringParameterInfo& info = stringParameterInfo(index);
-    char id[17] = {};
-    std::strncpy(id, info.name, 16);
     char value[129];
     stringParameterValue(settings, index, value);
-    mavlink_message_t message;
     if (ack) {
-        mavlink_msg_param_ext_ack_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message, id,
-                                            value, MAV_PARAM_EXT_TYPE_CUSTOM, result);
+        mavlink_param_ext_ack_t message{};
+        copyPadded(message.param_id, info.name, sizeof message.param_id);
+        std::memcpy(message.param_value, value, sizeof message.param_value);
+        message.param_type = MAV_PARAM_EXT_TYPE_CUSTOM;
+        message.param_result = result;
+        outbox_.send(SD_MESSAGE(PARAM_EXT_ACK), message);
     } else {
-        mavlink_msg_param_ext_value_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message,
-                                              id, value, MAV_PARAM_EXT_TYPE_CUSTOM, uint16_t(stringParameterCount()),
-                                              uint16_t(index));
+        mavlink_param_ext_value_t message{};
+        copyPadded(message.param_id, info.name, sizeof message.param_id);
+        std::memcpy(message.param_value, value, sizeof message.param_value);
+        message.param_type = MAV_PARAM_EXT_TYPE_CUSTOM;
+        message.param_count = uint16_t(stringParameterCount());
+        message.param_index = uint16_t(index);
+        outbox_.send(SD_MESSAGE(PARAM_EXT_VALUE), message);
     }
-    outbox_.send(message);
 }
 
 void ParameterProtocol::handleStringParameter(const mavlink_message_t& message, DeviceSettings& settings, bool wired) {

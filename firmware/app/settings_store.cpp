@@ -52,14 +52,14 @@ bool saveSettings(Storage* storage, const DeviceSettings& settings) {
            storage->write(0, reinterpret_cast<const uint8_t*>(&header), sizeof header);
 }
 
-const char* describe(SettingsLoad result) {
+const ReadOnlyText* describe(SettingsLoad result) {
     switch (result) {
-        case SettingsLoad::Loaded: return "settings loaded";
-        case SettingsLoad::Empty: return "no stored settings: defaults";
-        case SettingsLoad::Corrupt: return "stored settings corrupt (CRC): defaults";
-        case SettingsLoad::OtherVersion: return "stored settings of another version: defaults";
+        case SettingsLoad::Loaded: return SD_TEXT("settings loaded");
+        case SettingsLoad::Empty: return SD_TEXT("no stored settings: defaults");
+        case SettingsLoad::Corrupt: return SD_TEXT("stored settings corrupt (CRC): defaults");
+        case SettingsLoad::OtherVersion: return SD_TEXT("stored settings of another version: defaults");
         case SettingsLoad::NoStorage:
-        default: return "no storage: defaults";
+        default: return SD_TEXT("no storage: defaults");
     }
 }
 

@@ -8,6 +8,7 @@
 
 #include "app/device_settings.hpp"
 #include "ports/storage.hpp"
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
 
 namespace strapdown {
 
@@ -19,6 +20,6 @@ uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc = 0);
 
 SettingsLoad loadSettings(Storage* storage, DeviceSettings& settings);  // leaves `settings` alone unless Loaded
 bool saveSettings(Storage* storage, const DeviceSettings& settings);
-const char* describe(SettingsLoad result);
+const ReadOnlyText* describe(SettingsLoad result);  // kept with the constant data (SD_TEXT)
 
 }  // namespace strapdown

@@ -1,14 +1,22 @@
 #include "app/stream_schedule.hpp"
 
+#include <cstdint>
+
 namespace strapdown {
+
+int32_t StreamSchedule::clampInterval(int64_t intervalUs) {
+    constexpr int64_t kLongest = 0x7FFFFFFF;  // µs: 35 minutes
+    if (intervalUs < 0) return int32_t(kOff);
+    return int32_t(intervalUs > kLongest ? kLongest : intervalUs);
+}
 
 void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
     for (size_t i = 0; i < kStreamCount; ++i) {
         if (stream != kAll && stream != int(i)) continue;
-        const int64_t interval = settings.streamIntervalUs[i] < 0.0f ? kOff : int64_t(settings.streamIntervalUs[i]);
+        const int32_t interval = clampInterval(settings.streamIntervalUs[i] < 0.0f ? kOff : int64_t(settings.streamIntervalUs[i]));
         if (interval != streams_[i].intervalUs) {
             streams_[i].intervalUs = interval;
-            streams_[i].nextDueUs = 0;
+            streams_[i].scheduled = false;
         }
     }
 }
@@ -28,8 +36,8 @@ int StreamSchedule::find(uint32_t messageId) {
 bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     const int i = find(messageId);
     if (i < 0) return false;
-    streams_[i].intervalUs = intervalUs < 0 ? kOff : intervalUs;
-    streams_[i].nextDueUs = 0;
+    streams_[i].intervalUs = clampInterval(intervalUs);
+    streams_[i].scheduled = false;
     return true;
 }
 
@@ -41,10 +49,17 @@ bool StreamSchedule::due(StreamId id, uint64_t nowUs, bool sampleStep) {
     }
     if (stream.intervalUs < 0) return false;
     if (stream.intervalUs == kEveryStep) return sampleStep;
-    if (nowUs < stream.nextDueUs) return false;
+    const uint32_t now = uint32_t(nowUs);
+    const uint32_t interval = uint32_t(stream.intervalUs);
+    if (!stream.scheduled) {  // due at once, then on the phase of the clock's zero
+        stream.scheduled = true;
+        stream.nextDueUs = interval <= now ? now + interval : interval;
+        return true;
+    }
+    if (int32_t(now - stream.nextDueUs) < 0) return false;
     // Keep the phase, but never try to catch up a backlog (after a stall, one frame, not many).
-    stream.nextDueUs += uint64_t(stream.intervalUs);
-    if (stream.nextDueUs <= nowUs) stream.nextDueUs = nowUs + uint64_t(stream.intervalUs);
+    stream.nextDueUs += interval;
+    if (int32_t(stream.nextDueUs - now) <= 0) stream.nextDueUs = now + interval;
     return true;
 }
 

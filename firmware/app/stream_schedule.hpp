@@ -22,18 +22,23 @@ public:
     bool setInterval(uint32_t messageId, int64_t intervalUs);
     // The stream that sends `messageId`, or −1.
     static int find(uint32_t messageId);
-    int64_t interval(StreamId stream) const { return streams_[stream].intervalUs; }
+    int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
     // MAV_CMD_REQUEST_MESSAGE: `stream` is due once at the next pass, whatever its interval.
     void request(StreamId stream) { streams_[stream].requested = true; }
     // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample).
     bool due(StreamId stream, uint64_t nowUs, bool sampleStep);
 
 private:
+    // 32-bit: an interval is at most SR_*'s 10 s (a requested one is clamped to 35 min), and
+    // the next time due is compared as the difference of the clock's low 32 bits, which wraps
+    // every 71 minutes, harmlessly. Half the RAM of 64-bit fields, and far less code on an AVR.
     struct Stream {
-        int64_t intervalUs = kOff;
-        uint64_t nextDueUs = 0;
+        int32_t intervalUs = int32_t(kOff);
+        uint32_t nextDueUs = 0;
+        bool scheduled = false;  // nextDueUs holds a time (a new interval is due at once)
         bool requested = false;
     };
+    static int32_t clampInterval(int64_t intervalUs);
     Stream streams_[kStreamCount];
 };
 

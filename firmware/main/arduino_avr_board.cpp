@@ -1,6 +1,6 @@
-// Entry point of the Arduino AVR boards (the Mega 2560; the Uno's and Nano's ATmega328P is too small,
-// README "Arduino AVR"): the device application over the board's USB serial (USART0), an MPU-6050
-// on the TWI (I²C) bus, settings in the EEPROM. No Arduino core: avr-libc registers only, so the
+// Entry point of the Arduino AVR boards (the Mega 2560, the Uno's and Nano's ATmega328P; README
+// "Arduino AVR"): the device application over the board's USB serial (USART0), an MPU-6050 (6D)
+// or MPU-9250 (9D: its AK8963 looked for, not assumed) on the TWI (I²C) bus, settings in the EEPROM. No Arduino core: avr-libc registers only, so the
 // same file builds with avr-gcc alone (firmware/platform/avr/Makefile) and under PlatformIO (platformio.ini).
 #include <avr/interrupt.h>
 #include <avr/io.h>
@@ -9,7 +9,7 @@
 #include <new>
 
 #include "app/device_application.hpp"
-#include "drivers/mpu6050.hpp"
+#include "drivers/mpu9250.hpp"
 #include "platform/avr/avr_clock.hpp"
 #include "platform/avr/avr_eeprom_storage.hpp"
 #include "platform/avr/avr_twi_bus.hpp"
@@ -56,7 +56,7 @@ AvrTwiBus g_bus(g_clock);
 // The application and the IMU driver are built at boot (they need the stored settings first) but
 // live in static storage, so avr-size counts them and the stack holds only the loop's frames.
 alignas(DeviceApplication) uint8_t g_appStorage[sizeof(DeviceApplication)];
-alignas(Mpu6050) uint8_t g_imuStorage[sizeof(Mpu6050)];
+alignas(Mpu9250) uint8_t g_imuStorage[sizeof(Mpu9250)];
 
 [[noreturn]] void reboot() {
     // MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN: a real reset (peripherals and sensor start afresh), by
@@ -84,7 +84,7 @@ __attribute__((noinline)) DeviceApplication* start() {
     g_bus.begin(400000UL);
     Mpu6050Settings imuSettings;
     imuSettings.sampleRateHz = uint16_t(rate);
-    Mpu6050* imu = new (g_imuStorage) Mpu6050(g_bus, g_clock, imuSettings);
+    Mpu9250* imu = new (g_imuStorage) Mpu9250(g_bus, g_clock, imuSettings);
     imu->begin();  // absent or unknown: the application runs, SYS_STATUS reports the IMU unhealthy
 
     DeviceConfig config;
@@ -93,12 +93,14 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.channel = 0;
     config.nominalSamplePeriod = 1.0f / rate;
     config.linkIsUsbSerial = true;
+    config.boardName = "Arduino AVR";
+    config.imuName = imu->magnetometerPresent() ? "MPU-9250 (AK8963)" : "MPU-6050 family";
     config.defaults.estimator = uint8_t(EstimatorKind::AquaKalmanFilter);
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);
     config.defaults.serialBaud = baud;
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(imu->accelerometerSensitivity());
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(imu->gyroscopeSensitivity());
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);  // none on an MPU-6050
+    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(imu->inertial().accelerometerSensitivity());
+    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(imu->inertial().gyroscopeSensitivity());
+    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);  // the AK8963's 0.15 µT/LSB (none on an MPU-6050)
     return new (g_appStorage) DeviceApplication(*imu, g_link, g_clock, config, &g_storage);
 }
 

@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
     while (!g_stop && clock.microseconds() < endUs) {
         // One "power cycle": the application starts from storage, as a board does after reset.
         DeviceApplication app(*imu.imu, boardLink.link(), clock, config, &storage);
-        std::fprintf(stderr, "linux-board: %s\n", describe(app.settingsLoad()));
+        std::fprintf(stderr, "linux-board: %s\n", plainText(describe(app.settingsLoad())));
         while (!g_stop && !app.rebootRequested() && clock.microseconds() < endUs) {
             if (!app.step()) std::this_thread::sleep_for(poll);
             // The driver retries and re-initialises a part that stops answering (SYS_STATUS says so

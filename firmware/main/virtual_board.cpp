@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
     while (running && !g_stop) {
         // One "power cycle": the application starts from storage, as a board does after reset.
         DeviceApplication app(imu, link, clock, config, &storage);
-        std::fprintf(stderr, "virtual-board: %s\n", describe(app.settingsLoad()));
+        std::fprintf(stderr, "virtual-board: %s\n", plainText(describe(app.settingsLoad())));
         while (!g_stop && !app.rebootRequested()) {
             const uint64_t next = nextSampleUs();
             if (next > endUs) {

@@ -4,6 +4,8 @@
 
 #include "protocol/frame_conventions.hpp"
 
+#include <checksum.h>  // MAVLink's CRC (mavlink_helpers.h includes it, which the AVR build keeps to one file)
+
 #include <cstring>
 
 namespace strapdown {
@@ -12,49 +14,102 @@ TelemetryFrames::TelemetryFrames(uint8_t systemId, uint8_t componentId, uint8_t 
     : systemId_(systemId), componentId_(componentId), channel_(channel) {}
 
 namespace {
-size_t finish(const mavlink_message_t& message, uint8_t* buffer, size_t capacity) {
-    if (capacity < kMaximumFrameLength) return 0;
-    return mavlink_msg_to_send_buffer(buffer, &message);
-}
+FrameSigner g_signer = nullptr;
 }  // namespace
 
+void setFrameSigner(FrameSigner signer) { g_signer = signer; }
+
+// MAVLink 2 framing (mavlink.io, "Packet Serialization"), what mavgen's pack functions and
+// mavlink_finalize_message do, but from the payload struct straight into `buffer`: no 291-byte
+// mavlink_message_t on the way (the AVR's stack has no room for one under every sender).
+size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
+                 uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length) {
+    mavlink_status_t* status = mavlink_get_channel_status(channel);
+    const bool sign = g_signer != nullptr && status->signing != nullptr &&
+                      (status->signing->flags & MAVLINK_SIGNING_FLAG_SIGN_OUTGOING) != 0;
+    const uint8_t* bytes = static_cast<const uint8_t*>(payload);
+    size_t n = length;  // MAVLink 2 drops the payload's trailing zeros, keeping one byte at least
+    while (n > 1 && bytes[n - 1] == 0) --n;
+    const size_t unsignedLength = kFrameHeaderLength + n + 2;
+    if (capacity < unsignedLength + (sign ? MAVLINK_SIGNATURE_BLOCK_LEN : 0)) return 0;
+    buffer[0] = MAVLINK_STX;
+    buffer[1] = uint8_t(n);
+    buffer[2] = sign ? MAVLINK_IFLAG_SIGNED : 0;  // incompat_flags
+    buffer[3] = 0;                                 // compat_flags
+    buffer[4] = status->current_tx_seq++;
+    buffer[5] = systemId;
+    buffer[6] = componentId;
+    buffer[7] = uint8_t(messageId);
+    buffer[8] = uint8_t(messageId >> 8);
+    buffer[9] = uint8_t(messageId >> 16);
+    std::memcpy(buffer + kFrameHeaderLength, bytes, n);
+    // CRC-16/MCRF4XX of everything after the start byte, then the message's CRC extra.
+    uint16_t crc = crc_calculate(buffer + 1, kFrameHeaderLength - 1);
+    crc_accumulate_buffer(&crc, reinterpret_cast<const char*>(buffer + kFrameHeaderLength), uint16_t(n));
+    crc_accumulate(crcExtra, &crc);
+    buffer[kFrameHeaderLength + n] = uint8_t(crc);
+    buffer[kFrameHeaderLength + n + 1] = uint8_t(crc >> 8);
+    if (!sign) return unsignedLength;
+    g_signer(channel, buffer, unsignedLength);
+    return unsignedLength + MAVLINK_SIGNATURE_BLOCK_LEN;
+}
+
+// A message of this file's telemetry: the payload struct `p` of MAVLink message NAME.
+#define SD_PACK(NAME, p)                                                                                         \
+    packFrame(buffer, capacity, systemId_, componentId_, channel_, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, \
+              &(p), sizeof(p))
+
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
-    mavlink_message_t message;
     // A vehicle's autopilot (INVALID is what non-vehicles, ground stations among them, declare):
     // MAVProxy, MAVSDK and QGroundControl take the board as their vehicle from this field.
-    mavlink_msg_heartbeat_pack_chan(systemId_, componentId_, channel_, &message, MAV_TYPE_GENERIC,
-                                    MAV_AUTOPILOT_GENERIC, 0, 0, systemStatus);
-    return finish(message, buffer, capacity);
+    mavlink_heartbeat_t p{};
+    p.type = MAV_TYPE_GENERIC;
+    p.autopilot = MAV_AUTOPILOT_GENERIC;
+    p.system_status = systemStatus;
+    p.mavlink_version = MAVLINK_VERSION;
+    return SD_PACK(HEARTBEAT, p);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    const float qArray[4] = {q(0), q(1), q(2), q(3)};
-    const float noOffset[4] = {0.0f, 0.0f, 0.0f, 0.0f};  // repr_offset_q: none
-    mavlink_message_t message;
-    mavlink_msg_attitude_quaternion_pack_chan(systemId_, componentId_, channel_, &message,
-                                              static_cast<uint32_t>(s.timeUsec / 1000u), qArray[0], qArray[1],
-                                              qArray[2], qArray[3], w(0), w(1), w(2), noOffset);
-    return finish(message, buffer, capacity);
+    mavlink_attitude_quaternion_t p{};  // repr_offset_q: none (zeros)
+    p.time_boot_ms = static_cast<uint32_t>(s.timeUsec / 1000u);
+    p.q1 = q(0);
+    p.q2 = q(1);
+    p.q3 = q(2);
+    p.q4 = q(3);
+    p.rollspeed = w(0);
+    p.pitchspeed = w(1);
+    p.yawspeed = w(2);
+    return SD_PACK(ATTITUDE_QUATERNION, p);
 }
 
 size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_message_t message;
-    mavlink_msg_attitude_pack_chan(systemId_, componentId_, channel_, &message, static_cast<uint32_t>(s.timeUsec / 1000u),
-                                   euler(0), euler(1), euler(2), w(0), w(1), w(2));
-    return finish(message, buffer, capacity);
+    mavlink_attitude_t p{};
+    p.time_boot_ms = static_cast<uint32_t>(s.timeUsec / 1000u);
+    p.roll = euler(0);
+    p.pitch = euler(1);
+    p.yaw = euler(2);
+    p.rollspeed = w(0);
+    p.pitchspeed = w(1);
+    p.yawspeed = w(2);
+    return SD_PACK(ATTITUDE, p);
 }
 
 size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
-    const float bias[3] = {b(0), b(1), b(2)};
-    mavlink_message_t message;
-    mavlink_msg_strapdown_estimator_status_pack_chan(systemId_, componentId_, channel_, &message, s.timeUsec, bias,
-                                                     s.executionTimeUs, s.flags, s.estimator);
-    return finish(message, buffer, capacity);
+    mavlink_strapdown_estimator_status_t p{};
+    p.time_usec = s.timeUsec;
+    p.gyro_bias[0] = b(0);
+    p.gyro_bias[1] = b(1);
+    p.gyro_bias[2] = b(2);
+    p.execution_time = s.executionTimeUs;
+    p.flags = s.flags;
+    p.estimator = s.estimator;
+    return SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, p);
 }
 
 namespace {
@@ -73,22 +128,39 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
                                    bool hasTemperature, float temperature) const {
     const Vector3T<float> a = toFrd<float>(acc), w = toFrd<float>(gyr);
     const Vector3T<float> m = toFrd<float>(mag) * 0.01f;  // µT → gauss
+    mavlink_highres_imu_t p{};
+    p.time_usec = timeUsec;
+    p.xacc = a(0);
+    p.yacc = a(1);
+    p.zacc = a(2);
+    p.xgyro = w(0);
+    p.ygyro = w(1);
+    p.zgyro = w(2);
+    p.xmag = m(0);
+    p.ymag = m(1);
+    p.zmag = m(2);
+    p.temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.
-    const uint16_t updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
-    mavlink_message_t message;
-    mavlink_msg_highres_imu_pack_chan(systemId_, componentId_, channel_, &message, timeUsec, a(0), a(1), a(2), w(0),
-                                      w(1), w(2), m(0), m(1), m(2), 0.0f, 0.0f, 0.0f,
-                                      hasTemperature ? temperature : 0.0f, updated, 0);
-    return finish(message, buffer, capacity);
+    p.fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
+    return SD_PACK(HIGHRES_IMU, p);
 }
 
 size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                                uint8_t* buffer, size_t capacity, bool hasTemperature, float temperature) const {
-    mavlink_message_t message;
-    mavlink_msg_raw_imu_pack_chan(systemId_, componentId_, channel_, &message, timeUsec, acc[0], acc[1], acc[2], gyr[0],
-                                  gyr[1], gyr[2], mag[0], mag[1], mag[2], 0, centidegrees(hasTemperature, temperature));
-    return finish(message, buffer, capacity);
+    mavlink_raw_imu_t p{};
+    p.time_usec = timeUsec;
+    p.xacc = acc[0];
+    p.yacc = acc[1];
+    p.zacc = acc[2];
+    p.xgyro = gyr[0];
+    p.ygyro = gyr[1];
+    p.zgyro = gyr[2];
+    p.xmag = mag[0];
+    p.ymag = mag[1];
+    p.zmag = mag[2];
+    p.temperature = centidegrees(hasTemperature, temperature);
+    return SD_PACK(RAW_IMU, p);
 }
 
 size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
@@ -99,13 +171,19 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc,
         return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
     };
     const float mg = 1000.0f / 9.80665f;  // m/s² → mg
-    mavlink_message_t message;
-    mavlink_msg_scaled_imu_pack_chan(systemId_, componentId_, channel_, &message, static_cast<uint32_t>(timeUsec / 1000u),
-                                     clamp16(acc(0) * mg), clamp16(acc(1) * mg), clamp16(acc(2) * mg),
-                                     clamp16(gyr(0) * 1000.0f), clamp16(gyr(1) * 1000.0f), clamp16(gyr(2) * 1000.0f),
-                                     clamp16(mag(0) * 10.0f), clamp16(mag(1) * 10.0f), clamp16(mag(2) * 10.0f),
-                                     centidegrees(hasTemperature, temperature));
-    return finish(message, buffer, capacity);
+    mavlink_scaled_imu_t p{};
+    p.time_boot_ms = static_cast<uint32_t>(timeUsec / 1000u);
+    p.xacc = clamp16(acc(0) * mg);
+    p.yacc = clamp16(acc(1) * mg);
+    p.zacc = clamp16(acc(2) * mg);
+    p.xgyro = clamp16(gyr(0) * 1000.0f);
+    p.ygyro = clamp16(gyr(1) * 1000.0f);
+    p.zgyro = clamp16(gyr(2) * 1000.0f);
+    p.xmag = clamp16(mag(0) * 10.0f);
+    p.ymag = clamp16(mag(1) * 10.0f);
+    p.zmag = clamp16(mag(2) * 10.0f);
+    p.temperature = centidegrees(hasTemperature, temperature);
+    return SD_PACK(SCALED_IMU, p);
 }
 
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
@@ -113,37 +191,45 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
                                   uint8_t* buffer, size_t capacity) const {
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
     if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
-    const uint32_t health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
-    mavlink_message_t message;
-    mavlink_msg_sys_status_pack_chan(systemId_, componentId_, channel_, &message, present, present, health, loadPerMille,
-                                     0, -1, -1, static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10),
-                                     static_cast<uint16_t>(rejectedFrames > 65535 ? 65535 : rejectedFrames),
-                                     static_cast<uint16_t>(linkBytesRefused > 65535 ? 65535 : linkBytesRefused),
-                                     static_cast<uint16_t>(linkPacketsLost > 65535 ? 65535 : linkPacketsLost), 0, 0, 0, 0,
-                                     0);
-    return finish(message, buffer, capacity);
+    const auto saturated = [](uint32_t v) { return static_cast<uint16_t>(v > 65535 ? 65535 : v); };
+    mavlink_sys_status_t p{};
+    p.onboard_control_sensors_present = present;
+    p.onboard_control_sensors_enabled = present;
+    p.onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
+    p.load = loadPerMille;
+    p.current_battery = -1;
+    p.battery_remaining = -1;
+    p.drop_rate_comm = static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10);
+    p.errors_comm = saturated(rejectedFrames);
+    p.errors_count1 = saturated(linkBytesRefused);
+    p.errors_count2 = saturated(linkPacketsLost);
+    return SD_PACK(SYS_STATUS, p);
 }
 
 size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
                                    uint8_t* buffer, size_t capacity) const {
-    mavlink_message_t message;
-    mavlink_msg_command_ack_pack_chan(systemId_, componentId_, channel_, &message, command, result, 0, 0, targetSystem,
-                                      targetComponent);
-    return finish(message, buffer, capacity);
+    mavlink_command_ack_t p{};
+    p.command = command;
+    p.result = result;
+    p.target_system = targetSystem;
+    p.target_component = targetComponent;
+    return SD_PACK(COMMAND_ACK, p);
 }
 
 size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const {
     // MAVLink 2 only (200); no hash of the definitions is claimed (zeros: "not known").
-    const uint8_t noHash[8] = {};
-    mavlink_message_t message;
-    mavlink_msg_protocol_version_pack_chan(systemId_, componentId_, channel_, &message, 200, 200, 200, noHash, noHash);
-    return finish(message, buffer, capacity);
+    mavlink_protocol_version_t p{};
+    p.version = 200;
+    p.min_version = 200;
+    p.max_version = 200;
+    return SD_PACK(PROTOCOL_VERSION, p);
 }
 
 size_t TelemetryFrames::messageInterval(uint16_t messageId, int32_t intervalUs, uint8_t* buffer, size_t capacity) const {
-    mavlink_message_t message;
-    mavlink_msg_message_interval_pack_chan(systemId_, componentId_, channel_, &message, messageId, intervalUs);
-    return finish(message, buffer, capacity);
+    mavlink_message_interval_t p{};
+    p.message_id = messageId;
+    p.interval_us = intervalUs;
+    return SD_PACK(MESSAGE_INTERVAL, p);
 }
 
 size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComponent, const uint8_t request[12],
@@ -151,11 +237,10 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
     // MAVLink FTP payload header (mavlink.io, "File Transfer Protocol"): seq_number (uint16), session,
     // opcode, size, req_opcode, burst_complete, padding, offset (uint32), then data. A NAK answers the
     // request's sequence number + 1 with opcode 129 and one byte of error: 7, UnknownCommand.
-    // Built in the message's own payload, byte by byte (no second 251-byte copy on a small board's
-    // stack): target_network, target_system, target_component, then the FTP payload.
-    mavlink_message_t message;
-    uint8_t* out = reinterpret_cast<uint8_t*>(_MAV_PAYLOAD_NON_CONST(&message));
-    std::memset(out, 0, MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL_LEN);
+    // Only the payload's first 16 bytes (target_network, target_system, target_component, the FTP
+    // header, the error) are not zero, and MAVLink 2 sends no trailing zeros: so only they are
+    // built, not the message's 254 bytes.
+    uint8_t out[3 + 12 + 1] = {};
     out[1] = targetSystem;
     out[2] = targetComponent;
     uint8_t* ftp = out + 3;
@@ -167,16 +252,16 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
     ftp[4] = 1;           // size of the data: the error code
     ftp[5] = request[3];  // the opcode refused
     ftp[12] = 7;          // UnknownCommand: this board has no file server
-    message.msgid = MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL;
-    mavlink_finalize_message_chan(&message, systemId_, componentId_, channel_, MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL_MIN_LEN,
-                                  MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL_LEN, MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL_CRC);
-    return finish(message, buffer, capacity);
+    return SD_PACK(FILE_TRANSFER_PROTOCOL, out);
 }
 
 size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
-    mavlink_message_t message;
-    mavlink_msg_timesync_pack_chan(systemId_, componentId_, channel_, &message, tc1, ts1);
-    return finish(message, buffer, capacity);
+    mavlink_timesync_t p{};
+    p.tc1 = tc1;
+    p.ts1 = ts1;
+    return SD_PACK(TIMESYNC, p);
 }
+
+#undef SD_PACK
 
 }  // namespace strapdown

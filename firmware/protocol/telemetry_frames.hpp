@@ -11,6 +11,22 @@
 namespace strapdown {
 
 constexpr size_t kMaximumFrameLength = 280;  // MAVLINK_MAX_PACKET_LEN, signature included
+constexpr size_t kFrameHeaderLength = 10;   // MAVLink 2: start byte to message id
+// The longest frame of a message whose payload is `payloadLength` bytes: header, payload, CRC, signature.
+constexpr size_t frameLength(size_t payloadLength) { return kFrameHeaderLength + payloadLength + 2 + 13; }
+
+// Packs a MAVLink 2 frame of message `messageId` (`crcExtra` its CRC extra, mavgen's
+// MAVLINK_MSG_ID_*_CRC) from `payload`, the message's struct as mavgen lays it out (the wire's
+// order; the boards are little-endian as the wire is), with the channel's next sequence number,
+// signed when the channel's signing is on. Returns the frame's length, or 0 if `capacity` is too
+// small for it.
+size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
+                 uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length);
+// Appends the signature (13 bytes) to the `length` bytes of a frame of `channel` whose signing is
+// on. Set by who turns signing on (app/message_signing.cpp), so that a build without signing
+// links no SHA-256.
+using FrameSigner = void (*)(uint8_t channel, uint8_t* frame, size_t length);
+void setFrameSigner(FrameSigner signer);
 
 // One estimator output, in Strapdown's conventions.
 struct AttitudeSample {
@@ -28,7 +44,7 @@ public:
     // `channel` is the MAVLink channel (one per link) whose sequence numbers the frames take.
     TelemetryFrames(uint8_t systemId, uint8_t componentId, uint8_t channel);
 
-    // Each returns the frame's length in `buffer` (capacity ≥ kMaximumFrameLength), or 0 if too small.
+    // Each returns the frame's length in `buffer` (at most frameLength(the payload)), or 0 if too small.
     size_t heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const;
     size_t attitudeQuaternion(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
     size_t attitude(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;

@@ -36,8 +36,9 @@ endif
 # Message signing (firmware/app/signing/<choice>): not on the ATmega328P, whose flash and RAM do
 # not hold its SHA-256 beside the application (its one link is USB serial).
 SIGNING ?= $(if $(filter atmega328p,$(MCU)),none,mavlink)
-# Without it, MAVLink's own signing code is left out of the library too (its configuration macros).
-SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGN_PACKET -DMAVLINK_NO_SIGNATURE_CHECK)
+# Without it, the parser's signature check is left out of MAVLink's library too (its configuration
+# macro; frames are signed by app/message_signing.cpp only, which such a build never calls).
+SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 
 # The shim of the few std headers Eigen and the core include (avr-libc has no C++ library) and
 # Eigen itself come in with -I, not -isystem: avr-gcc wraps system headers in extern "C".
@@ -65,7 +66,7 @@ OUT      := build/avr/$(MCU)-measure-only
 endif
 $(OUT)/obj/firmware/core/%.o: OPT :=
 
-PORTABLE := $(wildcard firmware/core/*.cpp) firmware/drivers/mpu6050.cpp $(wildcard firmware/app/*.cpp) \
+PORTABLE := $(wildcard firmware/core/*.cpp) firmware/drivers/mpu6050.cpp firmware/drivers/ak8963.cpp $(wildcard firmware/app/*.cpp) \
             $(wildcard firmware/protocol/*.cpp)
 PLATFORM := $(wildcard firmware/platform/avr/*.cpp)
 BOARD_SRC := $(PORTABLE) $(PLATFORM) firmware/main/arduino_avr_board.cpp

@@ -19,11 +19,17 @@ namespace strapdown {
 // it is not in the data address space).
 struct ReadOnlyText;
 
+// The text itself: here, where read-only data is ordinary memory, for a board's own log lines.
+inline const char* plainText(const ReadOnlyText* text) { return reinterpret_cast<const char*>(text); }
+
 inline void readOnlyCopy(void* to, const void* from, size_t size) { std::memcpy(to, from, size); }
 inline size_t readOnlyLength(const ReadOnlyText* text) { return std::strlen(reinterpret_cast<const char*>(text)); }
-// strncpy of the read-only text into `to`.
+// strncpy of the read-only text into `to`: up to `size` characters, the rest zeros.
 inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
-    std::strncpy(to, reinterpret_cast<const char*>(text), size);
+    const char* from = reinterpret_cast<const char*>(text);
+    size_t i = 0;
+    for (; i < size && from[i] != '\0'; ++i) to[i] = from[i];
+    for (; i < size; ++i) to[i] = '\0';
 }
 // strncmp of `name` (ordinary memory) with a read-only one.
 inline int readOnlyCompare(const char* name, const char* readOnlyName, size_t size) {
