@@ -19,7 +19,9 @@ DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     settings.estimator = defaults.estimator;
     settings.sampleRateHz = defaults.sampleRateHz;
     settings.serialBaud = defaults.serialBaud;
-    settings.calibration = defaults.calibration;
+    settings.calibration.accelerometer = makeAccelerometerCalibration(defaults.accelerometerSensitivity);
+    settings.calibration.gyroscope = makeGyroscopeCalibration(defaults.gyroscopeSensitivity);
+    settings.calibration.magnetometer = makeMagnetometerCalibration(defaults.magnetometerSensitivity);
     return settings;
 }
 
@@ -28,7 +30,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), lastOutput_{}, lastRaw_{} {
+      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
     lastAcc_.setZero();
     lastGyr_.setZero();
     lastMag_.setZero();
@@ -68,9 +70,9 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
 
 void DeviceApplication::applySigning() { signing_.apply(settings_, config_.channel, clock_.microseconds()); }
 
-void DeviceApplication::handleSetupSigning(const mavlink_message_t& message) {
+void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     mavlink_setup_signing_t setup;
-    mavlink_msg_setup_signing_decode(&message, &setup);
+    decode(message, setup);
     if (!outbox_.addressedToUs(setup.target_system)) return;
     if (!DeviceSigning::kAvailable) {
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing: not in this build (USB serial only)"));
@@ -187,14 +189,14 @@ bool DeviceApplication::step() {
                                            lastRaw_.magnetometer, frame, sizeof frame, lastRaw_.hasTemperature,
                                            lastRaw_.temperature));
     if (streams_.due(kStreamScaledImu, now, sampled)) {
-        const Vector3T<float> rawAcc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
-        const Vector3T<float> rawGyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
-        const Vector3T<float> rawMag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
-        const SensorCalibration& nominal = config_.defaults.calibration;
-        outbox_.send(frame, frames_.scaledImu(lastRaw_.timeUsec, compensateAccelerometer<float>(nominal.accelerometer, rawAcc),
-                                              compensateGyroscope<float>(nominal.gyroscope, rawGyr),
-                                              compensateMagnetometer<float>(nominal.magnetometer, rawMag), frame,
-                                              sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
+        // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
+        const BoardDefaults& nominal = config_.defaults;
+        const Vector3T<float> acc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
+        const Vector3T<float> gyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
+        const Vector3T<float> mag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
+        outbox_.send(frame, frames_.scaledImu(lastRaw_.timeUsec, acc * nominal.accelerometerSensitivity,
+                                              gyr * nominal.gyroscopeSensitivity, mag * nominal.magnetometerSensitivity,
+                                              frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
     }
     if (streams_.due(kStreamEstimatorStatus, now, sampled))
         outbox_.send(frame, frames_.estimatorStatus(lastOutput_, frame, sizeof frame));
@@ -218,10 +220,10 @@ void DeviceApplication::handleIncoming() {
         const size_t n = outbox_.link().read(buffer, sizeof buffer);
         if (n == 0) break;
         for (size_t i = 0; i < n; ++i) {
-            // The message is handled where the parser assembled it, the channel's one receive
-            // buffer (no 291-byte copy on the stack): it stays intact until the next byte is parsed.
-            if (mavlink_parse_char(config_.channel, buffer[i], nullptr, nullptr) == MAVLINK_FRAMING_OK)
-                handleMessage(m_mavlink_buffer[config_.channel]);  // protocol/mavlink.hpp
+            // Handled where the receiver assembled it (no copy on the stack): it stays intact
+            // until the next byte is parsed.
+            ReceivedFrame frame;
+            if (receiver_.parse(buffer[i], frame)) handleMessage(frame);
         }
     }
 }
@@ -252,15 +254,14 @@ void DeviceApplication::handleIncoming() {
     outbox_.send(frame, frames_.fileTransferNak(system, component, request, frame, sizeof frame));
 }
 
-void DeviceApplication::handleFileTransfer(const mavlink_message_t& message) {
+void DeviceApplication::handleFileTransfer(const ReceivedFrame& message) {
     // FILE_TRANSFER_PROTOCOL: target_network, target_system, target_component, then the FTP payload,
     // whose 12-byte header is all a NAK needs. MAVLink 2 drops trailing zero bytes: read them as 0.
-    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(_MAV_PAYLOAD(&message));
     uint8_t header[15] = {};
-    std::memcpy(header, bytes, message.len < sizeof header ? message.len : sizeof header);
+    std::memcpy(header, message.payload, message.length < sizeof header ? message.length : sizeof header);
     if (!outbox_.addressedToUs(header[1])) return;
     if (header[3 + 3] >= 128) return;  // opcode: an ACK or a NAK is an answer, not a request
-    sendFileTransferNak(header + 3, message.sysid, message.compid);
+    sendFileTransferNak(header + 3, message.systemId, message.componentId);
 }
 
 // A command's answer goes after its COMMAND_ACK, as the command protocol has it ("ACK the command,
@@ -365,29 +366,29 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
     return MAV_RESULT_UNSUPPORTED;
 }
 
-void DeviceApplication::handleMessage(const mavlink_message_t& message) {
-    if (ParameterProtocol::handles(message.msgid)) {
+void DeviceApplication::handleMessage(const ReceivedFrame& message) {
+    if (ParameterProtocol::handles(message.messageId)) {
         const uint8_t previousEstimator = settings_.estimator;
         const int changed = parameters_.handle(message, settings_, wired());
         if (changed >= 0) applySettings(previousEstimator, streamOfParameter(size_t(changed)));
         return;
     }
-    switch (message.msgid) {
+    switch (message.messageId) {
         case MAVLINK_MSG_ID_COMMAND_LONG: {
             mavlink_command_long_t command;
-            mavlink_msg_command_long_decode(&message, &command);
+            decode(message, command);
             if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.sysid,
-                           message.compid);
+            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
         case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses x, y, z (positions)
             mavlink_command_int_t command;
-            mavlink_msg_command_int_decode(&message, &command);
+            decode(message, command);
             if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.sysid,
-                           message.compid);
+            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
@@ -399,7 +400,7 @@ void DeviceApplication::handleMessage(const mavlink_message_t& message) {
             break;
         case MAVLINK_MSG_ID_TIMESYNC: {
             mavlink_timesync_t sync;
-            mavlink_msg_timesync_decode(&message, &sync);
+            decode(message, sync);
             if (sync.tc1 == 0) {  // a request: answer with our clock, echoing theirs
                 const int64_t nowNs = int64_t(clock_.microseconds()) * 1000;
                 sendTimesync(nowNs, sync.ts1);

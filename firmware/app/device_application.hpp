@@ -20,7 +20,8 @@
 #include "app/device_settings.hpp"
 #include "app/gyro_calibration.hpp"
 #include "in_use_calibration.hpp"  // this build's: firmware/app/in_use/<full|none>/, on the include path
-#include "device_signing.hpp"  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
+#include "device_signing.hpp"
+#include "frame_receiver.hpp"  // this build's receiver, beside its signing (firmware/app/signing/<mavlink|none>/)  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
 #include "app/outbox.hpp"
 #include "app/parameter_protocol.hpp"
 #include "app/settings_store.hpp"
@@ -43,8 +44,12 @@ struct BoardDefaults {
     uint8_t estimator = kDefaultEstimator;
     float sampleRateHz = kDefaultSampleRateHz;
     uint32_t serialBaud = kDefaultSerialBaud;
-    // The nominal sensitivities of the IMU's ranges (makeAccelerometerCalibration and the others).
-    SensorCalibration calibration{};
+    // The nominal sensitivities of the IMU's ranges: the calibration's defaults are
+    // makeAccelerometerCalibration(accelerometerSensitivity) and the others (compensation.hpp), and
+    // SCALED_IMU is the raw counts times them. (m/s²)/count, (rad/s)/count, µT/count.
+    float accelerometerSensitivity = 0.0f;
+    float gyroscopeSensitivity = 0.0f;
+    float magnetometerSensitivity = 0.0f;
 };
 
 // DeviceSettings() with a board's defaults.
@@ -100,7 +105,7 @@ public:
 
 private:
     void handleIncoming();
-    void handleMessage(const mavlink_message_t& message);
+    void handleMessage(const ReceivedFrame& message);
     void processSample(const RawImuSample& raw);
     void finishGyroCalibration(GyroCalibrationStep result, const float bias[3]);
     void reportInUseCalibration(uint8_t events);
@@ -112,14 +117,14 @@ private:
     void sendProtocolVersion();
     void sendMessageInterval(uint32_t messageId);
     void sendReply();  // the message a command asked for (reply_), after its COMMAND_ACK
-    void handleFileTransfer(const mavlink_message_t& message);  // MAVLink FTP: a NAK, no files here
+    void handleFileTransfer(const ReceivedFrame& message);  // MAVLink FTP: a NAK, no files here
     void sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component);
     uint8_t handleCommand(uint16_t command, float param1, float param2);
     uint8_t setMessageIntervalCommand(float messageId, float intervalUs);
     // `stream`: the one whose SR_* setting to apply (a PARAM_SET of it), StreamSchedule::kAll, or −1.
     void applySettings(uint8_t previousEstimator, int stream);
     void applySigning();
-    void handleSetupSigning(const mavlink_message_t& message);
+    void handleSetupSigning(const ReceivedFrame& message);
     bool wired() const { return config_.linkIsUsbSerial || outbox_.link().lastReadWasWired(); }
 
     Imu& imu_;
@@ -134,6 +139,7 @@ private:
     TelemetryFrames frames_;
     ParameterProtocol parameters_;
     DeviceSigning signing_;
+    FrameReceiver receiver_;
     StreamSchedule streams_;
     GyroCalibration gyroCalibration_;
     InUseCalibration inUse_;  // gyroscope b(T), hard iron learnt in use (issue 18)

@@ -24,17 +24,17 @@ bool ParameterProtocol::handles(uint32_t messageId) {
     }
 }
 
-int ParameterProtocol::handle(const mavlink_message_t& message, DeviceSettings& settings, bool wired) {
-    switch (message.msgid) {
+int ParameterProtocol::handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
+    switch (message.messageId) {
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST: {
             mavlink_param_request_list_t request;
-            mavlink_msg_param_request_list_decode(&message, &request);
+            decode(message, request);
             if (outbox_.addressedToUs(request.target_system)) listIndex_ = 0;
             return -1;
         }
         case MAVLINK_MSG_ID_PARAM_REQUEST_READ: {
             mavlink_param_request_read_t request;
-            mavlink_msg_param_request_read_decode(&message, &request);
+            decode(message, request);
             if (!outbox_.addressedToUs(request.target_system)) return -1;
             char id[17] = {};
             std::memcpy(id, request.param_id, 16);
@@ -74,9 +74,9 @@ void ParameterProtocol::reportUnknownParameter(const char* id) {
     outbox_.statusText(MAV_SEVERITY_WARNING, text);
 }
 
-int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, DeviceSettings& settings) {
+int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSettings& settings) {
     mavlink_param_set_t set;
-    mavlink_msg_param_set_decode(&message, &set);
+    decode(message, set);
     if (!outbox_.addressedToUs(set.target_system)) return -1;
     char id[17] = {};
     std::memcpy(id, set.param_id, 16);
@@ -140,18 +140,18 @@ void ParameterProtocol::sendStringParameter(const DeviceSettings& settings, size
     }
 }
 
-void ParameterProtocol::handleStringParameter(const mavlink_message_t& message, DeviceSettings& settings, bool wired) {
+void ParameterProtocol::handleStringParameter(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
     char id[17] = {};
-    if (message.msgid == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST) {
+    if (message.messageId == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST) {
         mavlink_param_ext_request_list_t request;
-        mavlink_msg_param_ext_request_list_decode(&message, &request);
+        decode(message, request);
         if (!outbox_.addressedToUs(request.target_system)) return;
         for (size_t i = 0; i < stringParameterCount(); ++i) sendStringParameter(settings, i, false, 0);
         return;
     }
-    if (message.msgid == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ) {
+    if (message.messageId == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ) {
         mavlink_param_ext_request_read_t request;
-        mavlink_msg_param_ext_request_read_decode(&message, &request);
+        decode(message, request);
         if (!outbox_.addressedToUs(request.target_system)) return;
         std::memcpy(id, request.param_id, 16);
         const int index = request.param_index >= 0 ? int(request.param_index) : findStringParameter(id);
@@ -159,7 +159,7 @@ void ParameterProtocol::handleStringParameter(const mavlink_message_t& message, 
         return;
     }
     mavlink_param_ext_set_t set;
-    mavlink_msg_param_ext_set_decode(&message, &set);
+    decode(message, set);
     if (!outbox_.addressedToUs(set.target_system)) return;
     std::memcpy(id, set.param_id, 16);
     const int index = findStringParameter(id);

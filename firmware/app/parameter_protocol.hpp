@@ -12,6 +12,7 @@
 #include "app/device_settings.hpp"
 #include "app/outbox.hpp"
 #include "protocol/mavlink.hpp"
+#include "protocol/received_frame.hpp"
 
 namespace strapdown {
 
@@ -25,14 +26,14 @@ public:
     static bool handles(uint32_t messageId);
     // Answers `message`; `wired`: it came over USB serial (secrets may be set). Returns the index of
     // the number a PARAM_SET changed (the caller applies the settings), else −1.
-    int handle(const mavlink_message_t& message, DeviceSettings& settings, bool wired);
+    int handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired);
     // A PARAM_REQUEST_LIST is answered a few parameters per pass, so the streams keep their rate.
     void continueList(const DeviceSettings& settings);
     void sendParameter(const DeviceSettings& settings, size_t index);
 
 private:
-    int handleParameterSet(const mavlink_message_t& message, DeviceSettings& settings);
-    void handleStringParameter(const mavlink_message_t& message, DeviceSettings& settings, bool wired);
+    int handleParameterSet(const ReceivedFrame& message, DeviceSettings& settings);
+    void handleStringParameter(const ReceivedFrame& message, DeviceSettings& settings, bool wired);
     void sendStringParameter(const DeviceSettings& settings, size_t index, bool ack, uint8_t result);
     void reportUnknownParameter(const char* id);
 

@@ -98,9 +98,9 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.defaults.estimator = uint8_t(EstimatorKind::AquaKalmanFilter);
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);
     config.defaults.serialBaud = baud;
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(imu->inertial().accelerometerSensitivity());
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(imu->inertial().gyroscopeSensitivity());
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);  // the AK8963's 0.15 µT/LSB (none on an MPU-6050)
+    config.defaults.accelerometerSensitivity = imu->inertial().accelerometerSensitivity();
+    config.defaults.gyroscopeSensitivity = imu->inertial().gyroscopeSensitivity();
+    config.defaults.magnetometerSensitivity = 0.15f;  // the AK8963's 0.15 µT/LSB (none on an MPU-6050)
     return new (g_appStorage) DeviceApplication(*imu, g_link, g_clock, config, &g_storage);
 }
 

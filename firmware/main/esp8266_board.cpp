@@ -119,9 +119,9 @@ void setup() {
     config.nominalSamplePeriod = 1.0f / boot.sampleRateHz;
     // Nominal sensitivities of the driver's ranges (±8 g, ±1000 °/s, the AK8963's 0.15 µT/LSB):
     // the calibration, when stored, replaces them.
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(mpu.inertial().accelerometerSensitivity());
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(mpu.inertial().gyroscopeSensitivity());
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);
+    config.defaults.accelerometerSensitivity = mpu.inertial().accelerometerSensitivity();
+    config.defaults.gyroscopeSensitivity = mpu.inertial().gyroscopeSensitivity();
+    config.defaults.magnetometerSensitivity = 0.15f;
     static DeviceApplication app(mpu, merged, clock_, config, &storage);
     application = &app;
     startRadio(config.systemId);

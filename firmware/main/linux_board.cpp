@@ -186,9 +186,9 @@ int main(int argc, char** argv) {
     config.nominalSamplePeriod = float(1.0 / o.board.rate);
     config.linkIsUsbSerial = o.board.pty;
     config.defaults.estimator = uint8_t(o.board.estimator);
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(imu.accelerometerSensitivity);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(imu.gyroscopeSensitivity);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(imu.magnetometerSensitivity);
+    config.defaults.accelerometerSensitivity = imu.accelerometerSensitivity;
+    config.defaults.gyroscopeSensitivity = imu.gyroscopeSensitivity;
+    config.defaults.magnetometerSensitivity = imu.magnetometerSensitivity;
     config.defaults.sampleRateHz = float(o.board.rate);
     std::fprintf(stderr, "linux-board: %s, %g Hz\n", boardLink.describe(o.board).c_str(), o.board.rate);
     std::fflush(stderr);

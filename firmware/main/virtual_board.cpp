@@ -162,9 +162,9 @@ int main(int argc, char** argv) {
     config.nominalSamplePeriod = float(1.0 / o.board.rate);
     config.linkIsUsbSerial = o.board.pty;  // the pty stands for the board's USB port
     config.defaults.estimator = uint8_t(o.board.estimator);
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    config.defaults.accelerometerSensitivity = kSimAccelerometerSensitivity;
+    config.defaults.gyroscopeSensitivity = kSimGyroscopeSensitivity;
+    config.defaults.magnetometerSensitivity = kSimMagnetometerSensitivity;
     config.defaults.sampleRateHz = float(o.board.rate);
 
     std::fprintf(stderr, "virtual-board: %s, %g Hz%s\n", boardLink.describe(o.board).c_str(), o.board.rate,

@@ -15,3 +15,13 @@ target_compile_definitions(app_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WI
 target_compile_options(app_tests PRIVATE ${STRAPDOWN_WARNINGS} -fno-exceptions -fno-rtti)
 target_link_options(app_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 doctest_discover_tests(app_tests)
+
+# The small receiver of the builds without signing (the ATmega328P's), apart: the application's
+# tests are built with MAVLink's receiver, which has the same name.
+add_executable(lean_frame_receiver_tests ../core/test_main.cpp ../core/allocation_counter.cpp test_lean_frame_receiver.cpp)
+target_include_directories(lean_frame_receiver_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/core")
+target_link_libraries(lean_frame_receiver_tests PRIVATE strapdown_app strapdown_mavlink doctest::doctest)
+target_compile_definitions(lean_frame_receiver_tests PRIVATE DOCTEST_CONFIG_NO_EXCEPTIONS_BUT_WITH_ALL_ASSERTS)
+target_compile_options(lean_frame_receiver_tests PRIVATE ${STRAPDOWN_WARNINGS} -fno-exceptions -fno-rtti)
+target_link_options(lean_frame_receiver_tests PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+doctest_discover_tests(lean_frame_receiver_tests)

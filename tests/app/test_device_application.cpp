@@ -24,9 +24,9 @@ constexpr uint8_t kHostChannel = 2;  // the app speaks on channel 0; the "host" 
 
 DeviceConfig testConfig() {
     DeviceConfig config;
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    config.defaults.accelerometerSensitivity = kSimAccelerometerSensitivity;
+    config.defaults.gyroscopeSensitivity = kSimGyroscopeSensitivity;
+    config.defaults.magnetometerSensitivity = kSimMagnetometerSensitivity;
     return config;
 }
 

@@ -162,9 +162,9 @@ TEST_CASE("a board on the wrong channel finds its gateway, and the device applic
     EspNowNodeLink link(nodeRadio, clock, 1);
     StillImu imu(clock);
     DeviceConfig config;  // the fake IMU's scales: 4096 LSB/g, 32.8 LSB/(°/s), 0.15 µT/LSB
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(9.80665f / 4096.0f);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(3.14159265f / 180.0f / 32.8f);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);
+    config.defaults.accelerometerSensitivity = 9.80665f / 4096.0f;
+    config.defaults.gyroscopeSensitivity = 3.14159265f / 180.0f / 32.8f;
+    config.defaults.magnetometerSensitivity = 0.15f;
     DeviceApplication app(imu, link, clock, config, nullptr);
     mavlink_message_t hostHeartbeat;
     mavlink_msg_heartbeat_pack_chan(255, 190, kHostChannel, &hostHeartbeat, MAV_TYPE_GCS, MAV_AUTOPILOT_INVALID, 0, 0, 0);

@@ -70,9 +70,9 @@ TEST_CASE("SYS_STATUS reports the bytes a full USB serial refused and the packet
     FakeClock clock;
     StillImu imu(clock);
     DeviceConfig config;
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(9.80665f / 4096.0f);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(3.14159265f / 180.0f / 32.8f);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);
+    config.defaults.accelerometerSensitivity = 9.80665f / 4096.0f;
+    config.defaults.gyroscopeSensitivity = 3.14159265f / 180.0f / 32.8f;
+    config.defaults.magnetometerSensitivity = 0.15f;
     DeviceApplication app(imu, merged, clock, config, nullptr);
     const auto runUntil = [&](uint64_t until) {
         for (; clock.now < until; clock.now += 1000) app.step();

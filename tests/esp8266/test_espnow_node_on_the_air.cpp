@@ -79,9 +79,9 @@ struct Boards {
 
 DeviceConfig stillImuConfig() {
     DeviceConfig config;  // the fake IMU's scales: 4096 LSB/g, 32.8 LSB/(°/s), 0.15 µT/LSB
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(9.80665f / 4096.0f);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(3.14159265f / 180.0f / 32.8f);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(0.15f);
+    config.defaults.accelerometerSensitivity = 9.80665f / 4096.0f;
+    config.defaults.gyroscopeSensitivity = 3.14159265f / 180.0f / 32.8f;
+    config.defaults.magnetometerSensitivity = 0.15f;
     return config;
 }
 }  // namespace

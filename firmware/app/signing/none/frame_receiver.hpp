@@ -1,0 +1,122 @@
+// The receiver of the builds without signing (the ATmega328P): a small MAVLink 2 parser that keeps
+// only the first kPayloadCapacity bytes of a payload — all the application reads of the messages
+// it handles (the largest: SETUP_SIGNING, 42 bytes, to refuse it; of FILE_TRANSFER_PROTOCOL it
+// reads the 15-byte header) — instead of MAVLink's 291-byte message buffer. The CRC is checked over
+// the whole frame with the message's CRC extra (mavgen's table of the messages the build receives,
+// MAVLINK_MESSAGE_CRCS, which on the AVR receive_crcs.py cuts to those the application handles;
+// kept with the constant data: flash on the AVR); a signed frame's signature is skipped, as MAVLink's parser does without signing.
+// MAVLink 1 frames are ignored (the board speaks MAVLink 2, as its hosts do).
+#pragma once
+
+#include <cstdint>
+
+#include "app/string_parameters.hpp"
+#include "protocol/mavlink.hpp"
+#include "protocol/received_frame.hpp"
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
+
+#include <checksum.h>  // MAVLink's CRC
+
+namespace strapdown {
+
+class FrameReceiver {
+public:
+    // A build with text parameters (a radio) reads PARAM_EXT_SET's 147 bytes: then the whole payload.
+    static constexpr uint8_t kPayloadCapacity = kHasStringParameters ? 255 : 48;
+
+    explicit FrameReceiver(uint8_t) {}
+
+    bool parse(uint8_t byte, ReceivedFrame& frame) {
+        switch (state_) {
+            case State::Idle:
+                if (byte == MAVLINK_STX) state_ = State::Length;
+                return false;
+            case State::Length:
+                crc_init(&crc_);
+                crc_accumulate(byte, &crc_);
+                length_ = byte;
+                index_ = 0;
+                state_ = State::Header;
+                return false;
+            case State::Header:  // incompat_flags, compat_flags, seq, sysid, compid, msgid (3)
+                crc_accumulate(byte, &crc_);
+                header_[index_++] = byte;
+                if (index_ == kHeaderBytes) {
+                    if ((header_[0] & ~MAVLINK_IFLAG_SIGNED) != 0) {  // a feature this parser does not know
+                        state_ = State::Idle;
+                        return false;
+                    }
+                    index_ = 0;
+                    state_ = length_ > 0 ? State::Payload : State::Crc0;
+                }
+                return false;
+            case State::Payload:
+                crc_accumulate(byte, &crc_);
+                if (index_ < kPayloadCapacity) payload_[index_] = byte;
+                if (++index_ == length_) state_ = State::Crc0;
+                return false;
+            case State::Crc0:
+                crc0_ = byte;
+                state_ = State::Crc1;
+                return false;
+            case State::Crc1: {
+                const uint32_t id = uint32_t(header_[5]) | uint32_t(header_[6]) << 8 | uint32_t(header_[7]) << 16;
+                mavlink_msg_entry_t entry;
+                bool good = findEntry(id, entry) && length_ <= entry.max_msg_len;
+                if (good) {
+                    crc_accumulate(entry.crc_extra, &crc_);
+                    good = crc0_ == uint8_t(crc_) && byte == uint8_t(crc_ >> 8);
+                }
+                signatureLeft_ = (header_[0] & MAVLINK_IFLAG_SIGNED) ? MAVLINK_SIGNATURE_BLOCK_LEN : 0;
+                state_ = signatureLeft_ ? State::Signature : State::Idle;
+                if (!good) {
+                    state_ = State::Idle;
+                    return false;
+                }
+                if (signatureLeft_) {
+                    pendingId_ = id;
+                    return false;
+                }
+                return deliver(id, frame);
+            }
+            case State::Signature:
+                if (--signatureLeft_ == 0) {
+                    state_ = State::Idle;
+                    return deliver(pendingId_, frame);
+                }
+                return false;
+        }
+        return false;
+    }
+
+private:
+    enum class State : uint8_t { Idle, Length, Header, Payload, Crc0, Crc1, Signature };
+    static constexpr uint8_t kHeaderBytes = 8;
+
+    static bool findEntry(uint32_t id, mavlink_msg_entry_t& entry) {
+        static const mavlink_msg_entry_t kEntries[] SD_READ_ONLY = MAVLINK_MESSAGE_CRCS;
+        for (const mavlink_msg_entry_t& candidate : kEntries) {
+            readOnlyCopy(&entry, &candidate, sizeof entry);
+            if (entry.msgid == id) return true;
+        }
+        return false;
+    }
+
+    bool deliver(uint32_t id, ReceivedFrame& frame) const {
+        frame = ReceivedFrame{id, header_[3], header_[4], uint8_t(length_ < kPayloadCapacity ? length_ : kPayloadCapacity),
+                              payload_};
+        return true;
+    }
+
+    State state_ = State::Idle;
+    uint8_t length_ = 0;
+    uint8_t index_ = 0;
+    uint8_t crc0_ = 0;
+    uint8_t signatureLeft_ = 0;
+    uint16_t crc_ = 0;
+    uint32_t pendingId_ = 0;
+    uint8_t header_[kHeaderBytes] = {};
+    uint8_t payload_[kPayloadCapacity] = {};
+};
+
+}  // namespace strapdown
