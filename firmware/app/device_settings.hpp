@@ -5,9 +5,8 @@
 #include <cstdint>
 
 #include "app/stream_table.hpp"
-#include "core/aqua_kalman_filter.hpp"
 #include "core/compensation.hpp"
-#include "core/multiplicative_kalman_filter.hpp"
+#include "estimator_settings.hpp"  // this build's: firmware/app/estimators/<choice>/, on the include path
 #include "in_use_calibration.hpp"  // firmware/app/in_use/<full|none>/, on the include path
 #include "radio_settings.hpp"  // firmware/app/radio/<wireless|wired>/, on the include path
 
@@ -34,8 +33,7 @@ struct DeviceSettings {
 
     uint8_t estimator = kDefaultEstimator;  // STRAPDOWN_ESTIMATOR: 0 MEKF, 1 AQUA-KF
     uint8_t gyroBiasAtBoot = 1;  // measure the gyroscope bias at start-up when the board is still
-    MultiplicativeKalmanFilterParameters mekf;
-    AquaKalmanFilterParameters aquaKf;
+    STRAPDOWN_ESTIMATOR_SETTINGS  // the filters' parameters: mekf, aquaKf (estimator_settings.hpp)
     SensorCalibration calibration{};
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.

@@ -26,29 +26,8 @@ namespace {
 const ParameterInfo kParameters[] SD_READ_ONLY = {
     {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
     {"SD_GYRO_BOOT", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, gyroBiasAtBoot)), 0.0f, 1.0f},
-    // MEKF (multiplicative_kalman_filter.hpp): units as there.
-    SD_FLOAT("MEKF_GYR_NOISE", mekf.gyroscopeNoise, 1e-5f, 1.0f),
-    SD_FLOAT("MEKF_BIAS_RW", mekf.biasRandomWalk, 0.0f, 0.01f),
-    SD_FLOAT("MEKF_BIAS_INIT", mekf.initialBiasSigma, 0.0f, 0.5f),
-    SD_FLOAT("MEKF_ACC_NOISE", mekf.accelerometerNoise, 1e-4f, 50.0f),
-    SD_FLOAT("MEKF_ACC_TAU", mekf.accelerometerTimeConstant, 0.0f, 60.0f),
-    SD_FLOAT("MEKF_ACC_DEV", mekf.accelerationDeviationScale, 0.0f, 100.0f),
-    SD_FLOAT("MEKF_BIAS_ACCTH", mekf.motionBiasAccelerationThreshold, -1.0f, 100.0f),
-    SD_FLOAT("MEKF_MAG_NOISE", mekf.magnetometerNoise, 1e-3f, 100.0f),
-    SD_FLOAT("MEKF_MAG_NORM", mekf.magneticNormDeviationScale, 0.0f, 100.0f),
-    SD_FLOAT("MEKF_MAG_DIP", mekf.magneticDipDeviationScale, 0.0f, 3.2f),
-    SD_FLOAT("MEKF_MAG_TAU", mekf.magneticReferenceTimeConstant, 0.1f, 3600.0f),
-    SD_FLOAT("MEKF_REST_GYR", mekf.restGyroscopeThreshold, 1e-4f, 1.0f),
-    SD_FLOAT("MEKF_REST_ACC", mekf.restAccelerometerThreshold, 1e-3f, 10.0f),
-    SD_FLOAT("MEKF_REST_TIME", mekf.restMinimumTime, 0.1f, 60.0f),
-    // AQUA-KF (aqua_kalman_filter.hpp).
-    SD_FLOAT("AKF_GYR_NOISE", aquaKf.gyroscopeNoise, 1e-5f, 1.0f),
-    SD_FLOAT("AKF_ACC_NOISE", aquaKf.accelerometerNoise, 1e-4f, 50.0f),
-    SD_FLOAT("AKF_MAG_NOISE", aquaKf.magnetometerNoise, 1e-3f, 100.0f),
-    SD_FLOAT("AKF_ACC_DEV", aquaKf.accelerationDeviationScale, 0.0f, 100.0f),
-    SD_FLOAT("AKF_ACC_TAU", aquaKf.accelerometerTimeConstant, 0.0f, 60.0f),
-    SD_BOOL("AKF_LEVEL_PRED", aquaKf.levelFieldWithPrediction),
-    SD_BOOL("AKF_REST_BIAS", aquaKf.restBiasEstimation),
+    // The estimators' (estimator_parameters.hpp), those of this build (estimator_settings.hpp).
+    STRAPDOWN_ESTIMATOR_PARAMETERS(SD_FLOAT, SD_BOOL)
     // Calibration (compensation.hpp, seed eqs. 1-4): raw counts in, SI out.
     SD_MATRIX("CAL_ACC_MIS", calibration.accelerometer.misalignment, -10.0f, 10.0f),
     SD_MATRIX("CAL_ACC_SCL", calibration.accelerometer.scale, -1.0f, 1.0f),
