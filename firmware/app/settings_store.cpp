@@ -36,10 +36,20 @@ SettingsLoad loadSettings(Storage* storage, DeviceSettings& settings) {
         return SettingsLoad::Empty;
     if (header.magic != kMagic) return SettingsLoad::Empty;
     if (header.version != kSettingsVersion || header.size != sizeof(DeviceSettings)) return SettingsLoad::OtherVersion;
-    DeviceSettings candidate;
-    if (!storage->read(sizeof header, reinterpret_cast<uint8_t*>(&candidate), sizeof candidate)) return SettingsLoad::Corrupt;
-    if (crc32(reinterpret_cast<const uint8_t*>(&candidate), sizeof candidate) != header.crc) return SettingsLoad::Corrupt;
-    std::memcpy(&settings, &candidate, sizeof settings);
+    // The CRC over the stored payload first, read in small pieces, then the payload straight into
+    // `settings`: no second DeviceSettings (~370-450 bytes) on the stack of a load, which on the
+    // ATmega328P was its deepest path (937 bytes against 776 for any other, measured in simavr).
+    uint32_t crc = 0;
+    uint8_t piece[32];
+    for (size_t offset = 0; offset < sizeof settings; offset += sizeof piece) {
+        const size_t n = sizeof settings - offset < sizeof piece ? sizeof settings - offset : sizeof piece;
+        if (!storage->read(sizeof header + offset, piece, n)) return SettingsLoad::Corrupt;
+        crc = crc32(piece, n, crc);
+    }
+    if (crc != header.crc) return SettingsLoad::Corrupt;
+    // The bytes just checked; a storage that fails to read them again a moment later is not one
+    // this can guard against (`settings` would then hold part of the valid record).
+    if (!storage->read(sizeof header, reinterpret_cast<uint8_t*>(&settings), sizeof settings)) return SettingsLoad::Corrupt;
     return SettingsLoad::Loaded;
 }
 
