@@ -95,7 +95,8 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.linkIsUsbSerial = true;
     config.boardName = "Arduino AVR";
     config.imuName = imu->magnetometerPresent() ? "MPU-9250 (AK8963)" : "MPU-6050 family";
-    config.defaults.estimator = uint8_t(EstimatorKind::AquaKalmanFilter);
+    // AQUA-KF where the build carries it (the Mega, the 1284P), else what it runs (the Uno: the MEKF).
+    config.defaults.estimator = EstimatorBank::resolve(uint8_t(EstimatorKind::AquaKalmanFilter));
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);
     config.defaults.serialBaud = baud;
     config.defaults.accelerometerSensitivity = imu->inertial().accelerometerSensitivity();
