@@ -197,7 +197,7 @@ def test_the_uno_does_not_fit_and_the_build_says_so_in_one_line():
     flash, ram = sizes(BUILD / "atmega328p-measure-only" / "strapdown-board.elf")
     print(f"ATmega328P would need flash {flash} B of 32768, static RAM {ram} B of 2048")
     # Its static RAM fits now (constant data in flash, no mavlink_message_t buffers: 1.8 KB with
-    # AQUA-KF and signing), the flash does not, while the estimator core is as large as it is.
+    # AQUA-KF, without signing), the flash does not, while the estimator core is as large as it is.
     assert flash > 32 * 1024
 
 
