@@ -1,5 +1,6 @@
 #include "app/device_application.hpp"
 
+#include <cstddef>
 #include <cstring>
 
 #include "app/device_commands.hpp"
@@ -11,12 +12,25 @@
 
 namespace strapdown {
 
+DeviceConfig::DeviceConfig() = default;
+
+DeviceSettings defaultSettings(const BoardDefaults& defaults) {
+    DeviceSettings settings;
+    settings.estimator = defaults.estimator;
+    settings.sampleRateHz = defaults.sampleRateHz;
+    settings.serialBaud = defaults.serialBaud;
+    settings.calibration.accelerometer = makeAccelerometerCalibration(defaults.accelerometerSensitivity);
+    settings.calibration.gyroscope = makeGyroscopeCalibration(defaults.gyroscopeSensitivity);
+    settings.calibration.magnetometer = makeMagnetometerCalibration(defaults.magnetometerSensitivity);
+    return settings;
+}
+
 DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, const DeviceConfig& config,
                                      Storage* storage)
-    : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(config.defaults),
+    : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), lastOutput_{}, lastRaw_{} {
+      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
     lastAcc_.setZero();
     lastGyr_.setZero();
     lastMag_.setZero();
@@ -27,14 +41,15 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
 
 void DeviceApplication::finishGyroCalibration(GyroCalibrationStep result, const float bias[3]) {
     if (result == GyroCalibrationStep::Moved)
-        outbox_.statusText(MAV_SEVERITY_WARNING, "gyro bias not measured: the board moved (keep it still)");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("gyro bias not measured: the board moved (keep it still)"));
     if (result != GyroCalibrationStep::Measured) return;
     std::memcpy(settings_.calibration.gyroscope.bias, bias, sizeof settings_.calibration.gyroscope.bias);
     StatusText text;
     gyroBiasText(text, bias);
     outbox_.statusText(MAV_SEVERITY_INFO, text);
-    for (const char* name : {"CAL_GYR_BX", "CAL_GYR_BY", "CAL_GYR_BZ"})
-        parameters_.sendParameter(settings_, size_t(findParameter(name)));
+    for (size_t axis = 0; axis < 3; ++axis)
+        parameters_.sendParameter(
+            settings_, size_t(findParameterAt(offsetof(DeviceSettings, calibration.gyroscope.bias) + axis * sizeof(float))));
 }
 
 // What the in-use calibrations did, told to the host: a STATUSTEXT, and the parameters changed.
@@ -43,8 +58,9 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
     if (events & InUseCalibration::kHardIronAccepted) {
         inUse_.describe(InUseCalibration::kHardIronAccepted, text, sizeof text, appendText, appendNumber);
         outbox_.statusText(MAV_SEVERITY_NOTICE, text);
-        for (const char* name : {"CAL_MAG_BX", "CAL_MAG_BY", "CAL_MAG_BZ"})
-            parameters_.sendParameter(settings_, size_t(findParameter(name)));
+        for (size_t axis = 0; axis < 3; ++axis)
+            parameters_.sendParameter(settings_, size_t(findParameterAt(offsetof(DeviceSettings, calibration.magnetometer.bias) +
+                                                                        axis * sizeof(float))));
     }
     if (events & InUseCalibration::kThermalProgress) {
         inUse_.describe(InUseCalibration::kThermalProgress, text, sizeof text, appendText, appendNumber);
@@ -54,21 +70,25 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
 
 void DeviceApplication::applySigning() { signing_.apply(settings_, config_.channel, clock_.microseconds()); }
 
-void DeviceApplication::handleSetupSigning(const mavlink_message_t& message) {
+void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     mavlink_setup_signing_t setup;
-    mavlink_msg_setup_signing_decode(&message, &setup);
+    decode(message, setup);
     if (!outbox_.addressedToUs(setup.target_system)) return;
-    const SigningSetup result = MessageSigning::setup(setup, wired(), settings_);
+    if (!DeviceSigning::kAvailable) {
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing: not in this build (USB serial only)"));
+        return;
+    }
+    const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
         ++refusedSigningSetups_;
-        outbox_.statusText(MAV_SEVERITY_WARNING, "signing key refused: only over USB serial");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));
         return;
     }
     const bool saved = saveSettings(storage_, settings_);
     applySigning();
     outbox_.statusText(MAV_SEVERITY_INFO, result == SigningSetup::On
-                                              ? (saved ? "signing on, key saved" : "signing on, key NOT saved: no storage")
-                                              : "signing off");
+                                              ? (saved ? SD_TEXT("signing on, key saved") : SD_TEXT("signing on, key NOT saved: no storage"))
+                                              : SD_TEXT("signing off"));
 }
 
 void DeviceApplication::applySettings(uint8_t previousEstimator, int stream) {
@@ -169,14 +189,14 @@ bool DeviceApplication::step() {
                                            lastRaw_.magnetometer, frame, sizeof frame, lastRaw_.hasTemperature,
                                            lastRaw_.temperature));
     if (streams_.due(kStreamScaledImu, now, sampled)) {
-        const Vector3T<float> rawAcc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
-        const Vector3T<float> rawGyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
-        const Vector3T<float> rawMag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
-        const SensorCalibration& nominal = config_.defaults.calibration;
-        outbox_.send(frame, frames_.scaledImu(lastRaw_.timeUsec, compensateAccelerometer<float>(nominal.accelerometer, rawAcc),
-                                              compensateGyroscope<float>(nominal.gyroscope, rawGyr),
-                                              compensateMagnetometer<float>(nominal.magnetometer, rawMag), frame,
-                                              sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
+        // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
+        const BoardDefaults& nominal = config_.defaults;
+        const Vector3T<float> acc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
+        const Vector3T<float> gyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
+        const Vector3T<float> mag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
+        outbox_.send(frame, frames_.scaledImu(lastRaw_.timeUsec, acc * nominal.accelerometerSensitivity,
+                                              gyr * nominal.gyroscopeSensitivity, mag * nominal.magnetometerSensitivity,
+                                              frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
     }
     if (streams_.due(kStreamEstimatorStatus, now, sampled))
         outbox_.send(frame, frames_.estimatorStatus(lastOutput_, frame, sizeof frame));
@@ -194,15 +214,16 @@ bool DeviceApplication::step() {
 }
 
 void DeviceApplication::handleIncoming() {
-    uint8_t buffer[128];
-    for (int rounds = 0; rounds < 8; ++rounds) {  // bounded: the loop must keep its rate
+    // Small: it stays on the stack under every handler (the ATmega328P's deepest path).
+    uint8_t buffer[32];
+    for (int rounds = 0; rounds < 32; ++rounds) {  // bounded: the loop must keep its rate
         const size_t n = outbox_.link().read(buffer, sizeof buffer);
         if (n == 0) break;
         for (size_t i = 0; i < n; ++i) {
-            mavlink_message_t message;
-            mavlink_status_t status;
-            if (mavlink_parse_char(config_.channel, buffer[i], &message, &status) == MAVLINK_FRAMING_OK)
-                handleMessage(message);
+            // Handled where the receiver assembled it (no copy on the stack): it stays intact
+            // until the next byte is parsed.
+            ReceivedFrame frame;
+            if (receiver_.parse(buffer[i], frame)) handleMessage(frame);
         }
     }
 }
@@ -214,9 +235,7 @@ void DeviceApplication::handleIncoming() {
     version.capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
                            MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
     version.flight_sw_version = kFlightSoftwareVersion;
-    mavlink_message_t message;
-    mavlink_msg_autopilot_version_encode_chan(config_.systemId, config_.componentId, config_.channel, &message, &version);
-    outbox_.send(message);
+    outbox_.send(SD_MESSAGE(AUTOPILOT_VERSION), version);
 }
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
@@ -235,15 +254,14 @@ void DeviceApplication::handleIncoming() {
     outbox_.send(frame, frames_.fileTransferNak(system, component, request, frame, sizeof frame));
 }
 
-void DeviceApplication::handleFileTransfer(const mavlink_message_t& message) {
+void DeviceApplication::handleFileTransfer(const ReceivedFrame& message) {
     // FILE_TRANSFER_PROTOCOL: target_network, target_system, target_component, then the FTP payload,
     // whose 12-byte header is all a NAK needs. MAVLink 2 drops trailing zero bytes: read them as 0.
-    const uint8_t* bytes = reinterpret_cast<const uint8_t*>(_MAV_PAYLOAD(&message));
     uint8_t header[15] = {};
-    std::memcpy(header, bytes, message.len < sizeof header ? message.len : sizeof header);
+    std::memcpy(header, message.payload, message.length < sizeof header ? message.length : sizeof header);
     if (!outbox_.addressedToUs(header[1])) return;
     if (header[3 + 3] >= 128) return;  // opcode: an ACK or a NAK is an answer, not a request
-    sendFileTransferNak(header + 3, message.sysid, message.compid);
+    sendFileTransferNak(header + 3, message.systemId, message.componentId);
 }
 
 // A command's answer goes after its COMMAND_ACK, as the command protocol has it ("ACK the command,
@@ -297,28 +315,28 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::SaveSettings: {
             if (settings_.signingEnabled) settings_.signingTimestamp = signing_.timestamp();
             const bool ok = saveSettings(storage_, settings_);
-            outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? "settings saved" : "settings NOT saved: no storage");
+            outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? SD_TEXT("settings saved") : SD_TEXT("settings NOT saved: no storage"));
             return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
         }
         case DeviceAction::ResetSettings: {
             const uint8_t previousEstimator = settings_.estimator;
-            settings_ = config_.defaults;
+            settings_ = defaultSettings(config_.defaults);
             applySettings(previousEstimator, StreamSchedule::kAll);
-            outbox_.statusText(MAV_SEVERITY_INFO, "settings reset to defaults (not yet saved)");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
             return MAV_RESULT_ACCEPTED;
         }
         case DeviceAction::CalibrateGyroscope:
             gyroCalibration_.start();
-            outbox_.statusText(MAV_SEVERITY_INFO, "gyro calibration: keep the board still for 2 s");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("gyro calibration: keep the board still for 2 s"));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::CalibrateGyroscopeTemperature: {
             if (!InUseCalibration::kThermalCapture) {
-                outbox_.statusText(MAV_SEVERITY_WARNING, "gyro-temp: not on this board");
+                outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("gyro-temp: not on this board"));
                 return MAV_RESULT_UNSUPPORTED;
             }
             if (!inUse_.thermalCapturing()) {
                 inUse_.startThermalCapture();
-                outbox_.statusText(MAV_SEVERITY_INFO, "gyro-temp: capture started, keep still while warming");
+                outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("gyro-temp: capture started, keep still while warming"));
                 return MAV_RESULT_ACCEPTED;
             }
             const ThermalFitResult fit = inUse_.finishThermalCapture(settings_.inUse);
@@ -339,7 +357,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         }
         case DeviceAction::ResetEstimator:
             estimators_.reset();
-            outbox_.statusText(MAV_SEVERITY_INFO, "estimator reset");
+            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("estimator reset"));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::Reboot:
             rebootRequested_ = true;
@@ -348,29 +366,29 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
     return MAV_RESULT_UNSUPPORTED;
 }
 
-void DeviceApplication::handleMessage(const mavlink_message_t& message) {
-    if (ParameterProtocol::handles(message.msgid)) {
+void DeviceApplication::handleMessage(const ReceivedFrame& message) {
+    if (ParameterProtocol::handles(message.messageId)) {
         const uint8_t previousEstimator = settings_.estimator;
         const int changed = parameters_.handle(message, settings_, wired());
         if (changed >= 0) applySettings(previousEstimator, streamOfParameter(size_t(changed)));
         return;
     }
-    switch (message.msgid) {
+    switch (message.messageId) {
         case MAVLINK_MSG_ID_COMMAND_LONG: {
             mavlink_command_long_t command;
-            mavlink_msg_command_long_decode(&message, &command);
+            decode(message, command);
             if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.sysid,
-                           message.compid);
+            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
         case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses x, y, z (positions)
             mavlink_command_int_t command;
-            mavlink_msg_command_int_decode(&message, &command);
+            decode(message, command);
             if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.sysid,
-                           message.compid);
+            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
@@ -382,7 +400,7 @@ void DeviceApplication::handleMessage(const mavlink_message_t& message) {
             break;
         case MAVLINK_MSG_ID_TIMESYNC: {
             mavlink_timesync_t sync;
-            mavlink_msg_timesync_decode(&message, &sync);
+            decode(message, sync);
             if (sync.tc1 == 0) {  // a request: answer with our clock, echoing theirs
                 const int64_t nowNs = int64_t(clock_.microseconds()) * 1000;
                 sendTimesync(nowNs, sync.ts1);

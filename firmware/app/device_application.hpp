@@ -20,7 +20,8 @@
 #include "app/device_settings.hpp"
 #include "app/gyro_calibration.hpp"
 #include "in_use_calibration.hpp"  // this build's: firmware/app/in_use/<full|none>/, on the include path
-#include "app/message_signing.hpp"
+#include "device_signing.hpp"
+#include "frame_receiver.hpp"  // this build's receiver, beside its signing (firmware/app/signing/<mavlink|none>/)  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
 #include "app/outbox.hpp"
 #include "app/parameter_protocol.hpp"
 #include "app/settings_store.hpp"
@@ -35,7 +36,28 @@
 
 namespace strapdown {
 
+// The settings whose defaults a board chooses (the rest are DeviceSettings' own). Only these, not
+// a whole DeviceSettings: the application keeps its configuration for MAV_CMD_PREFLIGHT_STORAGE's
+// reset and SCALED_IMU's nominal scale, and a second DeviceSettings (~450 bytes) would not fit
+// the ATmega328P's RAM.
+struct BoardDefaults {
+    uint8_t estimator = kDefaultEstimator;
+    float sampleRateHz = kDefaultSampleRateHz;
+    uint32_t serialBaud = kDefaultSerialBaud;
+    // The nominal sensitivities of the IMU's ranges: the calibration's defaults are
+    // makeAccelerometerCalibration(accelerometerSensitivity) and the others (compensation.hpp), and
+    // SCALED_IMU is the raw counts times them. (m/s²)/count, (rad/s)/count, µT/count.
+    float accelerometerSensitivity = 0.0f;
+    float gyroscopeSensitivity = 0.0f;
+    float magnetometerSensitivity = 0.0f;
+};
+
+// DeviceSettings() with a board's defaults.
+DeviceSettings defaultSettings(const BoardDefaults& defaults);
+
 struct DeviceConfig {
+    DeviceConfig();  // out of line, as DeviceSettings' (device_settings.hpp)
+
     uint8_t systemId = 1;
     uint8_t componentId = 1;
     uint8_t channel = 0;  // MAVLink channel of the link
@@ -46,9 +68,9 @@ struct DeviceConfig {
     // The links LNK_RADIO may choose (radioLinkBit): the chip's radios (the ESP32-S3/C3 have no
     // Classic Bluetooth: firmware/platform/esp32/chip/), every link elsewhere.
     uint8_t radioLinks = kAllRadioLinks;
-    // Defaults of every setting, before storage: the platform fills the calibration with the
-    // nominal sensitivities of its IMU's ranges.
-    DeviceSettings defaults;
+    // The board's defaults, before storage: the platform fills the calibration with the nominal
+    // sensitivities of its IMU's ranges.
+    BoardDefaults defaults;
 };
 
 class DeviceApplication {
@@ -83,7 +105,7 @@ public:
 
 private:
     void handleIncoming();
-    void handleMessage(const mavlink_message_t& message);
+    void handleMessage(const ReceivedFrame& message);
     void processSample(const RawImuSample& raw);
     void finishGyroCalibration(GyroCalibrationStep result, const float bias[3]);
     void reportInUseCalibration(uint8_t events);
@@ -95,14 +117,14 @@ private:
     void sendProtocolVersion();
     void sendMessageInterval(uint32_t messageId);
     void sendReply();  // the message a command asked for (reply_), after its COMMAND_ACK
-    void handleFileTransfer(const mavlink_message_t& message);  // MAVLink FTP: a NAK, no files here
+    void handleFileTransfer(const ReceivedFrame& message);  // MAVLink FTP: a NAK, no files here
     void sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component);
     uint8_t handleCommand(uint16_t command, float param1, float param2);
     uint8_t setMessageIntervalCommand(float messageId, float intervalUs);
     // `stream`: the one whose SR_* setting to apply (a PARAM_SET of it), StreamSchedule::kAll, or −1.
     void applySettings(uint8_t previousEstimator, int stream);
     void applySigning();
-    void handleSetupSigning(const mavlink_message_t& message);
+    void handleSetupSigning(const ReceivedFrame& message);
     bool wired() const { return config_.linkIsUsbSerial || outbox_.link().lastReadWasWired(); }
 
     Imu& imu_;
@@ -116,7 +138,8 @@ private:
     Outbox outbox_;
     TelemetryFrames frames_;
     ParameterProtocol parameters_;
-    MessageSigning signing_;
+    DeviceSigning signing_;
+    FrameReceiver receiver_;
     StreamSchedule streams_;
     GyroCalibration gyroCalibration_;
     InUseCalibration inUse_;  // gyroscope b(T), hard iron learnt in use (issue 18)

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
 #include "app/status_text.hpp"
 #include "app/string_parameters.hpp"
@@ -23,17 +24,17 @@ bool ParameterProtocol::handles(uint32_t messageId) {
     }
 }
 
-int ParameterProtocol::handle(const mavlink_message_t& message, DeviceSettings& settings, bool wired) {
-    switch (message.msgid) {
+int ParameterProtocol::handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
+    switch (message.messageId) {
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST: {
             mavlink_param_request_list_t request;
-            mavlink_msg_param_request_list_decode(&message, &request);
+            decode(message, request);
             if (outbox_.addressedToUs(request.target_system)) listIndex_ = 0;
             return -1;
         }
         case MAVLINK_MSG_ID_PARAM_REQUEST_READ: {
             mavlink_param_request_read_t request;
-            mavlink_msg_param_request_read_decode(&message, &request);
+            decode(message, request);
             if (!outbox_.addressedToUs(request.target_system)) return -1;
             char id[17] = {};
             std::memcpy(id, request.param_id, 16);
@@ -44,7 +45,7 @@ int ParameterProtocol::handle(const mavlink_message_t& message, DeviceSettings& 
         case MAVLINK_MSG_ID_PARAM_SET:
             return handleParameterSet(message, settings);
         default:
-            handleStringParameter(message, settings, wired);
+            if (kHasStringParameters) handleStringParameter(message, settings, wired);
             return -1;
     }
 }
@@ -57,14 +58,14 @@ void ParameterProtocol::continueList(const DeviceSettings& settings) {
 }
 
 void ParameterProtocol::sendParameter(const DeviceSettings& settings, size_t index) {
-    const ParameterInfo& info = parameterInfo(index);
-    char id[17] = {};
-    std::strncpy(id, info.name, 16);
-    mavlink_message_t message;
-    mavlink_msg_param_value_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message, id,
-                                      encodeParameter(settings, index), mavParameterType(info.type),
-                                      uint16_t(parameterCount()), uint16_t(index));
-    outbox_.send(message);
+    const ParameterInfo info = parameterInfo(index);
+    mavlink_param_value_t value{};
+    std::memcpy(value.param_id, info.name, sizeof value.param_id);  // NUL-padded in the table (kParameterNameCapacity)
+    value.param_value = encodeParameter(settings, index);
+    value.param_type = mavParameterType(info.type);
+    value.param_count = uint16_t(parameterCount());
+    value.param_index = uint16_t(index);
+    outbox_.send(SD_MESSAGE(PARAM_VALUE), value);
 }
 
 void ParameterProtocol::reportUnknownParameter(const char* id) {
@@ -73,9 +74,9 @@ void ParameterProtocol::reportUnknownParameter(const char* id) {
     outbox_.statusText(MAV_SEVERITY_WARNING, text);
 }
 
-int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, DeviceSettings& settings) {
+int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSettings& settings) {
     mavlink_param_set_t set;
-    mavlink_msg_param_set_decode(&message, &set);
+    decode(message, set);
     if (!outbox_.addressedToUs(set.target_system)) return -1;
     char id[17] = {};
     std::memcpy(id, set.param_id, 16);
@@ -92,18 +93,18 @@ int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, Devi
     const ParameterSet result = decodeWireValue(set.param_value, set.param_type, requested)
                                     ? setParameter(settings, size_t(index), requested, 0)
                                     : ParameterSet::WrongType;
-    if (result == ParameterSet::Ok && std::strcmp(id, "LNK_RADIO") == 0 &&
+    if (result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
         settings.radio = previousRadio;  // valid, but not a radio this chip has (DeviceConfig::radioLinks)
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)
-                                                     ? "LNK_RADIO 2 refused: chip has no Classic Bluetooth"
-                                                     : "LNK_RADIO refused: this chip has no such radio");
+                                                     ? SD_TEXT("LNK_RADIO 2 refused: chip has no Classic Bluetooth")
+                                                     : SD_TEXT("LNK_RADIO refused: this chip has no such radio"));
         sendParameter(settings, size_t(index));
         return -1;
     }
     if (result == ParameterSet::Ok && !EstimatorBank::supports(settings.estimator)) {
         settings.estimator = previousEstimator;  // valid, but not in this build (estimator_bank.hpp)
-        outbox_.statusText(MAV_SEVERITY_WARNING, "SD_ESTIMATOR refused: not in this build");
+        outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("SD_ESTIMATOR refused: not in this build"));
         sendParameter(settings, size_t(index));
         return -1;
     }
@@ -119,34 +120,38 @@ int ParameterProtocol::handleParameterSet(const mavlink_message_t& message, Devi
 
 void ParameterProtocol::sendStringParameter(const DeviceSettings& settings, size_t index, bool ack, uint8_t result) {
     const StringParameterInfo& info = stringParameterInfo(index);
-    char id[17] = {};
-    std::strncpy(id, info.name, 16);
     char value[129];
     stringParameterValue(settings, index, value);
-    mavlink_message_t message;
     if (ack) {
-        mavlink_msg_param_ext_ack_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message, id,
-                                            value, MAV_PARAM_EXT_TYPE_CUSTOM, result);
+        mavlink_param_ext_ack_t message{};
+        copyPadded(message.param_id, info.name, sizeof message.param_id);
+        std::memcpy(message.param_value, value, sizeof message.param_value);
+        message.param_type = MAV_PARAM_EXT_TYPE_CUSTOM;
+        message.param_result = result;
+        outbox_.send(SD_MESSAGE(PARAM_EXT_ACK), message);
     } else {
-        mavlink_msg_param_ext_value_pack_chan(outbox_.systemId(), outbox_.componentId(), outbox_.channel(), &message,
-                                              id, value, MAV_PARAM_EXT_TYPE_CUSTOM, uint16_t(stringParameterCount()),
-                                              uint16_t(index));
+        mavlink_param_ext_value_t message{};
+        copyPadded(message.param_id, info.name, sizeof message.param_id);
+        std::memcpy(message.param_value, value, sizeof message.param_value);
+        message.param_type = MAV_PARAM_EXT_TYPE_CUSTOM;
+        message.param_count = uint16_t(stringParameterCount());
+        message.param_index = uint16_t(index);
+        outbox_.send(SD_MESSAGE(PARAM_EXT_VALUE), message);
     }
-    outbox_.send(message);
 }
 
-void ParameterProtocol::handleStringParameter(const mavlink_message_t& message, DeviceSettings& settings, bool wired) {
+void ParameterProtocol::handleStringParameter(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
     char id[17] = {};
-    if (message.msgid == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST) {
+    if (message.messageId == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST) {
         mavlink_param_ext_request_list_t request;
-        mavlink_msg_param_ext_request_list_decode(&message, &request);
+        decode(message, request);
         if (!outbox_.addressedToUs(request.target_system)) return;
         for (size_t i = 0; i < stringParameterCount(); ++i) sendStringParameter(settings, i, false, 0);
         return;
     }
-    if (message.msgid == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ) {
+    if (message.messageId == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ) {
         mavlink_param_ext_request_read_t request;
-        mavlink_msg_param_ext_request_read_decode(&message, &request);
+        decode(message, request);
         if (!outbox_.addressedToUs(request.target_system)) return;
         std::memcpy(id, request.param_id, 16);
         const int index = request.param_index >= 0 ? int(request.param_index) : findStringParameter(id);
@@ -154,7 +159,7 @@ void ParameterProtocol::handleStringParameter(const mavlink_message_t& message, 
         return;
     }
     mavlink_param_ext_set_t set;
-    mavlink_msg_param_ext_set_decode(&message, &set);
+    decode(message, set);
     if (!outbox_.addressedToUs(set.target_system)) return;
     std::memcpy(id, set.param_id, 16);
     const int index = findStringParameter(id);

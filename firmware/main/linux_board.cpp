@@ -186,9 +186,9 @@ int main(int argc, char** argv) {
     config.nominalSamplePeriod = float(1.0 / o.board.rate);
     config.linkIsUsbSerial = o.board.pty;
     config.defaults.estimator = uint8_t(o.board.estimator);
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(imu.accelerometerSensitivity);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(imu.gyroscopeSensitivity);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(imu.magnetometerSensitivity);
+    config.defaults.accelerometerSensitivity = imu.accelerometerSensitivity;
+    config.defaults.gyroscopeSensitivity = imu.gyroscopeSensitivity;
+    config.defaults.magnetometerSensitivity = imu.magnetometerSensitivity;
     config.defaults.sampleRateHz = float(o.board.rate);
     std::fprintf(stderr, "linux-board: %s, %g Hz\n", boardLink.describe(o.board).c_str(), o.board.rate);
     std::fflush(stderr);
@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
     while (!g_stop && clock.microseconds() < endUs) {
         // One "power cycle": the application starts from storage, as a board does after reset.
         DeviceApplication app(*imu.imu, boardLink.link(), clock, config, &storage);
-        std::fprintf(stderr, "linux-board: %s\n", describe(app.settingsLoad()));
+        std::fprintf(stderr, "linux-board: %s\n", plainText(describe(app.settingsLoad())));
         while (!g_stop && !app.rebootRequested() && clock.microseconds() < endUs) {
             if (!app.step()) std::this_thread::sleep_for(poll);
             // The driver retries and re-initialises a part that stops answering (SYS_STATUS says so

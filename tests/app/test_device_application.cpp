@@ -24,9 +24,9 @@ constexpr uint8_t kHostChannel = 2;  // the app speaks on channel 0; the "host" 
 
 DeviceConfig testConfig() {
     DeviceConfig config;
-    config.defaults.calibration.accelerometer = makeAccelerometerCalibration(kSimAccelerometerSensitivity);
-    config.defaults.calibration.gyroscope = makeGyroscopeCalibration(kSimGyroscopeSensitivity);
-    config.defaults.calibration.magnetometer = makeMagnetometerCalibration(kSimMagnetometerSensitivity);
+    config.defaults.accelerometerSensitivity = kSimAccelerometerSensitivity;
+    config.defaults.gyroscopeSensitivity = kSimGyroscopeSensitivity;
+    config.defaults.magnetometerSensitivity = kSimMagnetometerSensitivity;
     return config;
 }
 
@@ -227,7 +227,8 @@ TEST_CASE("a board whose chip has no Classic Bluetooth refuses LNK_RADIO = SPP i
 
 TEST_CASE("parameter names fit MAVLink and are unique") {
     for (size_t i = 0; i < parameterCount(); ++i) {
-        const char* name = parameterInfo(i).name;
+        const ParameterInfo info = parameterInfo(i);
+        const char* name = info.name;
         CHECK(std::strlen(name) <= 16);
         CHECK(findParameter(name) == int(i));
     }
