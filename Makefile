@@ -91,10 +91,12 @@ bench: setup
 bench-rv32: system-packages rv32-packages $(PY_SETUP)
 	@$(PY) tests/bench/rv32_bench.py
 
-# The Arduino AVR firmware: the Mega 2560 board firmware and the estimator benchmarks; the Uno/Nano
-# (ATmega328P) is measured only, it does not fit (README, "Arduino AVR").
+# The Arduino AVR firmware: the Mega 2560 board firmware and the estimator benchmarks, and the
+# Uno/Nano (ATmega328P) board firmware when it fits its budgets (README, "Arduino AVR"): over them,
+# one line says by how much and its tests skip with that reason.
 avr: system-packages avr-packages $(PY_SETUP)
 	$(AVR_MAKE) -j2 MCU=atmega2560 board bench
+	$(AVR_MAKE) -j2 MCU=atmega328p board-if-fits
 	$(AVR_MAKE) sim
 
 test-avr: avr

@@ -1,7 +1,8 @@
 # The Arduino AVR firmware, built with Debian's avr-gcc/avr-libc (no Arduino core, no PlatformIO):
 #
 #   make -f firmware/platform/avr/Makefile MCU=atmega2560     the board firmware (Mega 2560)
-#   make -f firmware/platform/avr/Makefile MCU=atmega328p     the same for Uno/Nano (does not fit: see README)
+#   make -f firmware/platform/avr/Makefile MCU=atmega328p     the same for Uno/Nano (refused in one line when over budget)
+#   make -f firmware/platform/avr/Makefile board-if-fits MCU=... the same, a program over budget skipped
 #   make -f firmware/platform/avr/Makefile bench MCU=...      the estimator benchmark firmware
 #   make -f firmware/platform/avr/Makefile sim                the simulator harness (tests/avr/sim)
 #
@@ -22,16 +23,40 @@ MAVLINK  := $(NATIVE)/firmware/protocol/generated/c
 MAVLINK_H := $(MAVLINK)/strapdown/mavlink.h
 RECEIVE_CRCS := build/avr/mavlink_receive_crcs.h
 
-# Per board: the estimators it carries (firmware/app/estimators/<choice>, README "Arduino AVR")
-# and the serial rings. The ATmega2560 (8 KB of RAM) has room for AQUA-KF only; the ATmega1284P
-# (16 KB) for both; the ATmega328P (2 KB) for neither with this application (measured).
+# Per board (README "Arduino AVR"): the estimators it carries (firmware/app/estimators/<choice>),
+# the serial rings, the default estimator rate (SD_RATE_HZ's default, arduino_avr_board.cpp), and
+# its budgets: the flash a bootloader leaves (Arduino's boards.txt upload.maximum_size), the RAM,
+# and the stack the simulator measured on that chip's deepest paths (tests/avr: a parameter list,
+# a save, a refused set; the test fails when it measures more). The link fails, in one line, when
+# flash > FLASH_BUDGET or static RAM + STACK_RESERVE + 64 B > RAM_SIZE.
+#   ATmega1284P (16 KB of RAM): both estimators.
+#   ATmega2560 (Mega, 8 KB): AQUA-KF (both once the static RAM allows: ESTIMATORS=all).
+#   ATmega328P (Uno/Nano, 2 KB, Optiboot's 512 B of flash kept): the MEKF, in the lean variant
+#   firmware/app/estimators/mekf; AQUA-KF until that folder exists.
 ifeq ($(MCU),atmega1284p)
 ESTIMATORS ?= all
-BOARD_DEFS := -DSTRAPDOWN_UART_RX_SIZE=128 -DSTRAPDOWN_UART_TX_SIZE=256
+RINGS      := -DSTRAPDOWN_UART_RX_SIZE=128 -DSTRAPDOWN_UART_TX_SIZE=256
+RATE_HZ    ?= 25
+FLASH_BUDGET := 130048
+RAM_SIZE   := 16384
+STACK_RESERVE ?= 2030
+else ifeq ($(MCU),atmega328p)
+ESTIMATORS ?= $(if $(wildcard firmware/app/estimators/mekf/estimator_bank.hpp),mekf,aqua_kf)
+RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
+RATE_HZ    ?= 25
+FLASH_BUDGET := 32256
+RAM_SIZE   := 2048
+# Provisional until the application fits and the simulator measures it on this chip (tests/avr).
+STACK_RESERVE ?= 640
 else
 ESTIMATORS ?= aqua_kf
-BOARD_DEFS := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
+RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
+RATE_HZ    ?= 25
+FLASH_BUDGET := 253952
+RAM_SIZE   := 8192
+STACK_RESERVE ?= 1789
 endif
+BOARD_DEFS := $(RINGS) -DSTRAPDOWN_AVR_RATE_HZ=$(RATE_HZ)
 
 # The shim of the few std headers Eigen and the core include (avr-libc has no C++ library) and
 # Eigen itself come in with -I, not -isystem: avr-gcc wraps system headers in extern "C".
@@ -53,8 +78,9 @@ OPT      ?= -flto
 LDFLAGS  += $(CXXFLAGS) $(OPT)
 # MEASURE_ONLY=1: link even when the program does not fit (the linker's region sizes raised), only
 # to measure how far over it is; such an ELF must never be flashed or simulated.
+RAISED_REGIONS := -Wl,--defsym=__TEXT_REGION_LENGTH__=0x40000 -Wl,--defsym=__DATA_REGION_LENGTH__=0x10000
 ifeq ($(MEASURE_ONLY),1)
-LDFLAGS  += -Wl,--defsym=__TEXT_REGION_LENGTH__=0x40000 -Wl,--defsym=__DATA_REGION_LENGTH__=0x10000
+LDFLAGS  += $(RAISED_REGIONS)
 OUT      := build/avr/$(MCU)-measure-only
 endif
 $(OUT)/obj/firmware/core/%.o: OPT :=
@@ -70,7 +96,8 @@ obj = $(patsubst %.cpp,$(OUT)/obj/%.o,$(1))
 
 SIM      := build/avr/avr-board-sim
 
-.PHONY: board bench sim
+.PHONY: board board-if-fits bench sim
+.DEFAULT_GOAL := board
 # `make -f firmware/platform/avr/Makefile print-CXXFLAGS`: a variable's value, for the test that
 # platformio.ini's [avr] environments build the same sources with the same flags
 # (tests/avr/test_avr_build_agreement.py).
@@ -101,11 +128,33 @@ $(OUT)/obj/%.o: %.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/Makefil
 	@if grep -E "^firmware/[^ ]+:[0-9]+:[0-9]+: warning" $@.log; then rm -f $@; exit 1; fi
 	@echo "avr-g++ $(MCU) $<"
 
-# Linked, sized, and checked for the heap: nothing may pull malloc in.
+# Linked, sized, and checked for the heap (nothing may pull malloc in) and against the chip's
+# budgets. The link itself runs with the regions raised, so that a program too large is measured
+# and refused in one line (the reason also in $(OUT)/over-budget.txt, for `board-if-fits` and the
+# tests' skip) instead of the linker's overflow errors; the region lengths only decide whether
+# the linker complains, not where anything goes, so a program within budget is the same ELF.
 $(OUT)/strapdown-board.elf: $(call obj,$(BOARD_SRC))
-	$(CXX) $(LDFLAGS) $^ -o $@ -lm
-	@! avr-nm $@ | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; rm -f $@; exit 1; }
+	@rm -f $@ $(OUT)/over-budget.txt
+	$(CXX) $(LDFLAGS) $(RAISED_REGIONS) $^ -o $(OUT)/strapdown-board.unchecked.elf -lm
+	@! avr-nm $(OUT)/strapdown-board.unchecked.elf | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; exit 1; }
+	@set -- $$(avr-size $(OUT)/strapdown-board.unchecked.elf | awk 'NR == 2 { print $$1 + $$2, $$2 + $$3 }'); \
+	 flash=$$1; ram=$$2; why=""; \
+	 [ $$flash -le $(FLASH_BUDGET) ] || why="flash $$flash B > $(FLASH_BUDGET) B"; \
+	 [ $$((ram + $(STACK_RESERVE) + 64)) -le $(RAM_SIZE) ] || \
+	   why="$${why:+$$why, }static RAM $$ram B + stack $(STACK_RESERVE) B + 64 B > $(RAM_SIZE) B"; \
+	 if [ -n "$$why" ] && [ "$(MEASURE_ONLY)" != 1 ]; then \
+	   echo "$$why" > $(OUT)/over-budget.txt; \
+	   echo "avr: $(MCU) board firmware does not fit: $$why (measured: $(OUT)/strapdown-board.unchecked.elf)"; exit 1; \
+	 fi
+	@mv $(OUT)/strapdown-board.unchecked.elf $@
 	avr-size $@
+# `make avr` (top Makefile): builds the board firmware of a chip it may not fit yet (the Uno's, while
+# the application is cut down to it). A program over budget is skipped with its one-line reason
+# (kept in over-budget.txt, which the tests show as their skip reason); a compile error still fails.
+board-if-fits:
+	@rm -f $(OUT)/over-budget.txt
+	@$(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) board || \
+	 { test -s $(OUT)/over-budget.txt && echo "avr: $(MCU) skipped (its tests skip with this reason)"; }
 $(OUT)/strapdown-bench-aqua-kf.elf: $(call obj,$(BENCH_SRC))
 	$(CXX) $(LDFLAGS) $^ -o $@ -lm
 	@! avr-nm $@ | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; rm -f $@; exit 1; }

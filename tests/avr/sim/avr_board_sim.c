@@ -537,17 +537,30 @@ int main(int argc, char **argv) {
     if (eeprom) eeprom_save(avr, eeprom, (uint32_t)(avr->e2end + 1));
     if (m.served_log) fclose(m.served_log);
     /* Stack: the deepest the stack pointer went, and whether it went below the static data's end
-       (--stack-from, the ELF's _end): then the stack overwrote variables. The firmware also paints
-       the free RAM with 0xA5 at boot (for a debugger on a real board); the SP trace is exact. */
+       (--stack-from, the ELF's _end): then the stack overwrote variables. The SP trace is exact
+       (interrupt frames included). */
     const long stack_used = min_sp == 0xFFFF ? -1 : (long)(avr->ramend - min_sp);
     const long stack_free = stack_from ? (long)min_sp + 1 - (long)stack_from : -1;
+    /* The same high-water mark as a debugger reads it on a real board: the firmware paints the
+       RAM from _end to RAMEND with 0xA5 before main (arduino_avr_board.cpp, .init1); the bytes from
+       _end up that still hold it were never written. (A stack byte that happens to be 0xA5 makes
+       this read a byte or so less than the SP trace; a firmware that does not paint reads 0.) */
+    long painted_free = -1, painted_used = -1;
+    if (stack_from && stack_from <= avr->ramend) {
+        uint32_t a = (uint32_t)stack_from;
+        while (a <= avr->ramend && avr->data[a] == 0xA5) ++a;
+        painted_free = (long)(a - stack_from);
+        painted_used = (long)(avr->ramend + 1 - a);
+    }
     fprintf(stderr,
             "{\"cycles\": %llu, \"seconds\": %.6f, \"state\": %d, \"samples_served\": %lld, \"uart_bytes\": %llu, "
-            "\"uart_dropped\": %llu, \"stack_bytes\": %ld, \"stack_free_bytes\": %ld, \"marker_count\": %llu, "
+            "\"uart_dropped\": %llu, \"stack_bytes\": %ld, \"stack_free_bytes\": %ld, \"stack_painted_bytes\": %ld, "
+            "\"stack_painted_free_bytes\": %ld, \"marker_count\": %llu, "
             "\"marker_mean_cycles\": %.1f, "
             "\"marker_min_cycles\": %llu, \"marker_max_cycles\": %llu, \"pc\": %u}\n",
             (unsigned long long)avr->cycle, (double)avr->cycle / avr->frequency, state, (long long)m.samples_served,
-            (unsigned long long)u.bytes_out, (unsigned long long)u.bytes_dropped, stack_used, stack_free,
+            (unsigned long long)u.bytes_out, (unsigned long long)u.bytes_dropped, stack_used, stack_free, painted_used,
+            painted_free,
             (unsigned long long)k.count, k.count ? (double)k.total / k.count : 0.0, (unsigned long long)k.min,
             (unsigned long long)k.max, (unsigned)avr->pc);
     if (pty) unlink(pty);
