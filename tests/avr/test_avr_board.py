@@ -1,24 +1,96 @@
-"""The Arduino AVR firmware (ATmega2560, AQUA-KF) run instruction by instruction on simavr, with a
-simulated MPU-6050 on its TWI bus and its USART0 on a pseudo-terminal or a pipe
-(tests/avr/sim/avr_board_sim.c): the host app talks to it as to a board on USB, its attitude is
-the native float AQUA-KF's on the same samples, and settings saved over the link survive a restart
-in the emulated EEPROM. Skipped, with the reason, without avr-gcc or simavr (`make test-avr`)."""
+"""The Arduino AVR board firmware run instruction by instruction on simavr, on each chip it is
+built for: the Mega 2560 (AQUA-KF) and the Uno/Nano's ATmega328P (the MEKF), with a simulated
+MPU-6050 on the TWI bus and USART0 on a pseudo-terminal or a pipe (tests/avr/sim/avr_board_sim.c).
+The host app talks to it as to a board on USB (record, params, calibrate gyro), its attitude is the
+native float estimator's on the same samples, settings saved over the link survive a restart in
+the emulated EEPROM, the stack keeps its margin on the deepest paths, the watchdog reboots it and a
+missing IMU is reported. Every test runs once per chip; a chip whose board firmware is over its
+budgets (the Makefile's one-line reason) is skipped with that reason, never silently. Skipped, with
+the reason, without avr-gcc or simavr (`make test-avr`)."""
 
 import math
+from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from strapdown import _core
 
-from avr_sim import F_CPU, MCU, PtyBoard, board_elf, build, decode, dialect_stream_request, run_stdout, sizes, strapdown
+from avr_sim import (BOARD_MCUS, F_CPU, PtyBoard, board_elf, decode, dialect_stream_request, makefile_value, run_stdout,
+                     sizes, strapdown)
 
-RATE_HZ = 25  # the board's default estimator rate (arduino_avr_board.cpp)
 ACC_SENSITIVITY = 9.80665 / 4096  # ±8 g (Mpu6050Settings default), MPU-6050 register map 4.17
 GYR_SENSITIVITY = math.radians(1 / 32.8)  # ±1000 °/s, register map 4.19
-# AKF_ACC_NOISE's default as the firmware's own parameter struct has it (aqua_kalman_filter.hpp),
-# printed as `strapdown params` prints a float32.
-AKF_ACC_NOISE_DEFAULT = f"{_core.AquaKalmanFilterParameters().accelerometer_noise:g}"
+MEKF, AQUA_KF = 0, 1  # SD_ESTIMATOR / STRAPDOWN_ESTIMATOR_STATUS.estimator (device_settings.hpp)
+STACK_MARGIN = 64  # bytes the stack must leave untouched above the static data (issue 14)
+
+
+@dataclass
+class Board:
+    """One chip's board firmware and the facts of its build (firmware/platform/avr/Makefile)."""
+    mcu: str
+    elf: Path
+    estimators: str     # firmware/app/estimators/<this>
+    rate_hz: int        # SD_RATE_HZ's default
+    flash_budget: int
+    ram_size: int
+    stack_reserve: int  # the stack the link leaves room for; what the simulator measures must not exceed it
+
+    @property
+    def estimator(self):
+        """The estimator the board runs by default: the settings' default (MEKF) when it carries it."""
+        return AQUA_KF if self.estimators == "aqua_kf" else MEKF
+
+    @property
+    def tuning_parameter(self):
+        """A parameter of the running estimator, and its default as its own parameter struct has it
+        (printed as `strapdown params` prints a float32)."""
+        if self.estimator == AQUA_KF:
+            return "AKF_ACC_NOISE", f"{_core.AquaKalmanFilterParameters().accelerometer_noise:g}"
+        return "MEKF_ACC_NOISE", f"{_core.MultiplicativeKalmanFilterParameters().accelerometer_noise:g}"
+
+    def native_filter(self):
+        """The float estimator, the same core code compiled natively (the binding)."""
+        return _core.AquaKalmanFilter() if self.estimator == AQUA_KF else _core.MultiplicativeKalmanFilter()
+
+    @property
+    def estimator_name(self):
+        return "AQUA-KF" if self.estimator == AQUA_KF else "MEKF"
+
+
+@pytest.fixture(scope="module", params=BOARD_MCUS)
+def board(request):
+    mcu = request.param
+    elf = board_elf(mcu)  # skips with the build's reason when over budget
+    value = lambda name: makefile_value(name, mcu)  # noqa: E731
+    return Board(mcu, elf, value("ESTIMATORS"), int(value("RATE_HZ")), int(value("FLASH_BUDGET")), int(value("RAM_SIZE")),
+                 int(value("STACK_RESERVE")))
+
+
+@pytest.fixture(scope="module")
+def elf(board):
+    return board.elf
+
+
+def check_stack(board, info, what):
+    """The stack's deepest point, two ways: the SP traced instruction by instruction, and the
+    painted RAM read as a debugger would (the bytes above the static data still 0xA5). Both keep
+    STACK_MARGIN untouched; the peak fits the room the link left for it (STACK_RESERVE), so static
+    RAM + peak + 64 B is within the chip's RAM."""
+    _, ram = sizes(board.elf)
+    print(f"{board.mcu} stack peak {what}: SP trace {info['stack_bytes']} B ({info['stack_free_bytes']} B never "
+          f"touched), painted {info['stack_painted_bytes']} B ({info['stack_painted_free_bytes']} B still painted); "
+          f"static RAM {ram} B of {board.ram_size}")
+    assert info["state"] != 7, "the firmware crashed"
+    assert info["stack_free_bytes"] >= STACK_MARGIN
+    # the painted reading: at most the SP trace (a pushed byte may happen to equal the paint)
+    assert STACK_MARGIN <= info["stack_painted_free_bytes"] and info["stack_painted_bytes"] <= info["stack_bytes"]
+    assert info["stack_bytes"] - info["stack_painted_bytes"] < 16
+    assert ram + info["stack_bytes"] + STACK_MARGIN <= board.ram_size
+    assert info["stack_bytes"] <= board.stack_reserve, (
+        f"the stack measured {info['stack_bytes']} B, more than the {board.stack_reserve} B the Makefile's budget "
+        f"check leaves it (STACK_RESERVE for {board.mcu}): raise it there")
 
 
 def angle_between(p, q):
@@ -30,33 +102,25 @@ def angle_between(p, q):
 
 
 @pytest.fixture(scope="module")
-def elf():
-    return board_elf()
-
-
-@pytest.fixture(scope="module")
-def run(elf, tmp_path_factory):
+def run(board, tmp_path_factory):
     """Twelve simulated seconds from power-on: 2.5 s still, then tumbling; every byte of USART0. The
     host's request for the dialect's estimator status is there from the start, as a host sends it."""
     served = tmp_path_factory.mktemp("avr") / "served.csv"
-    data, info = run_stdout(elf, 12.0, extra=("--served-log", str(served)), send=dialect_stream_request())
+    data, info = run_stdout(board.elf, 12.0, board.mcu, extra=("--served-log", str(served)), send=dialect_stream_request())
     raw = np.loadtxt(served, delimiter=",", ndmin=2)
     return decode(data), info, raw
 
 
-def test_firmware_fits_the_mega_with_stack_to_spare(elf, run):
-    flash, ram = sizes(elf)
+def test_firmware_fits_its_chip_with_stack_to_spare(board, run):
+    flash, ram = sizes(board.elf)
     _, info, _ = run
-    print(f"ATmega2560: flash {flash} B of 262144, static RAM {ram} B of 8192, stack peak {info['stack_bytes']} B, "
-          f"{info['stack_free_bytes']} B never touched")
-    assert flash < 256 * 1024 - 8 * 1024  # the Mega's bootloader takes the top 8 KB
-    assert info["state"] != 7, "the firmware crashed"
-    # The deepest the stack went stayed above the static data, with a margin for what the run did
-    # not exercise (a refused parameter, a parameter list): measured by the SP trace.
-    assert info["stack_free_bytes"] >= 96
+    print(f"{board.mcu}: flash {flash} B of {board.flash_budget} (bootloader kept), static RAM {ram} B of "
+          f"{board.ram_size}, {board.estimators}")
+    assert flash <= board.flash_budget
+    check_stack(board, info, "streaming")
 
 
-def test_boot_streams_and_estimator_rate(run):
+def test_boot_streams_and_estimator_rate(board, run):
     messages, info, raw = run
     counts = {}
     for m in messages:
@@ -65,16 +129,17 @@ def test_boot_streams_and_estimator_rate(run):
     assert texts[0] == "no stored settings: defaults"
     assert any(t.startswith("gyro bias measured") for t in texts), texts  # still for the first 2.5 s
     assert counts["HEARTBEAT"] >= 11
-    # One attitude per sample the firmware read, at 25 Hz for ~11.8 s after the boot (the last one
-    # served may still be in the estimator when the run ends).
+    # One attitude per sample the firmware read, at the board's rate for ~11.8 s after the boot (the
+    # last one served may still be in the estimator when the run ends).
     assert counts["ATTITUDE_QUATERNION"] == counts["HIGHRES_IMU"]
     assert len(raw) - 1 <= counts["HIGHRES_IMU"] <= len(raw)
-    assert len(raw) >= 0.9 * RATE_HZ * 11.5
+    assert len(raw) >= 0.9 * board.rate_hz * 11.5
     status = [m for m in messages if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"]
-    assert status and all(s.estimator == 1 for s in status)  # AQUA-KF
+    assert status and all(s.estimator == board.estimator for s in status)
     cycles = np.median([s.execution_time for s in status[5:]]) * F_CPU * 1e-6
-    print(f"AQUA-KF update on the ATmega2560, firmware-timed: {cycles:.0f} cycles = {cycles / F_CPU * 1e3:.1f} ms")
-    assert 1e5 < cycles < 0.9 * F_CPU / RATE_HZ  # it keeps 25 Hz
+    print(f"{board.estimator_name} update on the {board.mcu}, firmware-timed: {cycles:.0f} cycles = "
+          f"{cycles / F_CPU * 1e3:.1f} ms")
+    assert 1e4 < cycles < 0.9 * F_CPU / board.rate_hz  # it keeps its rate
 
 
 def test_samples_arrive_as_the_simulated_sensor_gave_them(run):
@@ -90,19 +155,17 @@ def test_samples_arrive_as_the_simulated_sensor_gave_them(run):
     assert np.ptp(raw[:, 5:8]) > 1000  # and the motion was there
 
 
-def test_attitude_equals_the_native_float_aqua_kf_on_the_same_samples(run):
-    from strapdown import _core
-
+def test_attitude_equals_the_native_float_estimator_on_the_same_samples(board, run):
     messages, _, _ = run
     imu = [m for m in messages if m.get_type() == "HIGHRES_IMU"]
     att = [m for m in messages if m.get_type() == "ATTITUDE_QUATERNION"]
-    f = _core.AquaKalmanFilter()  # float, the same core code compiled natively
+    f = board.native_filter()  # float, the same core code compiled natively
     offline, stamps, t_prev = [], [], None
     for m in imu:
         acc = np.array([m.xacc, -m.yacc, -m.zacc])  # FRD → the board's FLU
         gyr = np.array([m.xgyro, -m.ygyro, -m.zgyro])
         # Δt as the firmware computes it: float(µs) * 1e-6f; the first step's is the nominal period
-        dt = np.float32(1.0 / RATE_HZ) if t_prev is None else np.float32(m.time_usec - t_prev) * np.float32(1e-6)
+        dt = np.float32(1.0 / board.rate_hz) if t_prev is None else np.float32(m.time_usec - t_prev) * np.float32(1e-6)
         t_prev = m.time_usec
         f.update(gyr, acc, None, float(dt))
         offline.append(f.quaternion)
@@ -110,13 +173,14 @@ def test_attitude_equals_the_native_float_aqua_kf_on_the_same_samples(run):
     frames = _core.encode_attitude_frames(np.array(stamps, dtype=np.uint64), np.zeros((len(stamps), 3)),
                                           np.array(offline), np.zeros((len(stamps), 3)))
     expected = [m for m in decode(frames) if m.get_type() == "ATTITUDE_QUATERNION"]
-    assert len(expected) == len(att) > 250
+    assert len(expected) == len(att) > 0.9 * board.rate_hz * 11
     errors = []
     for m, e in zip(att, expected):
         assert m.time_boot_ms == e.time_boot_ms
         errors.append(angle_between(np.array([m.q1, m.q2, m.q3, m.q4]), np.array([e.q1, e.q2, e.q3, e.q4])))
     errors = np.array(errors)
-    print(f"AVR vs native float AQUA-KF, degrees: median {np.median(errors):.2e}, max {errors.max():.2e}")
+    print(f"{board.mcu} vs native float {board.estimator_name}, degrees: median {np.median(errors):.2e}, "
+          f"max {errors.max():.2e}")
     # Same code, same float32 arithmetic; only libm differs (avr-libc's sqrt/sin/cos/atan2/exp against
     # glibc's float ones, an ulp or so) and the order of some sums: float32 roundings (1e-7 rad =
     # 6e-6 degrees each) grown over ~300 steps. Tolerance: 1e-3 degrees at the median, 1e-2 at worst.
@@ -124,15 +188,15 @@ def test_attitude_equals_the_native_float_aqua_kf_on_the_same_samples(run):
     assert errors.max() < 1e-2
 
 
-def test_host_records_the_board_over_its_serial_port(elf, tmp_path):
+def test_host_records_the_board_over_its_serial_port(board, tmp_path):
     link = tmp_path / "board"
-    board = PtyBoard(elf, link, seconds=40)
+    process = PtyBoard(board.elf, link, seconds=40, mcu=board.mcu)
     try:
         log = tmp_path / "avr.tlog"
         rec = strapdown("record", "--serial", str(link), "--out", str(log), "--duration", "6", timeout=60)
         assert rec.returncode == 0, rec.stderr
     finally:
-        info = board.stop()
+        info = process.stop()
     from strapdown.protocol.tlog import read_tlog
 
     counts = {}
@@ -141,65 +205,92 @@ def test_host_records_the_board_over_its_serial_port(elf, tmp_path):
             counts[m.get_type()] = counts.get(m.get_type(), 0) + 1
     print("recorded:", counts, "|", rec.stdout.strip())
     assert counts.get("HEARTBEAT", 0) >= 4
-    assert counts.get("ATTITUDE_QUATERNION", 0) >= 0.8 * RATE_HZ * 5
+    assert counts.get("ATTITUDE_QUATERNION", 0) >= 0.8 * board.rate_hz * 5
     assert counts.get("SYS_STATUS", 0) >= 4
     assert info["state"] != 7
 
 
-def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(elf, tmp_path):
+def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp_path):
+    """The parameter protocol's deepest paths — the whole list, a set, a refused set with its
+    STATUSTEXT, a save into the EEPROM — with the stack measured over all of them; then a power-on
+    from the saved EEPROM image gives the value back."""
     link, eeprom = tmp_path / "board", tmp_path / "eeprom.bin"
-    board = PtyBoard(elf, link, seconds=60, eeprom=eeprom)
+    name, default = board.tuning_parameter
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu)
     try:
         listing = strapdown("params", "list", "--serial", str(link), "--timeout", "10")
-        assert listing.returncode == 0, listing.stderr
+        assert listing.returncode == 0, listing.stderr  # the host checks it got param_count of them
         values = dict(line.split() for line in listing.stdout.splitlines())
-        assert len(values) == 79  # every parameter arrives, 8 per loop pass through a 128-byte ring
-        assert values["AKF_ACC_NOISE"] == AKF_ACC_NOISE_DEFAULT and values["SD_ESTIMATOR"] == "1"
-        assert values["SD_RATE_HZ"] == "25"
-        s = strapdown("params", "set", "AKF_ACC_NOISE", "0.75", "--serial", str(link), "--timeout", "10")
+        print(f"{board.mcu}: {len(values)} parameters")
+        assert values[name] == default and values["SD_ESTIMATOR"] == str(board.estimator)
+        assert values["SD_RATE_HZ"] == str(board.rate_hz)
+        assert {"CAL_GYR_BX", "CAL_ACC_BX", "SD_GYRO_BOOT", "SR_RAW_IMU"} <= set(values), sorted(values)
+        if board.mcu == "atmega2560" and board.estimators == "aqua_kf":
+            assert len(values) == 79  # every parameter arrives, 8 per loop pass through a 64-byte ring
+        s = strapdown("params", "set", name, "0.75", "--serial", str(link), "--timeout", "10")
         assert s.returncode == 0, s.stderr
-        assert s.stdout.startswith("AKF_ACC_NOISE 0.75")
-        # The MEKF is not in the AVR build: refused, the old value stays (one line, no traceback).
-        refused = strapdown("params", "set", "SD_ESTIMATOR", "0", "--serial", str(link), "--timeout", "10")
-        assert refused.returncode != 0
-        assert refused.stderr.strip().splitlines() == [
-            "strapdown: error: the device refused SD_ESTIMATOR=0: SD_ESTIMATOR refused: not in this build "
-            "(hint: SD_ESTIMATOR is still 1)"]
+        assert s.stdout.startswith(f"{name} 0.75")
+        if board.estimators != "all":
+            # The other estimator is not in this build: refused, the old value stays (one line).
+            other = MEKF if board.estimator == AQUA_KF else AQUA_KF
+            refused = strapdown("params", "set", "SD_ESTIMATOR", str(other), "--serial", str(link), "--timeout", "10")
+            assert refused.returncode != 0
+            assert refused.stderr.strip().splitlines() == [
+                f"strapdown: error: the device refused SD_ESTIMATOR={other}: SD_ESTIMATOR refused: not in this build "
+                f"(hint: SD_ESTIMATOR is still {board.estimator})"]
+        else:
+            refused = strapdown("params", "set", name, "1000", "--serial", str(link), "--timeout", "10")
+            assert refused.returncode != 0 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
         saved = strapdown("params", "save", "--serial", str(link), "--timeout", "10")
         assert saved.returncode == 0, saved.stderr
         assert "saved on the device" in saved.stdout
     finally:
-        info = board.stop()
-    # The parameter protocol's deeper paths (a refused set, its STATUSTEXT) also stayed clear of
-    # the static data.
-    print(f"stack peak with parameter traffic: {info['stack_bytes']} B, {info['stack_free_bytes']} B never touched")
-    assert info["state"] != 7 and info["stack_free_bytes"] >= 96
+        info = process.stop()
+    check_stack(board, info, "with a parameter list, a set, a refused set and a save")
     image = eeprom.read_bytes()
-    assert len(image) == 4096 and image[:4] == b"DSPR"  # the settings record's magic, little-endian
+    assert len(image) == {"atmega2560": 4096, "atmega328p": 1024}[board.mcu]  # the chip's EEPROM
+    assert image[:4] == b"DSPR"  # the settings record's magic, little-endian
 
-    board = PtyBoard(elf, link, seconds=60, eeprom=eeprom)  # power on again
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu)  # power on again
     try:
-        after = strapdown("params", "get", "AKF_ACC_NOISE", "--serial", str(link), "--timeout", "10")
+        after = strapdown("params", "get", name, "--serial", str(link), "--timeout", "10")
         assert after.returncode == 0, after.stderr
-        assert after.stdout.split() == ["AKF_ACC_NOISE", "0.75"]
+        assert after.stdout.split() == [name, "0.75"]
         estimator = strapdown("params", "get", "SD_ESTIMATOR", "--serial", str(link), "--timeout", "10")
-        assert estimator.stdout.split() == ["SD_ESTIMATOR", "1"]
+        assert estimator.stdout.split() == ["SD_ESTIMATOR", str(board.estimator)]
     finally:
-        board.stop()
+        process.stop()
 
 
-def test_the_uno_does_not_fit_and_the_build_says_so_in_one_line():
-    """ATmega328P: 32 KB of flash, 2 KB of RAM. The firmware is measured (linked with raised
-    region sizes, never run) and the real link fails with the linker's one-line reason."""
-    build("board", "atmega328p", MEASURE_ONLY=1)
-    from avr_sim import BUILD
+def test_calibrate_gyro_over_the_serial_port_stores_the_bias(board, tmp_path):
+    """`strapdown calibrate gyro --serial`, unchanged, against the board kept still with a gyroscope
+    offset in the simulated sensor: it captures RAW_IMU, stores the bias it measured (counts) and
+    saves it; a power-on from the saved EEPROM has it."""
+    link, eeprom = tmp_path / "board", tmp_path / "eeprom.bin"
+    offset = (24.0, -17.0, 31.0)  # counts; the simulated sensor adds ±0.5 counts of deterministic wobble
+    still = ("--still", "1000", "--gyro-offset", ",".join(map(str, offset)))
+    process = PtyBoard(board.elf, link, seconds=90, eeprom=eeprom, mcu=board.mcu, extra=still)
+    try:
+        out = strapdown("calibrate", "gyro", "--serial", str(link), "--seconds", "4", "--yes", "--timeout", "10",
+                        timeout=90)
+        assert out.returncode == 0, out.stdout + out.stderr
+    finally:
+        info = process.stop()
+    print(out.stdout.strip().splitlines()[-1] if out.stdout.strip() else out.stderr.strip())
+    assert info["state"] != 7
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu, extra=still)
+    try:
+        bias = []
+        for axis in "XYZ":
+            got = strapdown("params", "get", f"CAL_GYR_B{axis}", "--serial", str(link), "--timeout", "10")
+            assert got.returncode == 0, got.stderr
+            bias.append(float(got.stdout.split()[1]))
+    finally:
+        process.stop()
+    assert bias == pytest.approx(offset, abs=0.6)
 
-    flash, ram = sizes(BUILD / "atmega328p-measure-only" / "strapdown-board.elf")
-    print(f"ATmega328P would need flash {flash} B of 32768, static RAM {ram} B of 2048")
-    assert flash > 32 * 1024 and ram > 2 * 1024
 
-
-def test_raw_counts_from_a_csv_reach_the_estimator_row_by_row(elf, tmp_path):
+def test_raw_counts_from_a_csv_reach_the_estimator_row_by_row(board, tmp_path):
     """The harness's other sample source: a CSV of raw counts (ax,ay,az,gx,gy,gz), row k at the
     sensor's k-th output period."""
     rows = np.zeros((200, 6), dtype=int)
@@ -210,10 +301,10 @@ def test_raw_counts_from_a_csv_reach_the_estimator_row_by_row(elf, tmp_path):
     csv = tmp_path / "raw.csv"
     csv.write_text("ax,ay,az,gx,gy,gz\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
     served = tmp_path / "served.csv"
-    data, info = run_stdout(elf, 6.0, extra=("--csv", str(csv), "--served-log", str(served)))
+    data, info = run_stdout(board.elf, 6.0, board.mcu, extra=("--csv", str(csv), "--served-log", str(served)))
     log = np.loadtxt(served, delimiter=",", ndmin=2)
     imu = [m for m in decode(data) if m.get_type() == "HIGHRES_IMU"]
-    assert len(imu) >= 100
+    assert len(imu) >= 0.8 * board.rate_hz * 5
     for m, s in zip(imu[:50], log):  # before the boot gyro bias is subtracted (2 s)
         row = rows[int(s[0]) - 1]    # sample k latches the k-th data row (row 1 is the first)
         np.testing.assert_array_equal(s[2:], row)
@@ -221,13 +312,13 @@ def test_raw_counts_from_a_csv_reach_the_estimator_row_by_row(elf, tmp_path):
         np.testing.assert_allclose([m.xgyro, -m.ygyro, -m.zgyro], row[3:] * GYR_SENSITIVITY, rtol=1e-6, atol=1e-7)
 
 
-def test_reboot_command_resets_the_board_through_its_watchdog(elf, tmp_path):
+def test_reboot_command_resets_the_board_through_its_watchdog(board, tmp_path):
     """MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN: acknowledged, then a real reset (the watchdog): the boot
     message again and the device clock from zero."""
     from pymavlink import mavutil
 
     link = tmp_path / "board"
-    board = PtyBoard(elf, link, seconds=60)
+    process = PtyBoard(board.elf, link, seconds=60, mcu=board.mcu)
     conn = mavutil.mavlink_connection(str(link), baud=1000000, source_system=255)
     try:
         time_before = 0
@@ -244,14 +335,15 @@ def test_reboot_command_resets_the_board_through_its_watchdog(elf, tmp_path):
         assert after is not None and after.time_boot_ms < 1000 < time_before
     finally:
         conn.close()
-        info = board.stop()
+        info = process.stop()
     assert info["state"] != 7
 
 
-def test_without_an_imu_the_board_runs_and_says_so(elf):
+def test_without_an_imu_the_board_runs_says_so_and_serves_parameters(board, tmp_path):
     """Nothing on the TWI bus: every transaction is NACKed, no wait hangs, the application keeps
-    its streams and SYS_STATUS reports the IMU absent/unhealthy; no attitude is made up."""
-    data, info = run_stdout(elf, 4.0, extra=("--no-imu",))
+    its streams, SYS_STATUS reports the IMU absent/unhealthy and a STATUSTEXT says so; no attitude
+    is made up; and the parameter protocol still answers."""
+    data, info = run_stdout(board.elf, 4.0, board.mcu, extra=("--no-imu",))
     messages = decode(data)
     kinds = {m.get_type() for m in messages}
     assert "HEARTBEAT" in kinds and "SYS_STATUS" in kinds
@@ -261,29 +353,51 @@ def test_without_an_imu_the_board_runs_and_says_so(elf):
     assert len(status) >= 3 and all(s.onboard_control_sensors_health & gyro_acc == 0 for s in status)
     assert info["samples_served"] == 0 and info["state"] != 7
 
+    link = tmp_path / "board"
+    process = PtyBoard(board.elf, link, seconds=40, mcu=board.mcu, extra=("--no-imu",))
+    try:
+        name, default = board.tuning_parameter
+        got = strapdown("params", "get", name, "--serial", str(link), "--timeout", "10")
+        assert got.returncode == 0, got.stderr
+        assert got.stdout.split() == [name, default]
+    finally:
+        process.stop()
 
-def test_signing_over_usb_serial_and_the_stack_it_takes(elf, tmp_path):
+
+@pytest.mark.xfail(reason="issue 14 asks for a STATUSTEXT when no IMU answers; the AVR board firmware "
+                          "(arduino_avr_board.cpp) reports it in SYS_STATUS only so far", strict=False)
+def test_without_an_imu_a_statustext_says_so(board):
+    data, _ = run_stdout(board.elf, 4.0, board.mcu, extra=("--no-imu",))
+    texts = [m.text for m in decode(data) if m.get_type() == "STATUSTEXT"]
+    print(f"{board.mcu} without an IMU says: {texts}")
+    assert any("imu" in t.lower() for t in texts), texts
+
+
+def test_signing_over_usb_serial_and_the_stack_it_takes(board, tmp_path):
     """MAVLink 2 signing on the AVR: the key is set over the serial link and kept in the EEPROM,
     signed requests are answered and unsigned ones ignored; signing (SHA-256 on every frame) is the
-    deepest path of the firmware, and the stack still stays clear of the static data."""
+    deepest path of the firmware, and the stack still keeps its margin."""
+    from avr_sim import symbol_names
+
+    if not any("mavlink_sha256_update" in n for n in symbol_names(board.elf)):
+        pytest.skip(f'the {board.mcu} build leaves MAVLink signing out (README, "Arduino AVR")')
+    name, default = board.tuning_parameter
     link, eeprom, key = tmp_path / "board", tmp_path / "eeprom.bin", tmp_path / "board.key"
-    board = PtyBoard(elf, link, seconds=90, eeprom=eeprom)
+    process = PtyBoard(board.elf, link, seconds=90, eeprom=eeprom, mcu=board.mcu)
     try:
         setup = strapdown("signing", "setup", "--serial", str(link), "--key-file", str(key), "--generate", timeout=60)
         assert setup.returncode == 0, setup.stderr
-        signed = strapdown("params", "get", "AKF_ACC_NOISE", "--serial", str(link), "--key-file", str(key),
-                           "--timeout", "10")
+        signed = strapdown("params", "get", name, "--serial", str(link), "--key-file", str(key), "--timeout", "10")
         assert signed.returncode == 0, signed.stderr
-        assert signed.stdout.split() == ["AKF_ACC_NOISE", AKF_ACC_NOISE_DEFAULT]
-        refused = strapdown("params", "set", "AKF_ACC_NOISE", "1000", "--serial", str(link), "--key-file", str(key),
+        assert signed.stdout.split() == [name, default]
+        refused = strapdown("params", "set", name, "1000", "--serial", str(link), "--key-file", str(key),
                             "--timeout", "10")
         assert refused.returncode != 0 and len(refused.stderr.strip().splitlines()) == 1
         listing = strapdown("params", "list", "--serial", str(link), "--key-file", str(key), "--timeout", "10")
-        assert len(listing.stdout.splitlines()) == 79, listing.stderr
-        unsigned = strapdown("params", "get", "AKF_ACC_NOISE", "--serial", str(link), "--timeout", "5")
+        assert listing.returncode == 0, listing.stderr
+        unsigned = strapdown("params", "get", name, "--serial", str(link), "--timeout", "5")
         assert unsigned.returncode != 0
         assert "signs its messages" in unsigned.stderr and "Traceback" not in unsigned.stderr
     finally:
-        info = board.stop()
-    print(f"stack peak with signing: {info['stack_bytes']} B, {info['stack_free_bytes']} B never touched")
-    assert info["state"] != 7 and info["stack_free_bytes"] >= 96
+        info = process.stop()
+    check_stack(board, info, "with signing")

@@ -38,9 +38,34 @@ def build(target="board", mcu=MCU, **variables):
     assert result.returncode == 0, result.stdout + result.stderr
 
 
+def makefile_value(variable, mcu=MCU, **variables):
+    """A variable of firmware/platform/avr/Makefile for that chip (its per-MCU block): the one
+    statement of each build fact, which the tests read instead of repeating it."""
+    result = subprocess.run(["make", "-s", "--no-print-directory", "-f", "firmware/platform/avr/Makefile",
+                             f"print-{variable}", f"MCU={mcu}", f"PYTHON={sys.executable}",
+                             *(f"{k}={v}" for k, v in variables.items())],
+                            cwd=REPO, capture_output=True, text=True, check=True)
+    return result.stdout.strip()
+
+
+# The chips the board tests run on, each with its board firmware's own budgets and settings
+# (Makefile); a chip the application does not fit yet is skipped with the build's one-line reason.
+BOARD_MCUS = ("atmega2560", "atmega328p")
+_over_budget = {}
+
+
 def board_elf(mcu=MCU):
-    build("board", mcu)
+    """The board firmware of `mcu`, built (incrementally) with the harness; skips, saying why,
+    when it is over that chip's budgets (`make ... board-if-fits` prints the same line)."""
+    if mcu in _over_budget:
+        pytest.skip(_over_budget[mcu])
+    build("board-if-fits", mcu)
     build("sim", mcu)
+    reason = BUILD / mcu / "over-budget.txt"
+    if reason.exists():
+        _over_budget[mcu] = (f"{mcu}: the board firmware does not fit yet: {reason.read_text().strip()} "
+                             f"(make -f firmware/platform/avr/Makefile MCU={mcu} says so; nothing to run)")
+        pytest.skip(_over_budget[mcu])
     return BUILD / mcu / "strapdown-board.elf"
 
 
@@ -51,6 +76,12 @@ def symbol(elf, name):
         if len(fields) == 3 and fields[2] == name:
             return int(fields[0], 16) & 0xFFFF  # data addresses carry simavr's 0x800000 offset
     raise AssertionError(f"{name} not in {elf}")
+
+
+def symbol_names(elf):
+    """Every symbol the ELF defines (avr-nm)."""
+    out = subprocess.run(["avr-nm", str(elf)], capture_output=True, text=True, check=True).stdout
+    return {line.split()[2] for line in out.splitlines() if len(line.split()) == 3}
 
 
 def sizes(elf):
@@ -96,8 +127,8 @@ def summary(stderr_text):
 class PtyBoard:
     """The simulated board behind a pseudo-terminal, in real time, for the host's commands."""
 
-    def __init__(self, elf, link, seconds=120.0, eeprom=None, mcu=MCU):
-        extra = ["--pty", str(link)] + (["--eeprom", str(eeprom)] if eeprom else [])
+    def __init__(self, elf, link, seconds=120.0, eeprom=None, mcu=MCU, extra=()):
+        extra = ["--pty", str(link)] + (["--eeprom", str(eeprom)] if eeprom else []) + list(extra)
         self.link = Path(link)
         self.process = subprocess.Popen(["timeout", str(int(seconds) + 30), *sim_args(elf, mcu, seconds, extra)],
                                         stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)

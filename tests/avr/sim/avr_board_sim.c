@@ -73,6 +73,7 @@ typedef struct {
     int16_t csv_row[6];
     int64_t csv_index;
     double still_seconds;
+    double gyro_offset[3];   /* counts added to the profile's gyroscope (a bias to calibrate away) */
     double q[4];             /* motion profile: attitude q_EB (w x y z), integrated per sample */
     double profile_time;
     int64_t samples_served;
@@ -166,7 +167,7 @@ static void mpu_latch(mpu6050_t *m, int64_t index) {
         const double wobble = sin(0.37 * (double)index) * 0.5;
         for (int i = 0; i < 3; ++i) {
             raw[i] = saturate(f[i] / g * acc_lsb + wobble);
-            raw[3 + i] = saturate(w[i] * gl + wobble);
+            raw[3 + i] = saturate(w[i] * gl + wobble + m->gyro_offset[i]);
         }
     }
     for (int i = 0; i < 3; ++i) {
@@ -399,7 +400,7 @@ static void usage(const char *message) {
             "avr-board-sim: %s\n"
             "usage: avr-board-sim --firmware ELF [--mcu atmega2560|atmega1284p|atmega328p] [--seconds S] [--fast]\n"
             "       [--pty LINK | --stdout] [--eeprom FILE] [--csv RAW.csv] [--still S] [--served-log FILE]\n"
-            "       [--stack-from ADDR] [--marker-skip N] [--no-imu]\n",
+            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ]\n",
             message);
     exit(2);
 }
@@ -410,6 +411,7 @@ int main(int argc, char **argv) {
     int fast = 0, to_stdout = 0, no_imu = 0;
     unsigned long stack_from = 0;
     unsigned long marker_skip = 0;
+    double gyro_offset[3] = {0, 0, 0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const int more = i + 1 < argc;
@@ -426,6 +428,10 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--stack-from")) stack_from = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--marker-skip")) marker_skip = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--still")) still = atof(argv[++i]);
+        else if (!strcmp(a, "--gyro-offset")) {
+            if (sscanf(argv[++i], "%lf,%lf,%lf", &gyro_offset[0], &gyro_offset[1], &gyro_offset[2]) != 3)
+                usage("--gyro-offset wants three counts, GX,GY,GZ");
+        }
         else if (!strcmp(a, "--seconds")) {
             seconds = atof(argv[++i]);
             if (!(seconds > 0 && seconds <= 3600)) usage("--seconds wants 0 < S <= 3600 (every run is bounded)");
@@ -465,6 +471,7 @@ int main(int argc, char **argv) {
     m.address = no_imu ? 0xFF : 0x68;  /* 0xFF: no 7-bit address matches */
     m.served_index = -1;
     m.still_seconds = still;
+    memcpy(m.gyro_offset, gyro_offset, sizeof gyro_offset);
     m.q[0] = 1;
     mpu_reset(&m);
     if (csv && !(m.csv = fopen(csv, "r"))) die("cannot open the --csv file");
