@@ -36,6 +36,9 @@ class Environment:
     platform: str
     description: str
     monitor_speed: Optional[int]
+    # What to do once it runs (platformio.ini's custom_after_flash: wiring, the commands, what the
+    # board leaves out), one instruction a line; `strapdown flash` prints it after the check.
+    after_flash: str = ""
 
 
 @dataclass
@@ -83,7 +86,8 @@ def environments(path: Optional[Path] = None) -> List[Environment]:
             continue
         speed = option(section, "monitor_speed")
         found.append(Environment(section[4:], option(section, "board") or "?", option(section, "platform") or "?",
-                                 option(section, "custom_description") or "", int(speed) if speed else None))
+                                 option(section, "custom_description") or "", int(speed) if speed else None,
+                                 option(section, "custom_after_flash") or ""))
     return found
 
 

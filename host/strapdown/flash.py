@@ -131,4 +131,8 @@ def flash(board: str, port: Optional[str], say: Callable[[str], None], timeout: 
         say(f"building and uploading {env.name} ({env.board}) to {port}: {' '.join(command)}")
         run_platformio(command, lambda line: say(f"  {line}"))
     say(f"waiting for the board on {port}…")
-    return confirm_running(port, env.monitor_speed or 921600, timeout, say)
+    about = confirm_running(port, env.monitor_speed or 921600, timeout, say)
+    for line in env.after_flash.splitlines():
+        if line.strip():
+            say(line.strip().replace("PORT", port))
+    return about

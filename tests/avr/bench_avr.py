@@ -1,53 +1,109 @@
-"""AVR benchmark: one JSON line per firmware build (MCU × estimator) on stdout.
+"""AVR benchmark: one JSON line per chip and estimator on stdout (issue 14), every figure measured on
+that chip's own ELF in simavr:
 
-For each build: flash and static RAM (avr-size: flash = .text + .data, RAM = .data + .bss), the
-cycles of one estimator update measured two ways on simavr — by the firmware itself (Timer1 counts
-CPU cycles, firmware/main/arduino_avr_bench.cpp) and by the simulator's own cycle counter between
-the edges of the marker pin the firmware raises around the update —, and for the board firmware
-the cycles the running application reports (STRAPDOWN_ESTIMATOR_STATUS execution time), its stack
-peak (SP trace), the update rate the estimator alone allows at 16 MHz (max_update_rate_hz) and
-the rate the whole application keeps (app_max_rate_hz: samples published per second with the
-sensor at 100 Hz).
+    {"mcu": "atmega328p"|"atmega2560", "estimator": ..., "cycles_per_update": N, "flash_bytes": F,
+     "ram_bytes": R, "stack_peak_bytes": S, "max_update_rate_hz": H, "what": ..., "value": N,
+     "unit": ..., "peer": ...}
 
-The ATmega328P (Uno, Nano) holds neither the board firmware nor the estimator alone: its figures
-are those of a link with raised region sizes (never run); its cycles are the ATmega1284P's, the
-same AVR core with a 2-byte program counter and the same instruction timings (datasheets,
-"Instruction Set Summary"), running the same code.
+- cycles_per_update: one estimator update (6D, as with an MPU-6050) in the estimator benchmark
+  program built for that chip (firmware/main/arduino_avr_bench.cpp: the firmware's Timer1 counts
+  the CPU cycles; simavr's own cycle count between the edges of the marker pin the program raises
+  around each update is cycles_per_update_simulator). When that program does not fit the chip, the
+  board firmware's own timing of the update it runs (STRAPDOWN_ESTIMATOR_STATUS execution time).
+- flash_bytes, ram_bytes: the chip's board firmware (avr-size: flash = .text + .data, static RAM =
+  .data + .bss), the build that carries the estimator (the chip's default, else ESTIMATORS=all).
+- stack_peak_bytes: the deepest the stack went (SP traced instruction by instruction) in that board
+  firmware while the host listed the parameters, had a set refused and saved (`strapdown params`).
+- max_update_rate_hz: 16 MHz / cycles_per_update, the estimator alone.
+- app_max_rate_hz (the chip's default estimator): the rate the whole application keeps, the
+  attitudes it publishes per second with the sensor at 100 Hz.
+
+A build over its chip's budgets is not run: its line says why (`board_firmware`), with the sizes of
+the measured link and null for what could not be measured.
 
 usage: python tests/avr/bench_avr.py        (from the repository root; `make bench-avr`)
 """
 
 import json
+import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
 
-from avr_sim import BUILD, F_CPU, board_elf, build, decode, dialect_stream_request, missing_tools, run_stdout, sizes  # noqa: E402
+from avr_sim import (BUILD, F_CPU, REPO, PtyBoard, build, decode, dialect_stream_request, makefile_value,  # noqa: E402
+                     missing_tools, run_stdout, sizes, strapdown)
+
+CHIPS = ("atmega2560", "atmega328p")
+ESTIMATORS = ("aqua-kf", "mekf")
+CARRIES = {"aqua_kf": ("aqua-kf",), "mekf": ("mekf",), "all": ("aqua-kf", "mekf")}
+DEFAULT = {"aqua_kf": "aqua-kf", "mekf": "mekf", "all": "mekf"}  # SD_ESTIMATOR's default: the MEKF when carried
+BUDGET_CYCLES = 100_000  # per update, so that 100 Hz leaves room for the I²C read and MAVLink (issue 14)
 
 
-def bench(mcu, estimator):
+def make(target, mcu, **variables):
+    """Builds; returns None, or the one-line reason the build is over its chip's budgets."""
+    out = variables.get("OUT", f"build/avr/{mcu}")
+    args = ["make", "-s", "-f", "firmware/platform/avr/Makefile", f"MCU={mcu}", f"PYTHON={sys.executable}", "-j2", target]
+    result = subprocess.run(args + [f"{k}={v}" for k, v in variables.items()], cwd=REPO, capture_output=True, text=True)
+    reason = REPO / out / "over-budget.txt"
+    if result.returncode != 0 and target == "board" and reason.exists():
+        return reason.read_text().strip()
+    if result.returncode != 0:
+        lines = [l for l in (result.stdout + result.stderr).splitlines() if "overflowed" in l or "error" in l.lower()]
+        return "; ".join(lines[:2]) or "the build failed"
+    return None
+
+
+def estimator_bench(mcu, estimator):
     elf = BUILD / mcu / f"strapdown-bench-{estimator}.elf"
     out, info = run_stdout(elf, 30.0, mcu, extra=("--marker-skip", "5"))
-    line = json.loads(out.decode().strip().splitlines()[-1])
-    return line, info
+    return json.loads(out.decode().strip().splitlines()[-1]), info
 
 
 def in_app_cycles(elf, mcu):
     data, info = run_stdout(elf, 8.0, mcu, send=dialect_stream_request())
     status = [m for m in decode(data) if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"][5:]
     times = sorted(s.execution_time for s in status)
-    return round(times[len(times) // 2] * F_CPU * 1e-6), info
+    return (round(times[len(times) // 2] * F_CPU * 1e-6) if times else None), info
+
+
+def deepest_stack(elf, mcu, carried):
+    """The stack peak over the parameter protocol's deepest paths: the whole list, a refused set
+    (its STATUSTEXT: the estimator the build leaves out, or a value out of range), a save."""
+    refused = {"aqua_kf": ("SD_ESTIMATOR", "0"), "mekf": ("SD_ESTIMATOR", "1"), "all": ("AKF_ACC_NOISE", "1000")}[carried]
+    with tempfile.TemporaryDirectory() as tmp:
+        link = Path(tmp) / "board"
+        board = PtyBoard(elf, link, seconds=60, eeprom=Path(tmp) / "eeprom.bin", mcu=mcu)
+        try:
+            strapdown("params", "list", "--serial", str(link), "--timeout", "10")
+            strapdown("params", "set", *refused, "--serial", str(link), "--timeout", "10")
+            strapdown("params", "save", "--serial", str(link), "--timeout", "10")
+        finally:
+            info = board.stop()
+    return info
 
 
 def app_max_rate(mcu):
     """The rate the whole application keeps: the board firmware with the sensor at 100 Hz, far
     above what the estimator allows, counting the attitudes it publishes per second."""
     out = f"build/avr/{mcu}-rate100"
-    build("board", mcu, DEFS="-DSTRAPDOWN_AVR_RATE_HZ=100", OUT=out)
-    data, _ = run_stdout(BUILD.parent.parent / out / "strapdown-board.elf", 11.0, mcu)
+    if make("board", mcu, RATE_HZ=100, OUT=out):
+        return None
+    data, _ = run_stdout(REPO / out / "strapdown-board.elf", 11.0, mcu)
     stamps = [m.time_boot_ms for m in decode(data) if m.get_type() == "ATTITUDE_QUATERNION" and m.time_boot_ms > 1000]
-    return round((len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-3), 1)
+    return round((len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-3), 1) if len(stamps) > 1 else None
+
+
+def board_build(mcu, estimator):
+    """The chip's board firmware that carries `estimator`: (elf, over-budget reason or None,
+    ESTIMATORS of that build)."""
+    chosen = makefile_value("ESTIMATORS", mcu)
+    if estimator in CARRIES[chosen]:
+        return BUILD / mcu / "strapdown-board.elf", make("board", mcu), chosen
+    out = f"build/avr/{mcu}-all"
+    return REPO / out / "strapdown-board.elf", make("board", mcu, ESTIMATORS="all", OUT=out), "all"
 
 
 def main():
@@ -55,41 +111,49 @@ def main():
     if missing:
         print(f"bench-avr: AVR tools missing: {', '.join(missing)} (make test-avr installs them)", file=sys.stderr)
         return 1
-    lines = []
-    for mcu, estimators in (("atmega2560", ("aqua-kf",)), ("atmega1284p", ("aqua-kf", "mekf"))):
-        build("bench", mcu)
-        elf = board_elf(mcu)
-        flash, ram = sizes(elf)
-        app_cycles, app_info = in_app_cycles(elf, mcu)
-        for estimator in estimators:
-            line, info = bench(mcu, estimator)
-            bench_flash, bench_ram = sizes(BUILD / mcu / f"strapdown-bench-{estimator}.elf")
-            record = {"mcu": mcu, "estimator": estimator, "cycles_per_update": line["cycles_per_update"],
-                      "flash_bytes": flash, "ram_bytes": ram,
-                      "cycles_per_update_simulator": round(info["marker_mean_cycles"]),
-                      "cycles_min": line["cycles_min"], "cycles_max": line["cycles_max"],
-                      "max_update_rate_hz": round(F_CPU / line["cycles_per_update"], 1),
-                      "filter_object_bytes": line["filter_bytes"],
-                      "estimator_only_flash_bytes": bench_flash, "estimator_only_ram_bytes": bench_ram,
-                      "board_firmware": "fits"}
-            if estimator == "aqua-kf":  # the board's default estimator, timed inside the running application
-                record["cycles_per_update_in_app"] = app_cycles
+    build("sim")
+    for mcu in CHIPS:
+        bench_reason = make("bench", mcu)
+        measured = {}  # per board ELF: (in-app cycles, stack info), measured once
+        for estimator in ESTIMATORS:
+            elf, reason, carried = board_build(mcu, estimator)
+            record = {"mcu": mcu, "estimator": estimator}
+            if reason:
+                unchecked = elf.with_name("strapdown-board.unchecked.elf")
+                flash, ram = sizes(unchecked) if unchecked.exists() else (None, None)
+                record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=None,
+                              board_firmware=f"does not fit ({carried}): {reason}")
+            else:
+                flash, ram = sizes(elf)
+                if elf not in measured:
+                    measured[elf] = (in_app_cycles(elf, mcu)[0], deepest_stack(elf, mcu, carried))
+                app_cycles, stack = measured[elf]
+                record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=stack["stack_bytes"],
+                              stack_never_used_bytes=stack["stack_free_bytes"], board_firmware=f"fits ({carried})",
+                              ram_with_stack_and_margin_bytes=ram + stack["stack_bytes"] + 64,
+                              ram_size_bytes=int(makefile_value("RAM_SIZE", mcu)))
+                if estimator == DEFAULT[carried]:
+                    record["cycles_per_update_in_app"] = app_cycles
+            cycles = None
+            if not bench_reason:
+                line, info = estimator_bench(mcu, estimator)
+                cycles = line["cycles_per_update"]
+                record.update(cycles_per_update_simulator=round(info["marker_mean_cycles"]), cycles_min=line["cycles_min"],
+                              cycles_max=line["cycles_max"], filter_object_bytes=line["filter_bytes"],
+                              cycles_measured_by="the estimator benchmark program on this chip (Timer1)")
+            elif record.get("cycles_per_update_in_app"):
+                cycles = record["cycles_per_update_in_app"]
+                record["cycles_measured_by"] = (f"the board firmware on this chip (STRAPDOWN_ESTIMATOR_STATUS); the "
+                                                f"benchmark program does not fit: {bench_reason}")
+            else:
+                record["cycles_measured_by"] = f"not measured: the benchmark program does not fit: {bench_reason}"
+            if estimator == DEFAULT[carried] and not reason and carried == makefile_value("ESTIMATORS", mcu):
                 record["app_max_rate_hz"] = app_max_rate(mcu)
-                record["stack_peak_bytes"] = app_info["stack_bytes"]
-                record["stack_never_used_bytes"] = app_info["stack_free_bytes"]
-            lines.append(record)
-    # The Uno/Nano: measured link only.
-    build("board", "atmega328p", MEASURE_ONLY=1)
-    build("bench", "atmega328p", MEASURE_ONLY=1)
-    flash, ram = sizes(BUILD / "atmega328p-measure-only" / "strapdown-board.elf")
-    bench_flash, bench_ram = sizes(BUILD / "atmega328p-measure-only" / "strapdown-bench-aqua-kf.elf")
-    twin = next(l for l in lines if l["mcu"] == "atmega1284p" and l["estimator"] == "aqua-kf")
-    lines.append({"mcu": "atmega328p", "estimator": "aqua-kf", "cycles_per_update": twin["cycles_per_update"],
-                  "flash_bytes": flash, "ram_bytes": ram, "cycles_measured_on": "atmega1284p (same core timings)",
-                  "max_update_rate_hz": twin["max_update_rate_hz"], "estimator_only_flash_bytes": bench_flash,
-                  "estimator_only_ram_bytes": bench_ram, "board_firmware": "does not fit (32768 B flash, 2048 B RAM)"})
-    for record in lines:
-        print(json.dumps(record))
+            record.update(cycles_per_update=cycles, max_update_rate_hz=round(F_CPU / cycles, 1) if cycles else None,
+                          meets_budget=cycles is not None and cycles <= BUDGET_CYCLES)
+            record.update(what=f"{estimator} update on the {mcu} (16 MHz)", value=cycles,
+                          unit="CPU cycles per 6D update, simavr", peer=f"budget {BUDGET_CYCLES} cycles (issue 14)")
+            print(json.dumps(record), flush=True)
     return 0
 
 

@@ -85,7 +85,11 @@ OUT      := build/avr/$(MCU)-measure-only
 endif
 $(OUT)/obj/firmware/core/%.o: OPT :=
 
-PORTABLE := $(wildcard firmware/core/*.cpp) firmware/drivers/mpu6050.cpp $(wildcard firmware/app/*.cpp) \
+# The I²C IMU drivers a board may choose between (arduino_avr_board.cpp): the MPU-6050 (6D), and the
+# MPU-9250 as the MPU-6050's registers plus its AK8963 magnetometer (9D). What the board does not
+# use costs nothing: --gc-sections drops it.
+DRIVERS  := firmware/drivers/mpu6050.cpp firmware/drivers/ak8963.cpp firmware/drivers/invensense_model.cpp
+PORTABLE := $(wildcard firmware/core/*.cpp) $(DRIVERS) $(wildcard firmware/app/*.cpp) \
             $(wildcard firmware/protocol/*.cpp)
 PLATFORM := $(wildcard firmware/platform/avr/*.cpp)
 BOARD_SRC := $(PORTABLE) $(PLATFORM) firmware/main/arduino_avr_board.cpp
@@ -109,7 +113,9 @@ $(SIM): tests/avr/sim/avr_board_sim.c
 	@mkdir -p $(dir $@)
 	cc -O2 -Wall -Wextra -Werror $$(pkg-config --cflags simavr) $< -o $@ $$(pkg-config --libs simavr) -lelf -lm
 board: $(OUT)/strapdown-board.elf
-bench: $(OUT)/strapdown-bench-aqua-kf.elf $(if $(filter all,$(ESTIMATORS)),$(OUT)/strapdown-bench-mekf.elf)
+# The estimator benchmark programs (each estimator alone, whatever the board build carries: the
+# bench reports every estimator on every chip).
+bench: $(OUT)/strapdown-bench-aqua-kf.elf $(OUT)/strapdown-bench-mekf.elf
 
 $(MAVLINK_H):
 	@test -n "$(findstring include,$(EIGEN))" && test -d "$(EIGEN)" || { echo "avr: Eigen not found through $(PYTHON) -m cmeel (hint: make setup)"; exit 1; }
