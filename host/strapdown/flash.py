@@ -134,5 +134,5 @@ def flash(board: str, port: Optional[str], say: Callable[[str], None], timeout: 
     about = confirm_running(port, env.monitor_speed or 921600, timeout, say)
     for line in env.after_flash.splitlines():
         if line.strip():
-            say(line.strip().replace("PORT", port))
+            say(line.strip().replace("{port}", port))
     return about

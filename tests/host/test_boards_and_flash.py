@@ -122,3 +122,26 @@ def test_flash_uploads_then_waits_for_the_heartbeat_and_names_what_runs(tmp_path
     finally:
         os.close(leader)
         os.close(follower)
+
+
+@pytest.mark.parametrize("env", ["uno", "nanoatmega328"])
+def test_after_flashing_an_uno_or_nano_it_says_what_to_wire_run_and_what_is_left_out(tmp_path, env):
+    """The post-flash message (platformio.ini's custom_after_flash, README "Arduino AVR"), printed
+    once the board answers, with the port it was flashed on in the commands."""
+    tty = tmp_path / "board"
+    board = subprocess.Popen([str(BOARD), "--pty-link", str(tty), "--duration", "30"], stderr=subprocess.DEVNULL)
+    try:
+        assert wait_until(tty.exists, 10)
+        run = strapdown("flash", "--board", env, "--port", str(tty), "--check-only")
+    finally:
+        board.terminate()
+        board.wait(timeout=5)
+    assert run.returncode == 0, run.stderr
+    lines = run.stderr.splitlines()
+    after = lines[next(i for i, line in enumerate(lines) if line.startswith("running: ")) + 1:]
+    text = "\n".join(after)
+    assert "SDA to A4, SCL to A5" in text and "AD0 to GND" in text and "0x68" in text
+    assert "VCC to 5V" in text and "3.3V" in text
+    assert f"strapdown gui --serial {tty}:1000000" in text
+    assert "leaves out" in text and "signing" in text and "AQUA-KF" in text
+    assert "{port}" not in text
