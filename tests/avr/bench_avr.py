@@ -51,8 +51,9 @@ def make(target, mcu, **variables):
     if result.returncode != 0 and target == "board" and reason.exists():
         return reason.read_text().strip()
     if result.returncode != 0:
-        lines = [l for l in (result.stdout + result.stderr).splitlines() if "overflowed" in l or "error" in l.lower()]
-        return "; ".join(lines[:2]) or "the build failed"
+        # the linker's overflow lines, without its path: "region `text' overflowed by N bytes"
+        lines = [l.split(": ", 1)[-1] for l in (result.stdout + result.stderr).splitlines() if "overflowed" in l]
+        return "; ".join(lines) or "the build failed: " + (result.stdout + result.stderr).strip()[-300:]
     return None
 
 
@@ -113,7 +114,6 @@ def main():
         return 1
     build("sim")
     for mcu in CHIPS:
-        bench_reason = make("bench", mcu)
         measured = {}  # per board ELF: (in-app cycles, stack info), measured once
         for estimator in ESTIMATORS:
             elf, reason, carried = board_build(mcu, estimator)
@@ -135,8 +135,10 @@ def main():
                 if estimator == DEFAULT[carried]:
                     record["cycles_per_update_in_app"] = app_cycles
             cycles = None
+            bench_reason = make(f"build/avr/{mcu}/strapdown-bench-{estimator}.elf", mcu)
             if not bench_reason:
                 line, info = estimator_bench(mcu, estimator)
+                assert info["stack_free_bytes"] >= 0, f"the {mcu} benchmark program's stack ran into its static data"
                 cycles = line["cycles_per_update"]
                 record.update(cycles_per_update_simulator=round(info["marker_mean_cycles"]), cycles_min=line["cycles_min"],
                               cycles_max=line["cycles_max"], filter_object_bytes=line["filter_bytes"],
@@ -153,7 +155,9 @@ def main():
                           meets_budget=cycles is not None and cycles <= BUDGET_CYCLES)
             record.update(what=f"{estimator} update on the {mcu} (16 MHz)", value=cycles,
                           unit="CPU cycles per 6D update, simavr", peer=f"budget {BUDGET_CYCLES} cycles (issue 14)")
-            print(json.dumps(record), flush=True)
+            first = ("mcu", "estimator", "cycles_per_update", "flash_bytes", "ram_bytes", "stack_peak_bytes",
+                     "max_update_rate_hz", "what", "value", "unit", "peer")  # the issue's line, then the rest
+            print(json.dumps({**{k: record[k] for k in first}, **record}), flush=True)
     return 0
 
 
