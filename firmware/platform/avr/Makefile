@@ -58,6 +58,12 @@ STACK_RESERVE ?= 1789
 endif
 BOARD_DEFS := $(RINGS) -DSTRAPDOWN_AVR_RATE_HZ=$(RATE_HZ)
 
+# Message signing (firmware/app/signing/<choice>): not on the ATmega328P, whose flash and RAM do
+# not hold its SHA-256 beside the application (its one link is USB serial).
+SIGNING ?= $(if $(filter atmega328p,$(MCU)),none,mavlink)
+# Without it, MAVLink's own signing code is left out of the library too (its configuration macros).
+SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGN_PACKET -DMAVLINK_NO_SIGNATURE_CHECK)
+
 # The shim of the few std headers Eigen and the core include (avr-libc has no C++ library) and
 # Eigen itself come in with -I, not -isystem: avr-gcc wraps system headers in extern "C".
 # Eigen with a 16-bit int: its static assertions on type sizes are about code the firmware never
@@ -66,8 +72,8 @@ BOARD_DEFS := $(RINGS) -DSTRAPDOWN_AVR_RATE_HZ=$(RATE_HZ)
 # -fconserve-stack: 140 bytes less stack on the deepest path.
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
-            -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) $(BOARD_DEFS) $(DEFS) \
-            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -I$(MAVLINK)
+            -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
+            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -I$(MAVLINK)
 CXXFLAGS := -mmcu=$(MCU) -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
             -ffunction-sections -fdata-sections -fconserve-stack -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
 LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections
