@@ -6,7 +6,7 @@
 #   make bench   every benchmark, one JSON object per line
 #   make avr       the Arduino AVR firmware (avr-gcc, no PlatformIO): build/avr/<mcu>/*.elf
 #   make test-avr  the AVR firmware on simavr against the host app (installs avr-gcc, simavr)
-#   make bench-avr flash, RAM and cycles per estimator update on the AVR, one JSON line per build
+#   make bench-avr cycles per estimator update, flash, RAM and stack on the AVR, one JSON line per chip and estimator
 #   make bench-rv32 instructions per estimator update on RV32IMC (the ESP32-C3's core) in QEMU
 #   make test-pi   the Linux board for arm64/armhf under qemu-user; make lx106: the ESP8266 compile (below)
 

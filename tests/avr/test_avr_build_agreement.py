@@ -115,3 +115,35 @@ def test_the_chips_budgets_are_those_of_their_bootloaders():
     for env in ("uno", "nanoatmega328"):
         assert option(ini, f"env:{env}", "upload_protocol") == ["arduino"]  # Optiboot speaks STK500v1
         assert option(ini, f"env:{env}", "upload_speed") == ["115200"]
+
+
+def test_a_board_firmware_over_its_budget_is_refused_in_one_line_and_board_if_fits_skips_it():
+    """The Makefile's budget check on the ATmega328P's board firmware (its RAM budget forced over
+    with an impossible stack reserve, whether or not the program fits today): the link fails with
+    one `avr:` line saying by how much and leaves no ELF; `board-if-fits` (what `make avr` runs)
+    prints it, says the chip is skipped and succeeds."""
+    from avr_sim import BUILD, missing_tools
+
+    if missing_tools():
+        pytest.skip("AVR tools missing: " + ", ".join(missing_tools()) + " (make test-avr installs them)")
+    elf = BUILD / "atmega328p" / "strapdown-board.elf"
+
+    def make(target, **variables):
+        return subprocess.run(["make", "-s", "--no-print-directory", "-f", "firmware/platform/avr/Makefile",
+                               "MCU=atmega328p", f"PYTHON={sys.executable}", "-j2", target,
+                               *(f"{k}={v}" for k, v in variables.items())],
+                              cwd=REPO, capture_output=True, text=True, timeout=900)
+
+    try:
+        refused = make("board", STACK_RESERVE=4000)
+        assert refused.returncode != 0
+        said = [line for line in refused.stdout.splitlines() if line.startswith("avr:")]
+        assert len(said) == 1, refused.stdout + refused.stderr
+        assert said[0].startswith("avr: atmega328p board firmware does not fit: ")
+        assert "+ stack 4000 B + 64 B > 2048 B" in said[0]
+        assert not elf.exists()
+        skipped = make("board-if-fits", STACK_RESERVE=4000)
+        assert skipped.returncode == 0, skipped.stdout + skipped.stderr
+        assert said[0] in skipped.stdout and "avr: atmega328p skipped" in skipped.stdout
+    finally:
+        make("board-if-fits")  # the chip's real build back (its ELF when it fits)
