@@ -38,7 +38,7 @@ from avr_sim import (BUILD, F_CPU, REPO, PtyBoard, build, decode, dialect_stream
 CHIPS = ("atmega2560", "atmega328p")
 ESTIMATORS = ("aqua-kf", "mekf")
 CARRIES = {"aqua_kf": ("aqua-kf",), "mekf": ("mekf",), "all": ("aqua-kf", "mekf")}
-DEFAULT = {"aqua_kf": "aqua-kf", "mekf": "mekf", "all": "mekf"}  # SD_ESTIMATOR's default: the MEKF when carried
+DEFAULT = {"aqua_kf": "aqua-kf", "mekf": "mekf", "all": "aqua-kf"}  # the AVR boards' default estimator (arduino_avr_board.cpp)
 BUDGET_CYCLES = 100_000  # per update, so that 100 Hz leaves room for the I²C read and MAVLink (issue 14)
 
 

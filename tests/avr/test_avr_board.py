@@ -39,8 +39,9 @@ class Board:
 
     @property
     def estimator(self):
-        """The estimator the board runs by default: the settings' default (MEKF) when it carries it."""
-        return AQUA_KF if self.estimators == "aqua_kf" else MEKF
+        """The estimator the board runs by default: the one it carries, or with both the AVR
+        boards' default, AQUA-KF (arduino_avr_board.cpp, config.defaults.estimator)."""
+        return MEKF if self.estimators == "mekf" else AQUA_KF
 
     @property
     def tuning_parameter(self):
