@@ -46,8 +46,11 @@ RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
-# Provisional until the application fits and the simulator measures it on this chip (tests/avr).
-STACK_RESERVE ?= 640
+# Measured on the ATmega2560 running the Uno's configuration (the MEKF alone, no signing; unofit's
+# branch at cadfc94): 1441 B over a parameter list and a save. The 328P's return addresses are 2
+# bytes, not 3, so its own is a little less: once its ELF runs, measure with STACK_RESERVE=0 (the
+# tests print the peak, and fail above the reserve) and write that here.
+STACK_RESERVE ?= 1441
 else
 ESTIMATORS ?= aqua_kf
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
