@@ -48,8 +48,8 @@ FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
 # Measured on the ATmega2560 running the Uno's configuration (the MEKF alone, no signing; unofit's
 # branch at cadfc94): 1441 B over a parameter list and a save. The 328P's return addresses are 2
-# bytes, not 3, so its own is a little less: once its ELF runs, measure with STACK_RESERVE=0 (the
-# tests print the peak, and fail above the reserve) and write that here.
+# bytes, not 3, so its own is a little less: once its ELF runs, `STACK_RESERVE=0 make test-avr` (the
+# tests print the peak it measured, failing above the reserve) and write that figure here.
 STACK_RESERVE ?= 1441
 else
 ESTIMATORS ?= aqua_kf
