@@ -70,16 +70,32 @@ def in_app_cycles(elf, mcu):
     return (round(times[len(times) // 2] * F_CPU * 1e-6) if times else None), info
 
 
+def out_of_range(link, name):
+    """A value out of range, as a ground station sends it (the host's CLI would refuse it itself):
+    the device refuses it with a STATUSTEXT that formats the value and the range."""
+    from pymavlink import mavutil
+
+    conn = mavutil.mavlink_connection(str(link), baud=1000000, source_system=255)
+    try:
+        conn.mav.param_set_send(1, 1, name.encode(), 1000.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+        conn.recv_match(type="PARAM_VALUE", blocking=True, timeout=10)
+    finally:
+        conn.close()
+
+
 def deepest_stack(elf, mcu, carried):
-    """The stack peak over the parameter protocol's deepest paths: the whole list, a refused set
-    (its STATUSTEXT: the estimator the build leaves out, or a value out of range), a save."""
-    refused = {"aqua_kf": ("SD_ESTIMATOR", "0"), "mekf": ("SD_ESTIMATOR", "1"), "all": ("AKF_ACC_NOISE", "1000")}[carried]
+    """The stack peak over the parameter protocol's deepest paths: the whole list, refused sets
+    (their STATUSTEXTs: the estimator the build leaves out, a value out of range), a save."""
+    refused = {"aqua_kf": ("SD_ESTIMATOR", "0"), "mekf": ("SD_ESTIMATOR", "1"), "all": None}[carried]
+    tuning = "MEKF_ACC_NOISE" if carried == "mekf" else "AKF_ACC_NOISE"
     with tempfile.TemporaryDirectory() as tmp:
         link = Path(tmp) / "board"
         board = PtyBoard(elf, link, seconds=60, eeprom=Path(tmp) / "eeprom.bin", mcu=mcu)
         try:
             strapdown("params", "list", "--serial", str(link), "--timeout", "10")
-            strapdown("params", "set", *refused, "--serial", str(link), "--timeout", "10")
+            if refused:
+                strapdown("params", "set", *refused, "--serial", str(link), "--timeout", "10")
+            out_of_range(link, tuning)
             strapdown("params", "save", "--serial", str(link), "--timeout", "10")
         finally:
             info = board.stop()

@@ -239,9 +239,25 @@ def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp
             assert refused.stderr.strip().splitlines() == [
                 f"strapdown: error: the device refused SD_ESTIMATOR={other}: SD_ESTIMATOR refused: not in this build "
                 f"(hint: SD_ESTIMATOR is still {board.estimator})"]
-        else:
-            refused = strapdown("params", "set", name, "1000", "--serial", str(link), "--timeout", "10")
-            assert refused.returncode != 0 and len(refused.stderr.strip().splitlines()) == 1, refused.stderr
+        # A value out of range, sent as a ground station would (the host's own range check would stop
+        # it before the device): refused by the device with a STATUSTEXT formatting the value, and
+        # the unchanged value echoed.
+        from pymavlink import mavutil
+
+        conn = mavutil.mavlink_connection(str(link), baud=1000000, source_system=255)
+        try:
+            conn.mav.param_set_send(1, 1, name.encode(), 1000.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+            text = echo = None
+            while text is None or echo is None:
+                m = conn.recv_match(type=["STATUSTEXT", "PARAM_VALUE"], blocking=True, timeout=10)
+                assert m is not None, (text, echo)
+                if m.get_type() == "STATUSTEXT" and m.text.startswith(f"{name} 1000"):
+                    text = m.text
+                elif m.get_type() == "PARAM_VALUE" and m.param_id == name:
+                    echo = m.param_value
+        finally:
+            conn.close()
+        assert text.startswith(f"{name} 1000 not in ") and echo == pytest.approx(0.75), (text, echo)
         saved = strapdown("params", "save", "--serial", str(link), "--timeout", "10")
         assert saved.returncode == 0, saved.stderr
         assert "saved on the device" in saved.stdout
