@@ -6,7 +6,7 @@
 #   make bench   every benchmark, one JSON object per line
 #   make avr       the Arduino AVR firmware (avr-gcc, no PlatformIO): build/avr/<mcu>/*.elf
 #   make test-avr  the AVR firmware on simavr against the host app (installs avr-gcc, simavr)
-#   make bench-avr flash, RAM and cycles per estimator update on the AVR, one JSON line per build
+#   make bench-avr cycles per estimator update, flash, RAM and stack on the AVR, one JSON line per chip and estimator
 #   make bench-rv32 instructions per estimator update on RV32IMC (the ESP32-C3's core) in QEMU
 #   make test-pi   the Linux board for arm64/armhf under qemu-user; make lx106: the ESP8266 compile (below)
 
@@ -91,10 +91,12 @@ bench: setup
 bench-rv32: system-packages rv32-packages $(PY_SETUP)
 	@$(PY) tests/bench/rv32_bench.py
 
-# The Arduino AVR firmware: the Mega 2560 board firmware and the estimator benchmarks; the Uno/Nano
-# (ATmega328P) is measured only, it does not fit (README, "Arduino AVR").
+# The Arduino AVR firmware: the Mega 2560 board firmware and the estimator benchmarks, and the
+# Uno/Nano (ATmega328P) board firmware when it fits its budgets (README, "Arduino AVR"): over them,
+# one line says by how much and its tests skip with that reason.
 avr: system-packages avr-packages $(PY_SETUP)
 	$(AVR_MAKE) -j2 MCU=atmega2560 board bench
+	$(AVR_MAKE) -j2 MCU=atmega328p board-if-fits
 	$(AVR_MAKE) sim
 
 test-avr: avr

@@ -73,6 +73,7 @@ typedef struct {
     int16_t csv_row[6];
     int64_t csv_index;
     double still_seconds;
+    double gyro_offset[3];   /* counts added to the profile's gyroscope (a bias to calibrate away) */
     double q[4];             /* motion profile: attitude q_EB (w x y z), integrated per sample */
     double profile_time;
     int64_t samples_served;
@@ -166,7 +167,7 @@ static void mpu_latch(mpu6050_t *m, int64_t index) {
         const double wobble = sin(0.37 * (double)index) * 0.5;
         for (int i = 0; i < 3; ++i) {
             raw[i] = saturate(f[i] / g * acc_lsb + wobble);
-            raw[3 + i] = saturate(w[i] * gl + wobble);
+            raw[3 + i] = saturate(w[i] * gl + wobble + m->gyro_offset[i]);
         }
     }
     for (int i = 0; i < 3; ++i) {
@@ -399,7 +400,7 @@ static void usage(const char *message) {
             "avr-board-sim: %s\n"
             "usage: avr-board-sim --firmware ELF [--mcu atmega2560|atmega1284p|atmega328p] [--seconds S] [--fast]\n"
             "       [--pty LINK | --stdout] [--eeprom FILE] [--csv RAW.csv] [--still S] [--served-log FILE]\n"
-            "       [--stack-from ADDR] [--marker-skip N] [--no-imu]\n",
+            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ]\n",
             message);
     exit(2);
 }
@@ -410,6 +411,7 @@ int main(int argc, char **argv) {
     int fast = 0, to_stdout = 0, no_imu = 0;
     unsigned long stack_from = 0;
     unsigned long marker_skip = 0;
+    double gyro_offset[3] = {0, 0, 0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const int more = i + 1 < argc;
@@ -426,6 +428,10 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--stack-from")) stack_from = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--marker-skip")) marker_skip = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--still")) still = atof(argv[++i]);
+        else if (!strcmp(a, "--gyro-offset")) {
+            if (sscanf(argv[++i], "%lf,%lf,%lf", &gyro_offset[0], &gyro_offset[1], &gyro_offset[2]) != 3)
+                usage("--gyro-offset wants three counts, GX,GY,GZ");
+        }
         else if (!strcmp(a, "--seconds")) {
             seconds = atof(argv[++i]);
             if (!(seconds > 0 && seconds <= 3600)) usage("--seconds wants 0 < S <= 3600 (every run is bounded)");
@@ -465,6 +471,7 @@ int main(int argc, char **argv) {
     m.address = no_imu ? 0xFF : 0x68;  /* 0xFF: no 7-bit address matches */
     m.served_index = -1;
     m.still_seconds = still;
+    memcpy(m.gyro_offset, gyro_offset, sizeof gyro_offset);
     m.q[0] = 1;
     mpu_reset(&m);
     if (csv && !(m.csv = fopen(csv, "r"))) die("cannot open the --csv file");
@@ -537,17 +544,30 @@ int main(int argc, char **argv) {
     if (eeprom) eeprom_save(avr, eeprom, (uint32_t)(avr->e2end + 1));
     if (m.served_log) fclose(m.served_log);
     /* Stack: the deepest the stack pointer went, and whether it went below the static data's end
-       (--stack-from, the ELF's _end): then the stack overwrote variables. The firmware also paints
-       the free RAM with 0xA5 at boot (for a debugger on a real board); the SP trace is exact. */
+       (--stack-from, the ELF's _end): then the stack overwrote variables. The SP trace is exact
+       (interrupt frames included). */
     const long stack_used = min_sp == 0xFFFF ? -1 : (long)(avr->ramend - min_sp);
     const long stack_free = stack_from ? (long)min_sp + 1 - (long)stack_from : -1;
+    /* The same high-water mark as a debugger reads it on a real board: the firmware paints the
+       RAM from _end to RAMEND with 0xA5 before main (arduino_avr_board.cpp, .init1); the bytes from
+       _end up that still hold it were never written. (A stack byte that happens to be 0xA5 makes
+       this read a byte or so less than the SP trace; a firmware that does not paint reads 0.) */
+    long painted_free = -1, painted_used = -1;
+    if (stack_from && stack_from <= avr->ramend) {
+        uint32_t a = (uint32_t)stack_from;
+        while (a <= avr->ramend && avr->data[a] == 0xA5) ++a;
+        painted_free = (long)(a - stack_from);
+        painted_used = (long)(avr->ramend + 1 - a);
+    }
     fprintf(stderr,
             "{\"cycles\": %llu, \"seconds\": %.6f, \"state\": %d, \"samples_served\": %lld, \"uart_bytes\": %llu, "
-            "\"uart_dropped\": %llu, \"stack_bytes\": %ld, \"stack_free_bytes\": %ld, \"marker_count\": %llu, "
+            "\"uart_dropped\": %llu, \"stack_bytes\": %ld, \"stack_free_bytes\": %ld, \"stack_painted_bytes\": %ld, "
+            "\"stack_painted_free_bytes\": %ld, \"marker_count\": %llu, "
             "\"marker_mean_cycles\": %.1f, "
             "\"marker_min_cycles\": %llu, \"marker_max_cycles\": %llu, \"pc\": %u}\n",
             (unsigned long long)avr->cycle, (double)avr->cycle / avr->frequency, state, (long long)m.samples_served,
-            (unsigned long long)u.bytes_out, (unsigned long long)u.bytes_dropped, stack_used, stack_free,
+            (unsigned long long)u.bytes_out, (unsigned long long)u.bytes_dropped, stack_used, stack_free, painted_used,
+            painted_free,
             (unsigned long long)k.count, k.count ? (double)k.total / k.count : 0.0, (unsigned long long)k.min,
             (unsigned long long)k.max, (unsigned)avr->pc);
     if (pty) unlink(pty);
