@@ -83,7 +83,11 @@ def test_logged_attitude_equals_the_estimator_run_offline_on_the_logged_sensors(
     errors = []
     for key in sorted(att):
         m, e = att[key], expected[key]
-        dot = abs(m.q1 * e.q1 + m.q2 * e.q2 + m.q3 * e.q3 + m.q4 * e.q4)
+        # Each quaternion normalised in double first: float32 components leave |q|² = 1 ± 1e-7,
+        # which arccos of the raw dot product would read as up to 0.05° of rotation.
+        a = np.array([m.q1, m.q2, m.q3, m.q4], dtype=np.float64)
+        b = np.array([e.q1, e.q2, e.q3, e.q4], dtype=np.float64)
+        dot = abs(a @ b) / (np.linalg.norm(a) * np.linalg.norm(b))
         errors.append(np.degrees(2 * np.arccos(min(1.0, dot))))
     errors = np.array(errors)
     print("offline vs logged attitude, degrees: median %.2e, max %.2e" % (np.median(errors), errors.max()))
