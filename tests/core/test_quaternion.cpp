@@ -50,3 +50,31 @@ TEST_CASE("rotation vector exponential for tiny and large angles stays unit") {
         CHECK(quat::angle<double>(q) == doctest::Approx(a * std::sqrt(1 + 4 + 0.25)).epsilon(1e-9));
     }
 }
+
+TEST_CASE("the step helpers: R(q) bit-identical to the textbook form, rotation without R, normalisation without sqrt") {
+    const Eigen::Vector4f q = quat::fromAxisAngle<float>(Eigen::Vector3f(0.3f, -1.0f, 0.6f).normalized(), 2.1f);
+    const float w = q(0), x = q(1), y = q(2), z = q(3);
+    Eigen::Matrix3f textbook;  // the form toRotationMatrix had before it doubled the components first
+    textbook << 1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y);
+    const Eigen::Matrix3f r = quat::toRotationMatrix<float>(q);
+    for (int i = 0; i < 3; ++i)
+        // Equal bits without fused multiply-adds (doubling is exact); an FMA-contracting compiler
+        // (aarch64) may round the two forms differently, by an ulp.
+        for (int j = 0; j < 3; ++j) CHECK(std::abs(r(i, j) - textbook(i, j)) <= 2e-7f);
+
+    const Vec4 qd = quat::fromAxisAngle<double>(Vec3(1, 2, 3).normalized(), 0.7);
+    const Vec3 v(0.3, -1.2, 2.5);
+    CHECK((quat::rotateByUnit<double>(qd, v) - quat::rotate<double>(qd, v)).norm() < 1e-12);
+
+    const Vec4 nearUnit = qd * (1.0 + 4e-6);  // |q|² − 1 = 8e-6: the series branch
+    CHECK(std::abs(quat::normalisedNearUnit<double>(nearUnit).norm() - 1.0) < 1e-14);
+    const Vec4 far = qd * 3.0;  // the square-root branch
+    CHECK(std::abs(quat::normalisedNearUnit<double>(far).norm() - 1.0) < 1e-15);
+
+    const Vec3 theta(0.004, -0.003, 0.005);  // |θ| < 0.01 rad: the series, unit without normalising
+    const Vec4 e = quat::fromRotationVectorUnnormalised<double>(theta);
+    CHECK(std::abs(e.norm() - 1.0) < 1e-12);
+    CHECK((e - quat::fromRotationVector<double>(theta)).norm() < 1e-12);
+}
