@@ -157,8 +157,21 @@ bool DeviceApplication::step() {
     RawImuSample raw;
     const bool sampled = imu_.read(raw);
     if (sampled) processSample(raw);
-    publishDue(clock_.microseconds(), sampled);
+    const uint64_t now = clock_.microseconds();
+    warnWhileImuUnhealthy(now);
+    publishDue(now, sampled);
     return sampled;
+}
+
+// SYS_STATUS carries the IMU's health bit, but a user watching a console or a ground station's
+// message list needs words: a sensor that does not answer (wiring, power, address) is said in a
+// STATUSTEXT at once and again every 10 s, so one connecting later still reads it.
+void DeviceApplication::warnWhileImuUnhealthy(uint64_t now) {
+    if (imu_.healthy()) return;
+    if (imuWarned_ && now - imuWarnedUs_ < 10000000ULL) return;
+    imuWarned_ = true;
+    imuWarnedUs_ = now;
+    outbox_.statusText(MAV_SEVERITY_CRITICAL, SD_TEXT("IMU not answering: check wiring, power, address"));
 }
 
 // Out of line, as are the other senders: a frame buffer (280 bytes) in step() or handleMessage()

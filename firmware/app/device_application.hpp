@@ -110,6 +110,7 @@ private:
     void finishGyroCalibration(GyroCalibrationStep result, const float bias[3]);
     void reportInUseCalibration(uint8_t events);
     void publishDue(uint64_t nowUs, bool sampleStep);  // the streams that are due
+    void warnWhileImuUnhealthy(uint64_t nowUs);       // a STATUSTEXT now and every 10 s while it is
     void sendCommandAck(uint16_t command, uint8_t result, uint8_t system, uint8_t component);
     void sendTimesync(int64_t nowNs, int64_t theirs);
     void sendVersion();  // AUTOPILOT_VERSION and a STATUSTEXT naming the firmware, board and IMU
@@ -134,6 +135,8 @@ private:
     DeviceSettings settings_;
     SettingsLoad settingsLoad_;
     bool settingsReported_ = false;
+    uint64_t imuWarnedUs_ = 0;      // when the last "IMU not answering" STATUSTEXT went out
+    bool imuWarned_ = false;        // one has gone out (they are 10 s apart at least)
     bool rebootRequested_ = false;
     Outbox outbox_;
     TelemetryFrames frames_;

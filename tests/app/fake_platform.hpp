@@ -26,8 +26,9 @@ public:
     uint64_t periodUs = 5000;
     uint64_t next = 5000;
     int16_t turnRate = 0;  // gyroscope z counts added (a turn the accelerometer does not see)
+    bool answering = true;  // false: the sensor does not answer (no samples, unhealthy)
     bool read(RawImuSample& s) override {
-        if (clock_.now < next) return false;
+        if (!answering || clock_.now < next) return false;
         s = {};
         s.timeUsec = next;
         s.accelerometer[2] = 4096;  // 1 g at 4096 LSB/g
@@ -39,7 +40,7 @@ public:
         next += periodUs;
         return true;
     }
-    bool healthy() const override { return true; }
+    bool healthy() const override { return answering; }
 
 private:
     const FakeClock& clock_;

@@ -614,3 +614,33 @@ TEST_CASE("MAVLink FTP is refused with a NAK at once, so that a client falls bac
     CHECK(nak.payload[5] == 4);   // of OpenFileRO
     CHECK(nak.payload[12] == 7);  // UnknownCommand
 }
+
+TEST_CASE("an IMU that does not answer is said in a STATUSTEXT at once and every 10 s, and SYS_STATUS marks it unhealthy") {
+    Rig rig;
+    rig.imu.answering = false;
+    auto notAnswering = [](const std::vector<mavlink_message_t>& messages, bool& unhealthy) {
+        size_t n = 0;
+        for (const auto& m : messages) {
+            if (m.msgid == MAVLINK_MSG_ID_STATUSTEXT) {
+                mavlink_statustext_t t;
+                mavlink_msg_statustext_decode(&m, &t);
+                n += std::string(t.text, strnlen(t.text, 50)).rfind("IMU not answering", 0) == 0;
+            }
+            if (m.msgid == MAVLINK_MSG_ID_SYS_STATUS)
+                unhealthy = (mavlink_msg_sys_status_get_onboard_control_sensors_health(&m) & MAV_SYS_STATUS_SENSOR_3D_GYRO) == 0;
+        }
+        return n;
+    };
+    bool unhealthy = false;
+    run(rig.app, rig.clock, 1000000);
+    CHECK(notAnswering(received(rig.link), unhealthy) == 1);
+    CHECK(unhealthy);
+    run(rig.app, rig.clock, 9500000);
+    CHECK(notAnswering(received(rig.link), unhealthy) == 0);  // not every step: at most one per 10 s
+    run(rig.app, rig.clock, 25000000);
+    CHECK(notAnswering(received(rig.link), unhealthy) == 2);  // at 10 s and 20 s, for whoever connected later
+    rig.imu.answering = true;
+    run(rig.app, rig.clock, 40000000);
+    CHECK(notAnswering(received(rig.link), unhealthy) == 0);
+    CHECK_FALSE(unhealthy);
+}

@@ -381,13 +381,12 @@ def test_without_an_imu_the_board_runs_says_so_and_serves_parameters(board, tmp_
         process.stop()
 
 
-@pytest.mark.xfail(reason="issue 14 asks for a STATUSTEXT when no IMU answers; the AVR board firmware "
-                          "(arduino_avr_board.cpp) reports it in SYS_STATUS only so far", strict=False)
 def test_without_an_imu_a_statustext_says_so(board):
+    """Issue 14: SYS_STATUS carries the health bit; a STATUSTEXT says it in words, with a hint."""
     data, _ = run_stdout(board.elf, 4.0, board.mcu, extra=("--no-imu",))
     texts = [m.text for m in decode(data) if m.get_type() == "STATUSTEXT"]
     print(f"{board.mcu} without an IMU says: {texts}")
-    assert any("imu" in t.lower() for t in texts), texts
+    assert any(t.startswith("IMU not answering") for t in texts), texts
 
 
 def test_signing_over_usb_serial_and_the_stack_it_takes(board, tmp_path):
