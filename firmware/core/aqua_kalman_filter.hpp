@@ -12,7 +12,7 @@
 //                P⁺ = (I − K) P⁻                      (eq. 9)
 //
 // How it is computed (the same filter, each step tested against the formulas above; the cost per
-// update fell from 216,000 to under 70,000 instructions on RV32IMC, 429,000 to 117,000 cycles on
+// update fell from 216,000 to 70,000 instructions on RV32IMC, 429,000 to 115,000 cycles on
 // the ATmega2560, measured with tests/bench/rv32_bench.py and tests/avr/bench_avr.py):
 //   * R_k without Jacobians. AQUA's z fixes two things: R(z) â = up and R(z) f in the north-up
 //     plane. To first order, z = exp(E/2) ⊗ z_true with earth-frame errors E_east, E_north (tilt)
