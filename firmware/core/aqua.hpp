@@ -14,9 +14,10 @@
 // Strapdown's earth frame is ENU (north = +y) where Valenti's is x-north, so the heading branch
 // here aligns the field with +y. With that, q_EB = conj(q_LG,Valenti) up to a 90° heading offset.
 //
-// The Jacobians ∂q/∂a and ∂q/∂m (with respect to the raw, unnormalised vectors) are what the
-// AQUA Kalman filter uses to propagate sensor noise into its measurement covariance R_k
-// (Valenti et al., IEEE TIM 65(2):467-481, 2016, section IV-B).
+// The Jacobians ∂q/∂a and ∂q/∂m (with respect to the raw, unnormalised vectors) are how the
+// AQUA Kalman filter's paper propagates sensor noise into its measurement covariance R_k (Valenti
+// et al., IEEE TIM 65(2):467-481, 2016, section IV-B); the filter here uses the same R_k in closed
+// form (aqua_kalman_filter.hpp), and the tests hold the two equal through these Jacobians.
 #pragma once
 
 #include "core/quaternion.hpp"

@@ -8,9 +8,9 @@
 namespace strapdown {
 namespace {
 
-// The quaternion's norm direction is not an attitude: AQUA's Jacobians and Q_k have no
-// component along q, so P would become singular there. Small isotropic floors on Q_k and R_k keep
-// P and P + R_k positive definite (and well conditioned in float) without touching the tangent
+// The quaternion's norm direction is not an attitude: R_k and Q_k have no component along q, so P
+// would become singular there. Small floors on Q_k (isotropic) and on each scalar measurement's
+// variance keep P positive definite (and well conditioned in float) without touching the tangent
 // directions noticeably: 1e-7 in R is an attitude noise of 0.04°.
 template <typename S> constexpr S processNoiseFloor() { return S(1e-14); }
 template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
