@@ -85,9 +85,11 @@ def check_stack(board, info, what):
           f"static RAM {ram} B of {board.ram_size}")
     assert info["state"] != 7, "the firmware crashed"
     assert info["stack_free_bytes"] >= STACK_MARGIN
-    # the painted reading: at most the SP trace (a pushed byte may happen to equal the paint)
+    # The painted reading is a lower bound of the SP trace, which is the budget's figure: a frame
+    # buffer reserved on the stack but only partly written (a 280-byte MAVLink frame holding a 30-byte
+    # message) moves the SP without touching the paint. It must still see the deep paths (> half).
     assert STACK_MARGIN <= info["stack_painted_free_bytes"] and info["stack_painted_bytes"] <= info["stack_bytes"]
-    assert info["stack_bytes"] - info["stack_painted_bytes"] < 16
+    assert info["stack_painted_bytes"] > info["stack_bytes"] // 2
     assert ram + info["stack_bytes"] + STACK_MARGIN <= board.ram_size
     assert info["stack_bytes"] <= board.stack_reserve, (
         f"the stack measured {info['stack_bytes']} B, more than the {board.stack_reserve} B the Makefile's budget "
@@ -226,7 +228,7 @@ def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp
         assert values[name] == default and values["SD_ESTIMATOR"] == str(board.estimator)
         assert values["SD_RATE_HZ"] == str(board.rate_hz)
         assert {"CAL_GYR_BX", "CAL_ACC_BX", "SD_GYRO_BOOT", "SR_RAW_IMU"} <= set(values), sorted(values)
-        if board.mcu == "atmega2560" and board.estimators == "aqua_kf":
+        if board.mcu == "atmega2560":
             assert len(values) == 79  # every parameter arrives, 8 per loop pass through a 64-byte ring
         s = strapdown("params", "set", name, "0.75", "--serial", str(link), "--timeout", "10")
         assert s.returncode == 0, s.stderr

@@ -30,9 +30,10 @@ RECEIVE_CRCS := build/avr/mavlink_receive_crcs.h
 # a save, a refused set; the test fails when it measures more). The link fails, in one line, when
 # flash > FLASH_BUDGET or static RAM + STACK_RESERVE + 64 B > RAM_SIZE.
 #   ATmega1284P (16 KB of RAM): both estimators.
-#   ATmega2560 (Mega, 8 KB): AQUA-KF (both once the static RAM allows: ESTIMATORS=all).
+#   ATmega2560 (Mega, 8 KB): both estimators (AQUA-KF by default), since the constant tables moved
+#   to flash and the frames stopped going through mavlink_message_t.
 #   ATmega328P (Uno/Nano, 2 KB, Optiboot's 512 B of flash kept): the MEKF, in the lean variant
-#   firmware/app/estimators/mekf; AQUA-KF until that folder exists.
+#   firmware/app/estimators/mekf.
 ifeq ($(MCU),atmega1284p)
 ESTIMATORS ?= all
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=128 -DSTRAPDOWN_UART_TX_SIZE=256
@@ -41,7 +42,7 @@ FLASH_BUDGET := 130048
 RAM_SIZE   := 16384
 STACK_RESERVE ?= 2030
 else ifeq ($(MCU),atmega328p)
-ESTIMATORS ?= $(if $(wildcard firmware/app/estimators/mekf/estimator_bank.hpp),mekf,aqua_kf)
+ESTIMATORS ?= mekf
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
@@ -52,7 +53,7 @@ RAM_SIZE   := 2048
 # tests print the peak it measured, failing above the reserve) and write that figure here.
 STACK_RESERVE ?= 1441
 else
-ESTIMATORS ?= aqua_kf
+ESTIMATORS ?= all
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
 RATE_HZ    ?= 25
 FLASH_BUDGET := 253952
