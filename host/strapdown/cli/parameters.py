@@ -57,6 +57,7 @@ def cmd_params(args: argparse.Namespace) -> int:
 def cmd_signing(args: argparse.Namespace) -> int:
     import time
 
+    from ..protocol import dialect
     from ..signing import generate_key, key_file_path, load_key, signing_timestamp
 
     if not args.serial:
@@ -75,7 +76,10 @@ def cmd_signing(args: argparse.Namespace) -> int:
         answer = client.wait_for(lambda m: m.get_type() == "STATUSTEXT" and "sign" in m.text, 3.0)
         if answer is None:
             raise StrapdownError("the device did not confirm the signing setup", "is its firmware recent?")
-        if "refused" in answer.text or "NOT" in answer.text:
+        # A refusal comes as a warning (or worse): "signing key refused: only over USB serial",
+        # "signing: not in this build (USB serial only)" on a board built without signing (the Uno);
+        # a confirmation as INFO, which may still say that the key could not be saved.
+        if answer.severity <= dialect().MAV_SEVERITY_WARNING or "NOT" in answer.text:
             raise StrapdownError(f"the device says: {answer.text}")
         print(f"device: {answer.text}")
         time.sleep(0.1)
