@@ -17,18 +17,6 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 // The largest variance of a measured direction (rad²) that enters R_k: 1 rad² is no information.
 template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
-// The rotation by θ = ω Δt (eq. 5's exp(ω Δt / 2)) for the steps of every estimator (|θ| < 0.01 rad):
-// quaternion.hpp's series with its constants as products (a soft-float division costs as much as
-// a multiplication and an addition together), unnormalised (|δq|² = 1 + O(θ⁶)): the frame it turns
-// is renormalised every 16th step anyway (predict). Larger steps take the exact form.
-template <typename S> Vector4T<S> rotationIncrement(const Vector3T<S>& theta) {
-    const S angle2 = theta.squaredNorm();
-    if (!(angle2 < S(1e-4))) return quat::fromRotationVector<S>(theta);
-    const S c = S(1) - angle2 * (S(1) / S(8)) + angle2 * angle2 * (S(1) / S(384));
-    const S k = S(0.5) - angle2 * (S(1) / S(48));
-    return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
-}
-
 // One scalar measurement y = hᵀx with noise variance r, taken by the linear Kalman filter (eqs.
 // 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). P is symmetric; only its upper triangle
 // is computed and mirrored. False when hᵀPh + r is not positive (P has lost its meaning).
@@ -42,23 +30,6 @@ template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Ve
     for (int j = 0; j < 4; ++j)          // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P, the upper triangle mirrored
         for (int i = 0; i <= j; ++i) P(j, i) = P(i, j) -= k(i) * Ph(j);
     return true;
-}
-
-// Eigen's allFinite tests x − x == 0, a subtraction per entry (in software on the small cores).
-template <typename M> bool allFinite(const M& m) {
-    for (int i = 0; i < m.size(); ++i)
-        if (!std::isfinite(m.data()[i])) return false;
-    return true;
-}
-
-// R(q) v for a unit q = (w, r): v + w t + r × t with t = 2 r × v (15 products; forming R(q) and
-// multiplying costs 21 for one vector, 30 for two).
-template <typename S> Vector3T<S> rotated(const Vector4T<S>& q, const Vector3T<S>& v) {
-    const S w = q(0), x = q(1), y = q(2), z = q(3);
-    S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
-    tx += tx, ty += ty, tz += tz;
-    return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
-                       v(2) + w * tz + (x * ty - y * tx));
 }
 
 // [c]_R P [c]_Rᵀ: the covariance in the filter's quaternion coordinates from the one kept in the
@@ -157,7 +128,7 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     }
     if (accOk) flags |= correct(acc, usableMag, dtOk ? dt : S(0));
     state_.q = quat::multiply<S>(state_.qInFrame, state_.frame);  // x = x̃ ⊗ c
-    if (!allFinite(state_.q) || !allFinite(state_.P)) {
+    if (!allFiniteValues(state_.q) || !allFiniteValues(state_.P)) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -171,7 +142,7 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
 template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
     // Eq. 5: x⁻ = x ⊗ exp(ω Δt / 2) = A x, A = [exp(ω Δt / 2)]_R. The filter keeps x and P in the
     // frame c that the gyroscope turns (header comment): c ← c ⊗ δq, and x̃ = x ⊗ c*, P̃ do not move.
-    const Vector4 increment = rotationIncrement<S>(gyr * dt);
+    const Vector4 increment = quat::fromRotationVectorUnnormalised<S>(gyr * dt);  // renormalised every 16th step (below)
     state_.frame = quat::multiply<S>(state_.frame, increment);
     // Back onto the unit sphere by one Newton step for 1/|c|, every 16th step: each product moves
     // |c|² from 1 by float rounding only (~1e-7), and the step removes the drift to second order.
@@ -219,7 +190,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // The correction is taken in the frame c (header comment): the samples turned into it, the
     // predicted earth axes there the rows of R(x̃), and AQUA of the turned samples is z ⊗ c* (the
     // attitude two vectors fix does not depend on the frame they are given in).
-    const S deviation2 = lowPassAccelerometer(rotated<S>(state_.frame, rawAcc), dt);
+    const S deviation2 = lowPassAccelerometer(quat::rotateByUnit<S>(state_.frame, rawAcc), dt);
     const Vector3& acc = state_.accLowPass;
     const Vector4& x = state_.qInFrame;
     const S w2 = S(2) * x(0), x2 = S(2) * x(1), y2 = S(2) * x(2);
@@ -228,7 +199,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     S fieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const Vector3 field = rotated<S>(state_.frame, *mag);
+        const Vector3 field = quat::rotateByUnit<S>(state_.frame, *mag);
         const S fieldNorm2 = field.squaredNorm();
         const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;

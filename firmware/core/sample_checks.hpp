@@ -29,6 +29,14 @@ template <> struct FloatBits<8> {
 };
 template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(&x); }
 
+// Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
+// coefficient from itself: a software subtraction per entry on the cores without an FPU).
+template <typename M> inline bool allFiniteValues(const M& m) {
+    for (int i = 0; i < int(m.size()); ++i)
+        if (!isFiniteValue(m.data()[i])) return false;
+    return true;
+}
+
 template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
     return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
 }
