@@ -17,24 +17,52 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 // The largest variance of a measured direction (rad²) that enters R_k: 1 rad² is no information.
 template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
+// The filter keeps only the upper triangle of the symmetric P̃ (P(i, j), i ≤ j): every product
+// below reads and writes those 10 coefficients, and the lower triangle is never current (it is
+// mirrored where the whole matrix is handed out, covariance()).
+template <typename S> inline S symmetricCoefficient(const Matrix4T<S>& P, int i, int j) {
+    return i <= j ? P(i, j) : P(j, i);
+}
+
+template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i <= j; ++i)
+            if (!isFiniteValue(P(i, j))) return false;
+    return true;
+}
+
 // One scalar measurement y = hᵀx with noise variance r, taken by the linear Kalman filter (eqs.
-// 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). P is symmetric; only its upper triangle
-// is computed and mirrored. False when hᵀPh + r is not positive (P has lost its meaning).
+// 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). On P's upper triangle: Ph (16
+// multiplications), hᵀPh, one reciprocal, k = Ph/s, and eq. 9 on the 10 coefficients kept.
+// False when hᵀPh + r is not positive (P has lost its meaning).
 template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Vector4T<S>& h, S r) {
-    const Vector4T<S> Ph = P * h;
-    const S s = h.dot(Ph) + r;
-    if (!(s > S(0)) || !std::isfinite(s)) return false;
+    S Ph[4];
+    for (int i = 0; i < 4; ++i) {
+        S sum = symmetricCoefficient(P, i, 0) * h(0);
+        for (int j = 1; j < 4; ++j) sum += symmetricCoefficient(P, i, j) * h(j);
+        Ph[i] = sum;
+    }
+    S s = r;
+    for (int i = 0; i < 4; ++i) s += h(i) * Ph[i];
+    if (!(s > S(0)) || !isFiniteValue(s)) return false;
     const S inverse = S(1) / s;
-    const Vector4T<S> k = Ph * inverse;  // eq. 7
-    x -= k * h.dot(x);                   // eq. 8: x + k (0 − hᵀx)
-    for (int j = 0; j < 4; ++j)          // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P, the upper triangle mirrored
-        for (int i = 0; i <= j; ++i) P(j, i) = P(i, j) -= k(i) * Ph(j);
+    const S innovation = h(0) * x(0) + h(1) * x(1) + h(2) * x(2) + h(3) * x(3);  // hᵀx: the measurement is 0 (below)
+    S k[4];
+    for (int i = 0; i < 4; ++i) {
+        k[i] = Ph[i] * inverse;      // eq. 7
+        x(i) -= k[i] * innovation;   // eq. 8: x + k (0 − hᵀx)
+    }
+    for (int j = 0; j < 4; ++j)      // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P, on the upper triangle
+        for (int i = 0; i <= j; ++i) P(i, j) -= k[i] * Ph[j];
     return true;
 }
 
 // [c]_R P [c]_Rᵀ: the covariance in the filter's quaternion coordinates from the one kept in the
-// gyroscope's frame (header comment).
-template <typename S> Matrix4T<S> fromGyroscopeFrame(const Matrix4T<S>& P, const Vector4T<S>& frame) {
+// gyroscope's frame (header comment), from P̃'s upper triangle.
+template <typename S> Matrix4T<S> fromGyroscopeFrame(const Matrix4T<S>& upper, const Vector4T<S>& frame) {
+    Matrix4T<S> P;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) P(i, j) = symmetricCoefficient(upper, i, j);
     const Matrix4T<S> c = quat::rightMatrix<S>(frame);
     Matrix4T<S> m = c * P * c.transpose();
     for (int j = 0; j < 4; ++j)
@@ -113,7 +141,8 @@ template <typename S>
 uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, S dt) {
     uint16_t flags = 0;
     bool accOk = false;
-    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags);
+    S acc2 = S(0), mag2 = S(0);  // |a|², |m|² of the samples, which the correction needs too
+    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags, acc2, mag2);
 
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
@@ -121,14 +150,14 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
         return flags;
     }
 
-    const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     if (screenMotionSamples(parameters_, gyr, dt, flags)) {
         if (parameters_.restBiasEstimation && accOk && rest_.update(gyr, acc, dt)) flags |= kFlagAtRest;
         predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
     }
-    if (accOk) flags |= correct(acc, usableMag, dtOk ? dt : S(0));
+    const bool dtOk = (flags & kFlagTimeStepRejected) == 0;  // screenMotionSamples' timeStepValid
+    if (accOk) flags |= correct(acc, usableMag, acc2, mag2, dtOk ? dt : S(0));
     state_.q = quat::multiply<S>(state_.qInFrame, state_.frame);  // x = x̃ ⊗ c
-    if (!allFiniteValues(state_.q) || !allFiniteValues(state_.P)) {
+    if (!allFiniteValues(state_.q) || !upperTriangleFinite(state_.P)) {
         // Cannot happen with finite inputs; if it ever does, start again rather than stream NaN.
         flags |= kFlagNumericalReset;
         reset();
@@ -158,16 +187,20 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
         state_.processNoiseDt = dt;
     }
     const S c = state_.processNoise;
-    const Vector4 cq = c * state_.qInFrame;
+    const S diagonal = c + processNoiseFloor<S>();
+    const Vector4& x = state_.qInFrame;
+    S cx[4];
     for (int j = 0; j < 4; ++j) {
-        for (int i = 0; i < j; ++i) state_.P(j, i) = state_.P(i, j) -= cq(i) * state_.qInFrame(j);
-        state_.P(j, j) += c + processNoiseFloor<S>() - cq(j) * state_.qInFrame(j);
+        cx[j] = c * x(j);
+        for (int i = 0; i < j; ++i) state_.P(i, j) -= cx[i] * x(j);  // the upper triangle (above)
+        state_.P(j, j) += diagonal - cx[j] * x(j);
     }
 }
 
-template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3& acc, S dt) {
+template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3& acc, S acc2, S dt) {
     // Returns the squared norm deviation the weighting uses, max(Δ², ⟨Δ²⟩), and updates ā.
-    const S deviation = acc.norm() - S(parameters_.gravity);
+    // acc2 = |a|², the sample's (a rotation keeps it; the screening computed it).
+    const S deviation = std::sqrt(acc2) - S(parameters_.gravity);
     const S deviation2 = deviation * deviation;
     if (!state_.accLowPassValid || !(dt > S(0)) || coefficients_.accelerometerTimeConstant <= S(0)) {
         state_.accLowPass = acc;
@@ -185,22 +218,32 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
 }
 
 template <typename S>
-uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag, S dt) {
+uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag, S rawAcc2, S mag2, S dt) {
     uint16_t flags = 0;
     // The correction is taken in the frame c (header comment): the samples turned into it, the
     // predicted earth axes there the rows of R(x̃), and AQUA of the turned samples is z ⊗ c* (the
-    // attitude two vectors fix does not depend on the frame they are given in).
-    const S deviation2 = lowPassAccelerometer(quat::rotateByUnit<S>(state_.frame, rawAcc), dt);
+    // attitude two vectors fix does not depend on the frame they are given in). Two samples to
+    // turn: R(c) formed once (9 multiplications) and applied twice costs less than two rotations
+    // by the quaternion (15 each).
+    Vector3 field;
+    Vector3 turnedAcc;
+    if (mag != nullptr) {
+        const Matrix3T<S> frameRotation = quat::toRotationMatrix<S>(state_.frame);
+        turnedAcc.noalias() = frameRotation * rawAcc;
+        field.noalias() = frameRotation * *mag;
+    } else {
+        turnedAcc = quat::rotateByUnit<S>(state_.frame, rawAcc);
+    }
+    const S deviation2 = lowPassAccelerometer(turnedAcc, rawAcc2, dt);
     const Vector3& acc = state_.accLowPass;
     const Vector4& x = state_.qInFrame;
-    const S w2 = S(2) * x(0), x2 = S(2) * x(1), y2 = S(2) * x(2);
+    const S w2 = x(0) + x(0), x2 = x(1) + x(1), y2 = x(2) + x(2);  // doubled by addition: exact, cheaper
     const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));
     AquaSolutionT<S> aqua;
     S fieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const Vector3 field = quat::rotateByUnit<S>(state_.frame, *mag);
-        const S fieldNorm2 = field.squaredNorm();
+        const S fieldNorm2 = mag2;  // |R(c) m|² = |m|²
         const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;
         const S ratio = aquaMinimumHorizontalFieldRatio<S>();
@@ -222,7 +265,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     }
     if (!haveField) {
         // 6D: the predicted north stands in for the field (header comment).
-        const S z2 = S(2) * x(3);
+        const S z2 = x(3) + x(3);
         const Vector3 north(x2 * x(2) + z2 * x(0), S(1) - x2 * x(1) - z2 * x(3), y2 * x(3) - w2 * x(1));
         fieldVariance = coefficients_.headingVariance6D;
         haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;

@@ -160,7 +160,7 @@ private:
         Vector4 q;          // x, the attitude
         Vector4 frame;      // c: the rotation the gyroscope has integrated since reset (header comment)
         Vector4 qInFrame;   // x̃ = x ⊗ c*
-        Matrix4 P;          // P̃ = [c]_Rᵀ P [c]_R: the covariance in the frame c
+        Matrix4 P;          // P̃ = [c]_Rᵀ P [c]_R: the covariance in the frame c, its upper triangle kept
         Vector3 accLowPass;         // specific force low-passed in a non-rotating frame, body axes, m/s²
         Scalar deviationLowPass;    // Δ² low-passed, (m/s²)²
         Scalar accAlphaDt;          // the Δt accAlpha was computed for
@@ -175,8 +175,8 @@ private:
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     void predict(const Vector3& gyr, Scalar dt);
-    uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar dt);
-    Scalar lowPassAccelerometer(const Vector3& acc, Scalar dt);
+    uint16_t correct(const Vector3& acc, const Vector3* mag, Scalar acc2, Scalar mag2, Scalar dt);
+    Scalar lowPassAccelerometer(const Vector3& acc, Scalar acc2, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
     void setAttitude(const Vector4& q);  // x = q (unit), x̃ to match; P kept
 
