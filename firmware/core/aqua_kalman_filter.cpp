@@ -32,28 +32,37 @@ template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
 }
 
 // One scalar measurement y = hᵀx with noise variance r, taken by the linear Kalman filter (eqs.
-// 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). On P's upper triangle: Ph (16
-// multiplications), hᵀPh, one reciprocal, k = Ph/s, and eq. 9 on the 10 coefficients kept.
-// False when hᵀPh + r is not positive (P has lost its meaning).
+// 7-9 for one row of C_k): y is 0 here (h ⟂ z_k, below). On P's upper triangle, written out (no
+// loop, no index arithmetic: the float operations are the cost): u = Ph (16 multiplications),
+// s = hᵀu + r, one reciprocal, k = u/s, and eq. 9 on the 10 coefficients kept.
+// False when s is not positive (P has lost its meaning).
 template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Vector4T<S>& h, S r) {
-    S Ph[4];
-    for (int i = 0; i < 4; ++i) {
-        S sum = symmetricCoefficient(P, i, 0) * h(0);
-        for (int j = 1; j < 4; ++j) sum += symmetricCoefficient(P, i, j) * h(j);
-        Ph[i] = sum;
-    }
-    S s = r;
-    for (int i = 0; i < 4; ++i) s += h(i) * Ph[i];
+    const S p00 = P(0, 0), p01 = P(0, 1), p02 = P(0, 2), p03 = P(0, 3), p11 = P(1, 1), p12 = P(1, 2),
+            p13 = P(1, 3), p22 = P(2, 2), p23 = P(2, 3), p33 = P(3, 3);
+    const S h0 = h(0), h1 = h(1), h2 = h(2), h3 = h(3);
+    const S u0 = p00 * h0 + p01 * h1 + p02 * h2 + p03 * h3;
+    const S u1 = p01 * h0 + p11 * h1 + p12 * h2 + p13 * h3;
+    const S u2 = p02 * h0 + p12 * h1 + p22 * h2 + p23 * h3;
+    const S u3 = p03 * h0 + p13 * h1 + p23 * h2 + p33 * h3;
+    const S s = h0 * u0 + h1 * u1 + h2 * u2 + h3 * u3 + r;
     if (!(s > S(0)) || !isFiniteValue(s)) return false;
     const S inverse = S(1) / s;
-    const S innovation = h(0) * x(0) + h(1) * x(1) + h(2) * x(2) + h(3) * x(3);  // hᵀx: the measurement is 0 (below)
-    S k[4];
-    for (int i = 0; i < 4; ++i) {
-        k[i] = Ph[i] * inverse;      // eq. 7
-        x(i) -= k[i] * innovation;   // eq. 8: x + k (0 − hᵀx)
-    }
-    for (int j = 0; j < 4; ++j)      // eq. 9: P − k (Ph)ᵀ = (I − k hᵀ) P, on the upper triangle
-        for (int i = 0; i <= j; ++i) P(i, j) -= k[i] * Ph[j];
+    const S k0 = u0 * inverse, k1 = u1 * inverse, k2 = u2 * inverse, k3 = u3 * inverse;  // eq. 7
+    const S innovation = h0 * x(0) + h1 * x(1) + h2 * x(2) + h3 * x(3);  // hᵀx; the measurement is 0
+    x(0) -= k0 * innovation;  // eq. 8: x + k (0 − hᵀx)
+    x(1) -= k1 * innovation;
+    x(2) -= k2 * innovation;
+    x(3) -= k3 * innovation;
+    P(0, 0) = p00 - k0 * u0;  // eq. 9: P − k uᵀ = (I − k hᵀ) P, on the upper triangle
+    P(0, 1) = p01 - k0 * u1;
+    P(1, 1) = p11 - k1 * u1;
+    P(0, 2) = p02 - k0 * u2;
+    P(1, 2) = p12 - k1 * u2;
+    P(2, 2) = p22 - k2 * u2;
+    P(0, 3) = p03 - k0 * u3;
+    P(1, 3) = p13 - k1 * u3;
+    P(2, 3) = p23 - k2 * u3;
+    P(3, 3) = p33 - k3 * u3;
     return true;
 }
 
@@ -81,10 +90,11 @@ AquaKalmanFilterT<S>::AquaKalmanFilterT(const AquaKalmanFilterParameters& parame
 template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanFilterParameters& p) {
     parameters_ = p;
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
-    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
-    coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
+    // A quarter of each variance: δz = ½ E ⊗ z (correct()); scaling by ¼ is exact in binary float.
+    coefficients_.quarterAccelerometerVariance = S(0.25) * (S(p.accelerometerNoise) * S(p.accelerometerNoise));
+    coefficients_.quarterMagnetometerVariance = S(0.25) * (S(p.magnetometerNoise) * S(p.magnetometerNoise));
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<AquaKalmanFilterParameters, S>(p);
-    coefficients_.headingVariance6D = S(p.headingNoise6D) * S(p.headingNoise6D);
+    coefficients_.quarterHeadingVariance6D = S(0.25) * (S(p.headingNoise6D) * S(p.headingNoise6D));
     coefficients_.accelerometerTimeConstant = p.accelerometerTimeConstant > 0.0f ? S(p.accelerometerTimeConstant) : S(0);
     state_.accAlphaDt = S(-1);
     state_.processNoiseDt = S(-1);
@@ -228,9 +238,13 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     Vector3 field;
     Vector3 turnedAcc;
     if (mag != nullptr) {
-        const Matrix3T<S> frameRotation = quat::toRotationMatrix<S>(state_.frame);
-        turnedAcc.noalias() = frameRotation * rawAcc;
-        field.noalias() = frameRotation * *mag;
+        const Matrix3T<S> r = quat::toRotationMatrix<S>(state_.frame);
+        const Vector3& m = *mag;
+        turnedAcc = Vector3(r(0, 0) * rawAcc(0) + r(0, 1) * rawAcc(1) + r(0, 2) * rawAcc(2),
+                            r(1, 0) * rawAcc(0) + r(1, 1) * rawAcc(1) + r(1, 2) * rawAcc(2),
+                            r(2, 0) * rawAcc(0) + r(2, 1) * rawAcc(1) + r(2, 2) * rawAcc(2));
+        field = Vector3(r(0, 0) * m(0) + r(0, 1) * m(1) + r(0, 2) * m(2), r(1, 0) * m(0) + r(1, 1) * m(1) + r(1, 2) * m(2),
+                        r(2, 0) * m(0) + r(2, 1) * m(1) + r(2, 2) * m(2));
     } else {
         turnedAcc = quat::rotateByUnit<S>(state_.frame, rawAcc);
     }
@@ -240,7 +254,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S w2 = x(0) + x(0), x2 = x(1) + x(1), y2 = x(2) + x(2);  // doubled by addition: exact, cheaper
     const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));
     AquaSolutionT<S> aqua;
-    S fieldVariance = S(0);
+    S quarterFieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
         const S fieldNorm2 = mag2;  // |R(c) m|² = |m|²
@@ -251,7 +265,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
             bool disturbed = false;
             const S disturbance = magneticDisturbance_.update(acc, field, dt, disturbed);  // ā: up
             if (disturbed) flags |= kFlagMagnetometerDisturbed;
-            fieldVariance = coefficients_.magnetometerVariance * disturbance;
+            quarterFieldVariance = coefficients_.quarterMagnetometerVariance * disturbance;
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal part in the predicted earth frame: AQUA with it takes
                 // heading from the magnetometer and tilt from the accelerometer alone (header
@@ -267,7 +281,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         // 6D: the predicted north stands in for the field (header comment).
         const S z2 = x(3) + x(3);
         const Vector3 north(x2 * x(2) + z2 * x(0), S(1) - x2 * x(1) - z2 * x(3), y2 * x(3) - w2 * x(1));
-        fieldVariance = coefficients_.headingVariance6D;
+        quarterFieldVariance = coefficients_.quarterHeadingVariance6D;
         haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;
     }
     if (!haveField) return flags | kFlagCorrectionSkipped;
@@ -276,15 +290,18 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // z = exp(E/2) ⊗ z_true. Tilt (E_east, E_north): variance σ_a²/|ā|² each, independent; heading
     // E_up = γ E_north + η, γ = l_z/|l_h| (the levelled field's slope) and var η = σ_f²/|l_h|².
     // Each clipped at 1 rad², which says "no information" (more only spreads P + R beyond float).
-    S accVariance = coefficients_.accelerometerVariance;
+    // Computed as a quarter of each (¼ var, below) from the quartered coefficients: the same bits
+    // as ¼ · min(var, 1) without the two multiplications.
+    S quarterAccVariance = coefficients_.quarterAccelerometerVariance;
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
-        accVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
+        quarterAccVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
     }
-    const S tiltVariance = std::min(accVariance / acc.squaredNorm(), maximumDirectionVariance<S>());
+    const S quarterMaximum = S(0.25) * maximumDirectionVariance<S>();
+    const S quarterTilt = std::min(quarterAccVariance / acc.squaredNorm(), quarterMaximum);  // ¼ var_tilt
     const S inverseHorizontal = S(1) / aqua.levelledFieldHorizontal;
     const S slope = aqua.levelledFieldVertical * inverseHorizontal;
     const S fieldScale = aqua.accelerometerScale * inverseHorizontal;  // 1/|l_h| in f's units
-    const S headingVariance = std::min(fieldVariance * fieldScale * fieldScale, maximumDirectionVariance<S>());
+    const S quarterHeading = std::min(quarterFieldVariance * fieldScale * fieldScale, quarterMaximum);  // ¼ var η
 
     // Three scalar updates along h_i = e_i ⊗ z̃ (e_i the earth axes as pure quaternions), in the
     // frame c: z̃ = z ⊗ c*. z is AQUA's up to a positive scale n² = |z̃|²; hᵀz̃ = 0, and scaling h
@@ -297,11 +314,10 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S n2 = zt.squaredNorm();
     const S a = zt(0), b = zt(1), c = zt(2), d = zt(3);
     const Vector4 east(-b, a, -d, c), north(-c, d, a, -b), upAxis(-d, -c, b, a);
-    const S quarterTilt = S(0.25) * tiltVariance;
     const S tiltNoise = quarterTilt + measurementNoiseFloor<S>();
     const S coupling = slope * quarterTilt;
     const S decorrelation = coupling / tiltNoise;
-    const S headingNoise = (slope - decorrelation) * coupling + S(0.25) * headingVariance + measurementNoiseFloor<S>();
+    const S headingNoise = (slope - decorrelation) * coupling + quarterHeading + measurementNoiseFloor<S>();
     Vector4 q = state_.qInFrame;
     if (!scalarUpdate<S>(state_.P, q, east, tiltNoise * n2) || !scalarUpdate<S>(state_.P, q, north, tiltNoise * n2) ||
         !scalarUpdate<S>(state_.P, q, Vector4(upAxis - decorrelation * north), headingNoise * n2)) {
@@ -310,8 +326,8 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const S norm = q.norm();
-    if (!std::isfinite(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
+    const S norm = std::sqrt(q.squaredNorm());
+    if (!isFiniteValue(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
     state_.qInFrame = q * (S(1) / norm);
     return flags;
 }

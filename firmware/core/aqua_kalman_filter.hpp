@@ -150,11 +150,11 @@ private:
     // Derived from the parameters once, not on every step.
     struct Coefficients {
         Scalar gyroscopeVariance;
-        Scalar accelerometerVariance;
-        Scalar magnetometerVariance;
+        Scalar quarterAccelerometerVariance;  // ¼ σ_a² (¼: the measurement noise of δz = ½ E ⊗ z)
+        Scalar quarterMagnetometerVariance;   // ¼ σ_m²
         Scalar inverseDeviationScaleSquared;  // 1/δ_a², 0 when off
         Scalar accelerometerTimeConstant;     // τ_a, s; 0 = off
-        Scalar headingVariance6D;
+        Scalar quarterHeadingVariance6D;      // ¼ σ² of the 6D pseudo field
     };
     struct State {
         Vector4 q;          // x, the attitude
