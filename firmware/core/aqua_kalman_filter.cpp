@@ -181,7 +181,9 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
 template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S dt) {
     // Eq. 5: x⁻ = x ⊗ exp(ω Δt / 2) = A x, A = [exp(ω Δt / 2)]_R. The filter keeps x and P in the
     // frame c that the gyroscope turns (header comment): c ← c ⊗ δq, and x̃ = x ⊗ c*, P̃ do not move.
-    const Vector4 increment = quat::fromRotationVectorUnnormalised<S>(gyr * dt);  // renormalised every 16th step (below)
+    const Vector3 theta(gyr(0) * dt, gyr(1) * dt, gyr(2) * dt);
+    const S angle2 = theta(0) * theta(0) + theta(1) * theta(1) + theta(2) * theta(2);
+    const Vector4 increment = quat::fromRotationVectorUnnormalised<S>(theta, angle2);  // renormalised every 16th step (below)
     state_.frame = quat::multiply<S>(state_.frame, increment);
     // Back onto the unit sphere by one Newton step for 1/|c|, every 16th step: each product moves
     // |c|² from 1 by float rounding only (~1e-7), and the step removes the drift to second order.
@@ -222,7 +224,9 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
         state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
         state_.accAlphaDt = dt;
     }
-    state_.accLowPass += state_.accAlpha * (acc - state_.accLowPass);
+    Vector3& lowPass = state_.accLowPass;
+    const S alpha = state_.accAlpha;
+    for (int i = 0; i < 3; ++i) lowPass(i) += alpha * (acc(i) - lowPass(i));
     state_.deviationLowPass += state_.accAlpha * (deviation2 - state_.deviationLowPass);
     return std::max(deviation2, state_.deviationLowPass);
 }
@@ -252,11 +256,11 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const Vector3& acc = state_.accLowPass;
     const Vector4& x = state_.qInFrame;
     const S w2 = x(0) + x(0), x2 = x(1) + x(1), y2 = x(2) + x(2);  // doubled by addition: exact, cheaper
-    const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));
     AquaSolutionT<S> aqua;
     S quarterFieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
+        const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));  // R(x̃)ᵀ e_z
         const S fieldNorm2 = mag2;  // |R(c) m|² = |m|²
         const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;
@@ -270,7 +274,8 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
                 // The field's horizontal part in the predicted earth frame: AQUA with it takes
                 // heading from the magnetometer and tilt from the accelerometer alone (header
                 // comment). Its heading variance, σ_m² / |m_h|², follows from its length (below).
-                haveField = aquaUnnormalised<S>(acc, field - vertical * up, aqua) == AquaStatus::Ok;
+                const Vector3 levelled(field(0) - vertical * up(0), field(1) - vertical * up(1), field(2) - vertical * up(2));
+                haveField = aquaUnnormalised<S>(acc, levelled, aqua) == AquaStatus::Ok;
             } else {
                 haveField = aquaUnnormalised<S>(acc, field, aqua) == AquaStatus::Ok;  // Valenti: the raw field
             }
@@ -297,7 +302,8 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         quarterAccVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
     }
     const S quarterMaximum = S(0.25) * maximumDirectionVariance<S>();
-    const S quarterTilt = std::min(quarterAccVariance / acc.squaredNorm(), quarterMaximum);  // ¼ var_tilt
+    const S acc2 = acc(0) * acc(0) + acc(1) * acc(1) + acc(2) * acc(2);
+    const S quarterTilt = std::min(quarterAccVariance / acc2, quarterMaximum);  // ¼ var_tilt
     const S inverseHorizontal = S(1) / aqua.levelledFieldHorizontal;
     const S slope = aqua.levelledFieldVertical * inverseHorizontal;
     const S fieldScale = aqua.accelerometerScale * inverseHorizontal;  // 1/|l_h| in f's units
@@ -311,8 +317,8 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // y_north, with variance u − s²/t. Independent scalar measurements, taken one after the other,
     // are the batch update exactly.
     const Vector4& zt = aqua.q;
-    const S n2 = zt.squaredNorm();
     const S a = zt(0), b = zt(1), c = zt(2), d = zt(3);
+    const S n2 = a * a + b * b + c * c + d * d;
     const Vector4 east(-b, a, -d, c), north(-c, d, a, -b), upAxis(-d, -c, b, a);
     const S tiltNoise = quarterTilt + measurementNoiseFloor<S>();
     const S coupling = slope * quarterTilt;
@@ -320,15 +326,19 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S headingNoise = (slope - decorrelation) * coupling + quarterHeading + measurementNoiseFloor<S>();
     Vector4 q = state_.qInFrame;
     if (!scalarUpdate<S>(state_.P, q, east, tiltNoise * n2) || !scalarUpdate<S>(state_.P, q, north, tiltNoise * n2) ||
-        !scalarUpdate<S>(state_.P, q, Vector4(upAxis - decorrelation * north), headingNoise * n2)) {
+        !scalarUpdate<S>(state_.P, q,
+                         Vector4(upAxis(0) - decorrelation * north(0), upAxis(1) - decorrelation * north(1),
+                                 upAxis(2) - decorrelation * north(2), upAxis(3) - decorrelation * north(3)),
+                         headingNoise * n2)) {
         // P has lost its meaning in this precision: start it again from P₀ (the attitude is kept)
         // rather than skip every correction from now on.
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const S norm = std::sqrt(q.squaredNorm());
+    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
     if (!isFiniteValue(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
-    state_.qInFrame = q * (S(1) / norm);
+    const S inverseNorm = S(1) / norm;
+    for (int i = 0; i < 4; ++i) state_.qInFrame(i) = q(i) * inverseNorm;
     return flags;
 }
 
