@@ -299,20 +299,21 @@ namespace {
 // form before the three scalar updates): R_k = σ_a² J_a J_aᵀ + σ_f² J_f J_fᵀ + w z zᵀ + 1e-7 I from
 // AQUA's Jacobians, K = P⁻ (P⁻ + R)⁻¹, x⁺ = x⁻ + K (z − x⁻) normalised, P⁺ in Joseph form.
 // w = 1 is the seed's "no information along z"; w = 0 here means none at all (z's direction
-// left out of the measurement).
+// left out of the measurement). sixD: no magnetometer, the field is the predicted north (the
+// filter's 6D pseudo field, header comment) with σ_f = headingNoise6D; `mag` is not used.
 struct PaperStep {
     Vec4 q;
     Eigen::Matrix4d P;
 };
 PaperStep paperStep(const AquaKalmanFilterParameters& p, const Vec4& q0, const Eigen::Matrix4d& P0,
-                    const Vec3& gyr, const Vec3& acc, const Vec3& mag, double dt, double alongZ) {
+                    const Vec3& gyr, const Vec3& acc, const Vec3& mag, double dt, double alongZ, bool sixD = false) {
     const Eigen::Matrix4d A = quat::rightMatrix<double>(quat::fromRotationVector<double>(gyr * dt));
     const Vec4 qp = (A * q0).normalized();
     const double c = dt * dt / 4 * double(p.gyroscopeNoise) * double(p.gyroscopeNoise);
     Eigen::Matrix4d P = A * P0 * A.transpose() - c * qp * qp.transpose();
     P.diagonal().array() += c + 1e-14;
     const Eigen::Matrix3d predicted = quat::toRotationMatrix<double>(qp);
-    const Vec3 l = predicted * mag;
+    const Vec3 l = sixD ? Vec3(0, 1, 0) : Vec3(predicted * mag);
     const double h = std::hypot(l(0), l(1));
     const Vec3 field = predicted.transpose() * Vec3(l(0) / h, l(1) / h, 0);
     Vec4 z;
@@ -320,7 +321,8 @@ PaperStep paperStep(const AquaKalmanFilterParameters& p, const Vec4& q0, const E
     REQUIRE(aqua9D<double>(acc, field, z, &ja, &jf) == AquaStatus::Ok);
     if (z.dot(qp) < 0) z = -z;
     const double sa2 = double(p.accelerometerNoise) * double(p.accelerometerNoise);
-    const double sf2 = double(p.magnetometerNoise) * double(p.magnetometerNoise) / (h * h);
+    const double fieldNoise = sixD ? double(p.headingNoise6D) : double(p.magnetometerNoise);
+    const double sf2 = fieldNoise * fieldNoise / (h * h);
     Eigen::Matrix4d R = sa2 * ja * ja.transpose() + sf2 * jf * jf.transpose();
     R.diagonal().array() += 1e-7;
     if (alongZ > 0) {
@@ -395,5 +397,45 @@ TEST_CASE("the three scalar updates are the paper's matrix correction with AQUA'
         CHECK(worstExact < 1e-9 * kDeg);
         CHECK(worstCovariance < 1e-10);
         CHECK(worstSeed < 0.01 * smallestCorrection + 1e-6 * kDeg);
+    }
+}
+
+// The same comparison without a magnetometer: the 6D correction (the predicted north as the field,
+// its variance headingNoise6D²) is the paper's matrix correction with that field, to rounding.
+TEST_CASE("6D: the three scalar updates are the paper's matrix correction with the predicted north as the field") {
+    AquaKalmanFilterParameters p;
+    p.accelerometerTimeConstant = 0;
+    p.accelerationDeviationScale = 0;
+    p.restBiasEstimation = false;
+    Noise noise(7);
+    const Vec3 omega(-0.4, 0.6, 0.3);
+    const double dt = 0.01;
+    for (double offsetDeg : {0.0, 2.0, 10.0}) {
+        CAPTURE(offsetDeg);
+        FilterD f(p);
+        Vec4 truth = quat::fromEulerZYX<double>(-0.2, 0.5, 2.0);
+        double worstExact = 0, worstCovariance = 0;
+        for (int i = 0; i < 300; ++i) {
+            truth = quat::multiply<double>(truth, quat::fromRotationVector<double>(omega * dt));
+            const Vec3 gyr = omega + noise.vec(0.01), acc = bodyAccelerometer(truth) + noise.vec(0.3);
+            if (i == 0) {
+                f.update(gyr, acc, bodyMagnetometer(truth), dt);  // initialised with a heading
+            } else if (i >= 100 && i % 50 == 0) {
+                const Vec4 off = quat::fromRotationVector<double>(noise.vec(1.0).normalized() * offsetDeg * kDeg);
+                REQUIRE(f.setQuaternion(quat::multiply<double>(off, f.quaternion())));
+                const Vec4 q0 = f.quaternion();
+                const Eigen::Matrix4d P0 = f.covariance();
+                f.update(gyr, acc, dt);
+                const PaperStep exact = paperStep(p, q0, P0, gyr, acc, Vec3::Zero(), dt, 0, true);
+                worstExact = std::max(worstExact, attitudeError(f.quaternion(), exact.q));
+                const Eigen::Matrix3d t = tangentCovariance(exact.P, exact.q);
+                worstCovariance = std::max(worstCovariance, (tangentCovariance(f.covariance(), exact.q) - t).norm() / t.norm());
+            } else {
+                f.update(gyr, acc, dt);
+            }
+        }
+        MESSAGE("6D offset " << offsetDeg << "°: vs exact " << worstExact / kDeg << "°, covariance " << worstCovariance);
+        CHECK(worstExact < 1e-9 * kDeg);
+        CHECK(worstCovariance < 1e-10);
     }
 }
