@@ -17,15 +17,15 @@ number of its calls. Without -icount (its budgeted blocks would make a block's s
 the counts are QEMU's executed guest instructions, the same quantity rv32_bench.py measures with
 instret (a few instructions differ: the bench also counts the call and the counter reads).
 
-Functions that -Os inlines into their caller are counted as that caller: the table shows what
-the compiled code is made of, by the functions that survive inlining. Add --no-inline-core to
-build a second copy of the core with -fno-inline-functions (a different program: its totals
-are larger, but every core function shows up with its own float calls), in build/rv32-noinline.
+Functions that -Os inlines into their caller are counted as that caller: the tables show what
+the compiled code is made of, by the functions that survive inlining (at -Os most of the core's
+template functions and Eigen's kernels stay out of line). Two float tables: the calls each
+function makes itself, and the calls made beneath it (inclusive: scalarUpdate's own plus those
+of the Eigen kernels it calls), for the functions with the most instructions.
 
 usage (from the repository root, with the project's .venv):
     python tests/bench/rv32_profile.py                         AQUA-KF, the first 100 updates of trial 01 (~1 min)
     python tests/bench/rv32_profile.py --estimator mekf --samples 400 --top 40
-    python tests/bench/rv32_profile.py --no-inline-core        per core function, inlining off
     python tests/bench/rv32_profile.py --json profile.json     the table also as JSON
 """
 
@@ -82,19 +82,6 @@ def symbols(elf: Path):
     return starts, [s + table[s][0] for s in starts], [table[s][1] for s in starts]
 
 
-def build_noinline() -> Path:
-    """The core built again with inlining of functions off (every core function keeps its body)."""
-    out = "build/rv32-noinline"
-    flags = ("-std=gnu++17 -Os -fno-inline-functions -fno-inline-small-functions -fno-exceptions -fno-rtti "
-             "-fno-threadsafe-statics -ffunction-sections -fdata-sections -Wall -Wextra -Wno-strict-aliasing")
-    result = subprocess.run(["make", "-s", "-f", "firmware/platform/rv32_qemu/Makefile", f"PYTHON={sys.executable}",
-                             f"OUT={out}", f"CXXFLAGS={flags}", "-j2", f"{out}/rv32-estimator-bench.elf"],
-                            cwd=REPO, capture_output=True, text=True, timeout=1800)
-    if result.returncode != 0:
-        raise RuntimeError("rv32 no-inline build failed:\n" + result.stdout + result.stderr)
-    return REPO / out / "rv32-estimator-bench.elf"
-
-
 class Profile:
     """Consumes QEMU's in_asm/exec log line by line and keeps the counts."""
 
@@ -113,6 +100,7 @@ class Profile:
         self.inclusive = defaultdict(int)
         self.calls = defaultdict(int)
         self.float_calls = defaultdict(int)  # (caller id, routine id) -> calls
+        self.float_calls_beneath = defaultdict(int)  # (function on the stack, routine id) -> calls
         self.updates = 0
         self.unknown = 0           # blocks executed whose translation was not seen
         self.stray = 0             # blocks that left the root other than by returning to main
@@ -169,6 +157,8 @@ class Profile:
                 self.calls[f] += 1
                 if caller >= 0 and FLOAT_ROUTINES.match(self.names[f]):
                     self.float_calls[(caller, f)] += 1
+                    for g in set(stack):
+                        self.float_calls_beneath[(g, f)] += 1
                 stack.append(f)
                 self.enter_total.append(self.total)
         elif not stack:
@@ -243,12 +233,16 @@ def report(profile: Profile, top: int):
     floats = defaultdict(lambda: defaultdict(float))
     for (caller, routine), count in profile.float_calls.items():
         floats[names[caller]][names[routine]] += count / n
+    beneath = defaultdict(lambda: defaultdict(float))
+    for (function, routine), count in profile.float_calls_beneath.items():
+        beneath[names[function]][names[routine]] += count / n
     routine_totals = defaultdict(float)
     for per in floats.values():
         for r, c in per.items():
             routine_totals[r] += c
     return {"updates": profile.updates, "instructions_per_update": profile.total / n, "functions": rows,
             "float_calls_by_caller": {k: dict(v) for k, v in floats.items()},
+            "float_calls_beneath": {k: dict(v) for k, v in beneath.items()},
             "float_calls_per_update": dict(routine_totals), "blocks_of_unknown_size": profile.unknown,
             "stray_exits": profile.stray}
 
@@ -283,6 +277,12 @@ def print_report(result: dict, top: int):
     callers = sorted(result["float_calls_by_caller"].items(), key=lambda kv: -sum(kv[1].values()))
     for caller, per in callers:
         print(f"{short(caller, 70):70}" + "".join(f"{per.get(c, 0):10.1f}" for c in columns))
+    print(f"\nfloat calls per update made beneath each function (inclusive), the {top} with the most instructions")
+    print(f"{'function':70}" + "".join(f"{c.replace('__', '')[:9]:>10}" for c in columns))
+    for row in result["functions"][:top]:
+        per = result["float_calls_beneath"].get(row["function"])
+        if per and not FLOAT_ROUTINES.match(row["function"]):
+            print(f"{short(row['function'], 70):70}" + "".join(f"{per.get(c, 0):10.1f}" for c in columns))
 
 
 def main():
@@ -291,7 +291,6 @@ def main():
     parser.add_argument("--samples", type=int, default=100, help="first samples of trial 01 (default 100, ~1 min)")
     parser.add_argument("--root", help="regular expression for the root function's demangled name")
     parser.add_argument("--top", type=int, default=30, help="rows of the function table")
-    parser.add_argument("--no-inline-core", action="store_true", help="profile a build with inlining off")
     parser.add_argument("--elf", type=Path, help="an ELF already built (default: rv32_qemu's)")
     parser.add_argument("--json", type=Path, help="write the result as JSON too")
     args = parser.parse_args()
@@ -301,8 +300,6 @@ def main():
         return 1
     if args.elf is not None:
         elf = args.elf
-    elif args.no_inline_core:
-        elf = build_noinline()
     else:
         rv32_qemu.build()
         elf = rv32_qemu.ELF
