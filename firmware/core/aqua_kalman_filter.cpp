@@ -17,6 +17,17 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 // The largest variance of a measured direction (rad²) that enters R_k: 1 rad² is no information.
 template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
+// 1/√n2 for the normalisation of eq. 8's x⁺ (n2 = |x⁺|²). One step moves x̃ off the unit sphere by
+// the square of its correction (~1e-9 at 100 Hz): for |n2 − 1| < 1e-5 the series
+// (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − … leaves < 4e-16, below float rounding, without the square
+// root and the division (on the AVR ~1000 cycles, the series ~500); farther off, the exact form.
+// quat::normalisedNearUnit's series, from the squared norm the caller has (a private helper).
+template <typename S> inline S inverseSquareRoot(S n2) {
+    const S e = n2 - S(1);
+    if (e < S(1e-5) && e > S(-1e-5)) return S(1) - e * (S(0.5) - S(0.375) * e);
+    return S(1) / std::sqrt(n2);
+}
+
 // The filter keeps only the upper triangle of the symmetric P̃ (P(i, j), i ≤ j): every product
 // below reads and writes those 10 coefficients, and the lower triangle is never current (it is
 // mirrored where the whole matrix is handed out, covariance()).
@@ -109,6 +120,7 @@ template <typename S> void AquaKalmanFilterT<S>::reset() {
     state_.frameSteps = 0;
     state_.processNoiseDt = S(-1);
     state_.processNoise = S(0);
+    state_.processNoiseDiagonal = processNoiseFloor<S>();
     state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
     state_.accLowPass.setZero();
     state_.deviationLowPass = S(0);
@@ -196,10 +208,11 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     if (dt != state_.processNoiseDt) {
         const S halfDt = dt / S(2);
         state_.processNoise = halfDt * halfDt * coefficients_.gyroscopeVariance;
+        state_.processNoiseDiagonal = state_.processNoise + processNoiseFloor<S>();
         state_.processNoiseDt = dt;
     }
     const S c = state_.processNoise;
-    const S diagonal = c + processNoiseFloor<S>();
+    const S diagonal = state_.processNoiseDiagonal;
     const Vector4& x = state_.qInFrame;
     S cx[4];
     for (int j = 0; j < 4; ++j) {
@@ -335,9 +348,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
-    if (!isFiniteValue(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
-    const S inverseNorm = S(1) / norm;
+    const S norm2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
+    if (!isFiniteValue(norm2) || !(norm2 > S(0))) return flags | kFlagCorrectionSkipped;
+    const S inverseNorm = inverseSquareRoot(norm2);
     for (int i = 0; i < 4; ++i) state_.qInFrame(i) = q(i) * inverseNorm;
     return flags;
 }

@@ -167,6 +167,7 @@ private:
         Scalar accAlpha;            // 1 − exp(−Δt/τ_a)
         Scalar processNoiseDt;      // the Δt processNoise was computed for
         Scalar processNoise;        // (Δt/2)² σ_ω²
+        Scalar processNoiseDiagonal;  // processNoise + the floor (aqua_kalman_filter.cpp)
         uint8_t frameSteps;         // predictions since reset, modulo 256: c is renormalised every 16th
         bool accLowPassValid;
         bool initialized;
