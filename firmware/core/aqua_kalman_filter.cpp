@@ -17,17 +17,6 @@ template <typename S> constexpr S measurementNoiseFloor() { return S(1e-7); }
 // The largest variance of a measured direction (rad²) that enters R_k: 1 rad² is no information.
 template <typename S> constexpr S maximumDirectionVariance() { return S(1); }
 
-// 1/√n2 for the normalisation of eq. 8's x⁺ (n2 = |x⁺|²). One step moves x̃ off the unit sphere by
-// the square of its correction (~1e-9 at 100 Hz): for |n2 − 1| < 1e-5 the series
-// (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − … leaves < 4e-16, below float rounding, without the square
-// root and the division (on the AVR ~1000 cycles, the series ~500); farther off, the exact form.
-// quat::normalisedNearUnit's series, from the squared norm the caller has (a private helper).
-template <typename S> inline S inverseSquareRoot(S n2) {
-    const S e = n2 - S(1);
-    if (e < S(1e-5) && e > S(-1e-5)) return S(1) - e * (S(0.5) - S(0.375) * e);
-    return S(1) / std::sqrt(n2);
-}
-
 // The filter keeps only the upper triangle of the symmetric P̃ (P(i, j), i ≤ j): every product
 // below reads and writes those 10 coefficients, and the lower triangle is never current (it is
 // mirrored where the whole matrix is handed out, covariance()).
@@ -268,12 +257,15 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S deviation2 = lowPassAccelerometer(turnedAcc, rawAcc2, dt);
     const Vector3& acc = state_.accLowPass;
     const Vector4& x = state_.qInFrame;
-    const S w2 = x(0) + x(0), x2 = x(1) + x(1), y2 = x(2) + x(2);  // doubled by addition: exact, cheaper
+    // The predicted earth axes in the frame c are rows of R(x̃) (quaternion.hpp's formula), each
+    // entry 2 (…) or 1 − 2 (…): the sum first, then doubled by an addition (exact, and cheaper than
+    // a multiplication in software float).
     AquaSolutionT<S> aqua;
     S quarterFieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
-        const Vector3 up(x2 * x(3) - w2 * x(2), y2 * x(3) + w2 * x(1), S(1) - x2 * x(1) - y2 * x(2));  // R(x̃)ᵀ e_z
+        const S up0 = x(1) * x(3) - x(0) * x(2), up1 = x(2) * x(3) + x(0) * x(1), up2 = x(1) * x(1) + x(2) * x(2);
+        const Vector3 up(up0 + up0, up1 + up1, S(1) - (up2 + up2));  // R(x̃)ᵀ e_z
         const S fieldNorm2 = mag2;  // |R(c) m|² = |m|²
         const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
         const S horizontal2 = fieldNorm2 - vertical * vertical;
@@ -297,8 +289,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     }
     if (!haveField) {
         // 6D: the predicted north stands in for the field (header comment).
-        const S z2 = x(3) + x(3);
-        const Vector3 north(x2 * x(2) + z2 * x(0), S(1) - x2 * x(1) - z2 * x(3), y2 * x(3) - w2 * x(1));
+        const S north0 = x(1) * x(2) + x(0) * x(3), north1 = x(1) * x(1) + x(3) * x(3),
+                north2 = x(2) * x(3) - x(0) * x(1);
+        const Vector3 north(north0 + north0, S(1) - (north1 + north1), north2 + north2);  // R(x̃)ᵀ e_y
         quarterFieldVariance = coefficients_.quarterHeadingVariance6D;
         haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;
     }
@@ -338,7 +331,8 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S decorrelation = coupling / tiltNoise;
     const S headingNoise = (slope - decorrelation) * coupling + quarterHeading + measurementNoiseFloor<S>();
     Vector4 q = state_.qInFrame;
-    if (!scalarUpdate<S>(state_.P, q, east, tiltNoise * n2) || !scalarUpdate<S>(state_.P, q, north, tiltNoise * n2) ||
+    const S tiltR = tiltNoise * n2;
+    if (!scalarUpdate<S>(state_.P, q, east, tiltR) || !scalarUpdate<S>(state_.P, q, north, tiltR) ||
         !scalarUpdate<S>(state_.P, q,
                          Vector4(upAxis(0) - decorrelation * north(0), upAxis(1) - decorrelation * north(1),
                                  upAxis(2) - decorrelation * north(2), upAxis(3) - decorrelation * north(3)),
@@ -348,9 +342,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const S norm2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
-    if (!isFiniteValue(norm2) || !(norm2 > S(0))) return flags | kFlagCorrectionSkipped;
-    const S inverseNorm = inverseSquareRoot(norm2);
+    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+    if (!isFiniteValue(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
+    const S inverseNorm = S(1) / norm;
     for (int i = 0; i < 4; ++i) state_.qInFrame(i) = q(i) * inverseNorm;
     return flags;
 }
