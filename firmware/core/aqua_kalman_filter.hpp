@@ -12,8 +12,9 @@
 //                P⁺ = (I − K) P⁻                      (eq. 9)
 //
 // How it is computed (the same filter, each step tested against the formulas above; the cost per
-// update fell from 216,000 to 70,000 instructions on RV32IMC, 429,000 to 115,000 cycles on
-// the ATmega2560, measured with tests/bench/rv32_bench.py and tests/avr/bench_avr.py):
+// update fell from 216,000 to 65,900 instructions on RV32IMC (9D), 429,000 to 99,970 cycles on
+// the ATmega2560 (6D), measured with tests/bench/rv32_bench.py and tests/avr/bench_avr.py; where
+// they go: tests/bench/rv32_profile.py):
 //   * R_k without Jacobians. AQUA's z fixes two things: R(z) â = up and R(z) f in the north-up
 //     plane. To first order, z = exp(E/2) ⊗ z_true with earth-frame errors E_east, E_north (tilt)
 //     of variance σ_a²/|a|² each and E_up = γ E_north + η (heading), γ = l_z/l_h the slope of the
@@ -25,8 +26,10 @@
 //     the floor included) they are independent, and independent scalar measurements taken one after
 //     the other are the batch update exactly: per update P h, one reciprocal, P − k (Ph)ᵀ on the
 //     upper triangle; no 4×4 solve, no Joseph products (test_aqua_kalman_filter.cpp: 4e-13° and
-//     1e-14 in P against the matrix form). The standard form of eq. 9 is kept symmetric by
-//     construction and stays positive definite (the 10⁷-step float test).
+//     1e-14 in P against the matrix form, 9D and 6D). The standard form of eq. 9 is kept symmetric
+//     by construction and stays positive definite (the 10⁷-step float test). Only P̃'s upper
+//     triangle (10 coefficients) is kept and computed; covariance() mirrors it. About 42
+//     multiplications per scalar update, 126 of the step's ~340 on RV32IMC.
 //   * A P Aᵀ never formed. [u]_R [v]_R = [v ⊗ u]_R, so for the frame c that the gyroscope alone
 //     turns (c ← c ⊗ δq), P̃ = [c]_Rᵀ P [c]_R and x̃ = x ⊗ c* do not move in eq. 5-6: the filter keeps
 //     those, adds Q̃ = (Δt/2)² σ_ω² (I − x̃ x̃ᵀ), and takes the correction there (the samples turned
