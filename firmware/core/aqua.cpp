@@ -8,6 +8,96 @@
 namespace strapdown {
 namespace {
 
+// Eq. 35 times its denominator, from the levelled field (l_x, l_y) and G = √(l_x² + l_y²):
+// q_mag' = (G + l_y, 0, 0, l_x) for l_y ≥ 0, (l_x, 0, 0, G − l_y) otherwise (the branch whose
+// first or last component stays away from zero), returned as its two non-zero components.
+template <typename S> inline void headingFactor(S lx, S ly, S horizontal, S& h0, S& h3) {
+    if (ly >= S(0)) {
+        h0 = horizontal + ly, h3 = lx;
+    } else {
+        h0 = lx, h3 = horizontal - ly;
+    }
+}
+
+// The scaled factors AQUA's attitude is made of, for the Jacobians (aquaJacobians) to start from
+// the very values the attitude was composed of.
+template <typename S> struct AquaFactorsT {
+    Vector4T<S> accelerometer;  // q_acc' = |a| s q_acc (eq. 25)
+    Vector3T<S> levelledField;  // l' = |q_acc'|² R(q_acc) m (eq. 26)
+    S h0, h3;                   // q_mag' = (h0, 0, 0, h3) (eq. 35)
+};
+
+// AQUA itself, once, for every entry point (the attitude-only ones, the Kalman filter's scaled one
+// and the one with Jacobians): eq. 25, 26, 35 and 36 in their scaled forms (aqua.hpp,
+// aquaUnnormalised). `mag` null: the accelerometer factor alone (returned as MagnetometerInvalid).
+// `factors`, when non-null, receives the factors q is composed of.
+template <typename S>
+AquaStatus aquaSolve(const Vector3T<S>& acc, const Vector3T<S>* mag, AquaSolutionT<S>& out, AquaFactorsT<S>* factors) {
+    if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
+    const S accNorm = std::sqrt(acc.squaredNorm());
+    if (!(accNorm > S(0)) || !isFiniteValue(accNorm)) return AquaStatus::AccelerometerInvalid;
+    // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
+    // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
+    // written out without its zero component of r.
+    const S ax = acc(0), ay = acc(1), az = acc(2);
+    const bool magFinite = mag != nullptr && allFinite3(*mag);
+    const Vector3T<S> m = magFinite ? *mag : Vector3T<S>::Zero();
+    const S magNorm2 = m.squaredNorm();
+    const bool magOk = magNorm2 > S(0) && isFiniteValue(magNorm2);
+    const S m0 = m(0), m1 = m(1), m2 = m(2);
+    S w, x, y, z, lx, ly, lz, accScale;
+    if (az >= S(0)) {
+        w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
+        const S ww = w * w, rr = x * x + y * y;
+        accScale = ww + rr;
+        const S k = ww - rr, d2 = S(2) * (x * m0 + y * m1), w2 = S(2) * w;
+        lx = k * m0 + d2 * x + w2 * (y * m2);
+        ly = k * m1 + d2 * y - w2 * (x * m2);
+        lz = k * m2 + w2 * (x * m1 - y * m0);
+    } else {
+        w = ay, x = accNorm - az, y = S(0), z = ax;  // r = (x, 0, z)
+        const S ww = w * w, rr = x * x + z * z;
+        accScale = ww + rr;
+        const S k = ww - rr, d2 = S(2) * (x * m0 + z * m2), w2 = S(2) * w;
+        lx = k * m0 + d2 * x - w2 * (z * m1);
+        ly = k * m1 + w2 * (z * m0 - x * m2);
+        lz = k * m2 + d2 * z + w2 * (x * m1);
+    }
+    out.q = Vector4T<S>(w, x, y, z);
+    out.accelerometerScale = accScale;
+    out.levelledFieldVertical = S(0);
+    out.levelledFieldHorizontal = S(0);
+    if (factors != nullptr) factors->accelerometer = out.q;
+    if (!magOk) return AquaStatus::MagnetometerInvalid;
+    const S horizontal2 = lx * lx + ly * ly;
+    // |l'| = |q_acc'|² |m|: the ratio test of aquaMinimumHorizontalFieldRatio, squared.
+    const S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
+    if (!(horizontal2 > ratio2 * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
+    const S horizontal = std::sqrt(horizontal2);
+    S h0, h3;  // q_mag' = (h0, 0, 0, h3), eq. 35 times its denominator
+    headingFactor<S>(lx, ly, horizontal, h0, h3);
+    // Eq. 36, q' = q_mag' ⊗ q_acc', written out without the zero components.
+    if (az >= S(0)) {  // z = 0
+        out.q = Vector4T<S>(h0 * w, h0 * x - h3 * y, h0 * y + h3 * x, h3 * w);
+    } else {           // y = 0
+        out.q = Vector4T<S>(h0 * w - h3 * z, h0 * x, h3 * x, h0 * z + h3 * w);
+    }
+    out.levelledFieldVertical = lz;
+    out.levelledFieldHorizontal = horizontal;
+    if (factors != nullptr) {
+        factors->levelledField = Vector3T<S>(lx, ly, lz);
+        factors->h0 = h0;
+        factors->h3 = h3;
+    }
+    return AquaStatus::Ok;
+}
+
+template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) { return q / std::sqrt(q.squaredNorm()); }
+
+// The Jacobians, apart from the attitude: only aqua9D's and aqua6D's Jacobian overloads (the
+// tests, the host) call them, so a build that only takes attitudes (the MEKF's initialisation)
+// links none of this.
+
 template <typename S> Matrix3T<S> skew(const Vector3T<S>& v) {
     Matrix3T<S> m;
     m << S(0), -v(2), v(1),
@@ -33,198 +123,163 @@ template <typename S> Matrix3T<S> normalisationJacobian(const Vector3T<S>& v, S 
     return (Matrix3T<S>::Identity() - u * u.transpose()) / norm;
 }
 
-}  // namespace
-
+// ∂q/∂a for the raw a, and ∂q/∂m when the field gave a heading, by the chain rule through the unit
+// factors q = q_mag(l(q_acc(â(a)), m)) ⊗ q_acc(â(a)) (Valenti et al. 2016, section IV-B), at the
+// factors aquaSolve composed q of.
 template <typename S>
-Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a, Matrix43T<S>* jacobian) {
-    const S ax = a(0), ay = a(1), az = a(2);
-    if (az >= S(0)) {
-        // Rotation by acos(a_z) about â × e_z = (a_y, −a_x, 0):  q = (s/2, a_y/s, −a_x/s, 0), s = √(2(1+a_z)).
-        const S s = std::sqrt(S(2) * (S(1) + az));
-        if (jacobian) {
-            const S s3 = s * s * s;
-            *jacobian << S(0), S(0), S(1) / (S(2) * s),
-                         S(0), S(1) / s, -ay / s3,
-                         S(-1) / s, S(0), ax / s3,
-                         S(0), S(0), S(0);
-        }
-        return Vector4T<S>(s / S(2), ay / s, -ax / s, S(0));
+void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFactorsT<S>& f, Matrix43T<S>* dqdAcc,
+                   Matrix43T<S>* dqdMag) {
+    const S accNorm = std::sqrt(acc.squaredNorm());
+    const Matrix43T<S> dqAccda = accelerometerQuaternionJacobian<S>(acc / accNorm) * normalisationJacobian<S>(acc, accNorm);
+    if (mag == nullptr) {
+        if (dqdAcc) *dqdAcc = dqAccda;
+        return;
     }
-    // a_z < 0: the rotation above composed with a half turn about the body x axis, which keeps the
-    // denominator t = √(2(1−a_z)) away from zero:  q = (a_y/t, t/2, 0, a_x/t).
-    const S t = std::sqrt(S(2) * (S(1) - az));
-    if (jacobian) {
-        const S t3 = t * t * t;
-        *jacobian << S(0), S(1) / t, ay / t3,
-                     S(0), S(0), S(-1) / (S(2) * t),
-                     S(0), S(0), S(0),
-                     S(1) / t, S(0), ax / t3;
+    const S accScale = f.accelerometer.squaredNorm();
+    const Vector4T<S> qAcc = f.accelerometer / std::sqrt(accScale);
+    const Vector4T<S> qMag = normalised<S>(Vector4T<S>(f.h0, S(0), S(0), f.h3));
+    const Matrix3T<S> rAcc = quat::toRotationMatrix<S>(qAcc);
+    const Vector3T<S> l = f.levelledField / accScale;  // R(q_acc) m (eq. 26)
+    const Matrix42T<S> dqMagdl = headingQuaternionJacobian<S>(l(0), l(1));
+    const Eigen::Matrix<S, 4, 4> dqdqMag = quat::rightMatrix<S>(qAcc);
+    const Eigen::Matrix<S, 4, 4> dqdqAcc = quat::leftMatrix<S>(qMag);
+    const Eigen::Matrix<S, 4, 2> dqdl = dqdqMag * dqMagdl;
+    if (dqdAcc) {
+        const Eigen::Matrix<S, 2, 4> dldqAcc = rotatedVectorJacobian<S>(qAcc, *mag).template topRows<2>();
+        *dqdAcc = (dqdqAcc + dqdl * dldqAcc) * dqAccda;
     }
-    return Vector4T<S>(ay / t, t / S(2), S(0), ax / t);
+    if (dqdMag) *dqdMag = dqdl * rAcc.template topRows<2>();
 }
 
-template <typename S>
-Vector4T<S> headingQuaternion(S lx, S ly, Matrix42T<S>* jacobian) {
-    // Rotation about the vertical by ψ with cos ψ = u_y, sin ψ = u_x, u = (l_x, l_y)/√Γ: it turns
-    // the levelled field onto north (+y in ENU).
+}  // namespace
+
+template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) {
+    AquaSolutionT<S> solution;
+    aquaSolve<S>(a, nullptr, solution, nullptr);
+    return normalised<S>(solution.q);
+}
+
+template <typename S> Matrix43T<S> accelerometerQuaternionJacobian(const Vector3T<S>& a) {
+    // Of the unit forms q = (s/2, a_y/s, −a_x/s, 0), s = √(2(1+a_z)), and q = (a_y/t, t/2, 0, a_x/t),
+    // t = √(2(1−a_z)): eq. 25's quaternion over its own norm.
+    const S ax = a(0), ay = a(1), az = a(2);
+    Matrix43T<S> j;
+    if (az >= S(0)) {
+        const S s = std::sqrt(S(2) * (S(1) + az));
+        const S s3 = s * s * s;
+        j << S(0), S(0), S(1) / (S(2) * s),
+             S(0), S(1) / s, -ay / s3,
+             S(-1) / s, S(0), ax / s3,
+             S(0), S(0), S(0);
+    } else {
+        const S t = std::sqrt(S(2) * (S(1) - az));
+        const S t3 = t * t * t;
+        j << S(0), S(1) / t, ay / t3,
+             S(0), S(0), S(-1) / (S(2) * t),
+             S(0), S(0), S(0),
+             S(1) / t, S(0), ax / t3;
+    }
+    return j;
+}
+
+template <typename S> Vector4T<S> headingQuaternion(S lx, S ly) {
+    S h0, h3;
+    headingFactor<S>(lx, ly, std::sqrt(lx * lx + ly * ly), h0, h3);
+    return normalised<S>(Vector4T<S>(h0, S(0), S(0), h3));
+}
+
+template <typename S> Matrix42T<S> headingQuaternionJacobian(S lx, S ly) {
+    // Of the rotation about the vertical by ψ, cos ψ = u_y, sin ψ = u_x, u = (l_x, l_y)/√Γ, in the
+    // branch's unit form: (s/2, 0, 0, u_x/s), s = √(2(1+u_y)), or (u_x/t, 0, 0, t/2), t = √(2(1−u_y)).
     const S g = std::sqrt(lx * lx + ly * ly);
     const S ux = lx / g, uy = ly / g;
-    Vector4T<S> q;
     Eigen::Matrix<S, 2, 2> dqdu;  // rows: q_w, q_z; columns: u_x, u_y
     if (uy >= S(0)) {
         const S s = std::sqrt(S(2) * (S(1) + uy));
-        q << s / S(2), S(0), S(0), ux / s;
         dqdu << S(0), S(1) / (S(2) * s),
                 S(1) / s, -ux / (s * s * s);
     } else {
         const S t = std::sqrt(S(2) * (S(1) - uy));
-        q << ux / t, S(0), S(0), t / S(2);
         dqdu << S(1) / t, ux / (t * t * t),
                 S(0), S(-1) / (S(2) * t);
     }
-    if (jacobian) {
-        Eigen::Matrix<S, 2, 2> dudl;
-        dudl << S(1) - ux * ux, -ux * uy,
-                -ux * uy, S(1) - uy * uy;
-        dudl /= g;
-        const Eigen::Matrix<S, 2, 2> d = dqdu * dudl;
-        jacobian->setZero();
-        jacobian->row(0) = d.row(0);
-        jacobian->row(3) = d.row(1);
-    }
-    return q;
-}
-
-template <typename S>
-AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) {
-    if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
-    const S norm = acc.norm();
-    if (!(norm > S(0)) || !std::isfinite(norm)) return AquaStatus::AccelerometerInvalid;
-    const Vector3T<S> unit = acc / norm;
-    if (dqdAcc) {
-        Matrix43T<S> dqda;
-        q = accelerometerQuaternion<S>(unit, &dqda);
-        *dqdAcc = dqda * normalisationJacobian<S>(acc, norm);
-    } else {
-        q = accelerometerQuaternion<S>(unit);
-    }
-    return AquaStatus::Ok;
+    Eigen::Matrix<S, 2, 2> dudl;
+    dudl << S(1) - ux * ux, -ux * uy,
+            -ux * uy, S(1) - uy * uy;
+    dudl /= g;
+    const Eigen::Matrix<S, 2, 2> d = dqdu * dudl;
+    Matrix42T<S> j = Matrix42T<S>::Zero();
+    j.row(0) = d.row(0);
+    j.row(3) = d.row(1);
+    return j;
 }
 
 template <typename S>
 AquaStatus aquaUnnormalised(const Vector3T<S>& acc, const Vector3T<S>& mag, AquaSolutionT<S>& out) {
-    if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
-    const S accNorm = std::sqrt(acc.squaredNorm());
-    if (!(accNorm > S(0)) || !std::isfinite(accNorm)) return AquaStatus::AccelerometerInvalid;
-    // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
-    // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
-    // written out without its zero component of r.
-    const S ax = acc(0), ay = acc(1), az = acc(2);
-    const S magNorm2 = allFinite3(mag) ? mag.squaredNorm() : S(0);
-    const bool magOk = magNorm2 > S(0) && std::isfinite(magNorm2);
-    const S m0 = mag(0), m1 = mag(1), m2 = mag(2);
-    S w, x, y, z, lx, ly, lz, accScale;
-    if (az >= S(0)) {
-        w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
-        const S ww = w * w, rr = x * x + y * y;
-        accScale = ww + rr;
-        const S k = ww - rr, d2 = S(2) * (x * m0 + y * m1), w2 = S(2) * w;
-        lx = k * m0 + d2 * x + w2 * (y * m2);
-        ly = k * m1 + d2 * y - w2 * (x * m2);
-        lz = k * m2 + w2 * (x * m1 - y * m0);
-    } else {
-        w = ay, x = accNorm - az, y = S(0), z = ax;  // r = (x, 0, z)
-        const S ww = w * w, rr = x * x + z * z;
-        accScale = ww + rr;
-        const S k = ww - rr, d2 = S(2) * (x * m0 + z * m2), w2 = S(2) * w;
-        lx = k * m0 + d2 * x - w2 * (z * m1);
-        ly = k * m1 + w2 * (z * m0 - x * m2);
-        lz = k * m2 + d2 * z + w2 * (x * m1);
-    }
-    out.q = Vector4T<S>(w, x, y, z);
-    out.accelerometerScale = accScale;
-    out.levelledFieldVertical = S(0);
-    out.levelledFieldHorizontal = S(0);
-    if (!magOk) return AquaStatus::MagnetometerInvalid;
-    const S horizontal2 = lx * lx + ly * ly;
-    // |l'| = |q_acc'|² |m|: the ratio test of aquaMinimumHorizontalFieldRatio, squared.
-    const S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > ratio2 * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
-    const S horizontal = std::sqrt(horizontal2);
-    // Eq. 35 times its denominator: q_mag' = (G + l'_y, 0, 0, l'_x) or (l'_x, 0, 0, G − l'_y); then
-    // eq. 36, q' = q_mag' ⊗ q_acc', written out without the zero components.
-    S h0, h3;  // q_mag' = (h0, 0, 0, h3)
-    if (ly >= S(0)) {
-        h0 = horizontal + ly, h3 = lx;
-    } else {
-        h0 = lx, h3 = horizontal - ly;
-    }
-    if (az >= S(0)) {  // z = 0
-        out.q = Vector4T<S>(h0 * w, h0 * x - h3 * y, h0 * y + h3 * x, h3 * w);
-    } else {           // y = 0
-        out.q = Vector4T<S>(h0 * w - h3 * z, h0 * x, h3 * x, h0 * z + h3 * w);
-    }
-    out.levelledFieldVertical = lz;
-    out.levelledFieldHorizontal = horizontal;
+    return aquaSolve<S>(acc, &mag, out, nullptr);
+}
+
+template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) {
+    AquaSolutionT<S> solution;
+    if (aquaSolve<S>(acc, nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
+        return AquaStatus::AccelerometerInvalid;
+    q = normalised<S>(solution.q);
     return AquaStatus::Ok;
+}
+
+template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) {
+    AquaSolutionT<S> solution;
+    AquaFactorsT<S> factors;
+    if (aquaSolve<S>(acc, nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
+        return AquaStatus::AccelerometerInvalid;
+    q = normalised<S>(solution.q);
+    if (dqdAcc) aquaJacobians<S>(acc, nullptr, factors, dqdAcc, nullptr);
+    return AquaStatus::Ok;
+}
+
+template <typename S> AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q) {
+    // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
+    AquaSolutionT<S> solution;
+    const AquaStatus status = aquaSolve<S>(acc, &mag, solution, nullptr);
+    if (status != AquaStatus::AccelerometerInvalid) q = normalised<S>(solution.q);
+    return status;
 }
 
 template <typename S>
 AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q, Matrix43T<S>* dqdAcc,
                   Matrix43T<S>* dqdMag) {
-    // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
     AquaSolutionT<S> solution;
-    const AquaStatus status = aquaUnnormalised<S>(acc, mag, solution);
+    AquaFactorsT<S> factors;
+    const AquaStatus status = aquaSolve<S>(acc, &mag, solution, &factors);
     if (status == AquaStatus::AccelerometerInvalid) return status;
-    q = solution.q / std::sqrt(solution.q.squaredNorm());
-    const bool wantJacobians = dqdAcc != nullptr || dqdMag != nullptr;
-    if (!wantJacobians) return status;
-
-    // The Jacobians (Valenti et al. 2016, section IV-B) by the chain rule through the unit factors.
-    Vector4T<S> qAcc;
-    Matrix43T<S> dqAccda;
-    aqua6D<S>(acc, qAcc, &dqAccda);
-    if (status != AquaStatus::Ok) {
-        if (dqdAcc) *dqdAcc = dqAccda;
-        return status;
-    }
-    const Matrix3T<S> rAcc = quat::toRotationMatrix<S>(qAcc);
-    const Vector3T<S> l = rAcc * mag;  // field in the levelled frame (eq. 26)
-    Matrix42T<S> dqMagdl;
-    const Vector4T<S> qMag = headingQuaternion<S>(l(0), l(1), &dqMagdl);
-    {
-        // q = q_mag(l(q_acc(a), m)) ⊗ q_acc(a): chain rule through both factors.
-        const Eigen::Matrix<S, 4, 4> dqdqMag = quat::rightMatrix<S>(qAcc);
-        const Eigen::Matrix<S, 4, 4> dqdqAcc = quat::leftMatrix<S>(qMag);
-        const Eigen::Matrix<S, 4, 2> dqdl = dqdqMag * dqMagdl;
-        if (dqdAcc) {
-            const Eigen::Matrix<S, 2, 4> dldqAcc = rotatedVectorJacobian<S>(qAcc, mag).template topRows<2>();
-            *dqdAcc = (dqdqAcc + dqdl * dldqAcc) * dqAccda;
-        }
-        if (dqdMag) *dqdMag = dqdl * rAcc.template topRows<2>();
-    }
-    return AquaStatus::Ok;
+    q = normalised<S>(solution.q);
+    if (dqdAcc != nullptr || dqdMag != nullptr)
+        aquaJacobians<S>(acc, status == AquaStatus::Ok ? &mag : nullptr, factors, dqdAcc, dqdMag);
+    return status;
 }
 
 template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
-    // aqua9D falls back to the accelerometer-only quaternion itself when the field gives no heading.
-    const AquaStatus status = mag != nullptr ? aqua9D<S>(acc, *mag, q) : aqua6D<S>(acc, q);
-    return status != AquaStatus::AccelerometerInvalid;
+    // 9D when the field gives a heading, else the accelerometer factor alone (aquaSolve returns it).
+    AquaSolutionT<S> solution;
+    if (aquaSolve<S>(acc, mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
+    q = normalised<S>(solution.q);
+    return true;
 }
 
-template AquaStatus aquaUnnormalised<float>(const Vector3T<float>&, const Vector3T<float>&, AquaSolutionT<float>&);
-template AquaStatus aquaUnnormalised<double>(const Vector3T<double>&, const Vector3T<double>&, AquaSolutionT<double>&);
-template Vector4T<float> accelerometerQuaternion<float>(const Vector3T<float>&, Matrix43T<float>*);
-template Vector4T<double> accelerometerQuaternion<double>(const Vector3T<double>&, Matrix43T<double>*);
-template Vector4T<float> headingQuaternion<float>(float, float, Matrix42T<float>*);
-template Vector4T<double> headingQuaternion<double>(double, double, Matrix42T<double>*);
-template AquaStatus aqua6D<float>(const Vector3T<float>&, Vector4T<float>&, Matrix43T<float>*);
-template AquaStatus aqua6D<double>(const Vector3T<double>&, Vector4T<double>&, Matrix43T<double>*);
-template AquaStatus aqua9D<float>(const Vector3T<float>&, const Vector3T<float>&, Vector4T<float>&,
-                                  Matrix43T<float>*, Matrix43T<float>*);
-template bool aquaAttitude<float>(const Vector3T<float>&, const Vector3T<float>*, Vector4T<float>&);
-template bool aquaAttitude<double>(const Vector3T<double>&, const Vector3T<double>*, Vector4T<double>&);
-template AquaStatus aqua9D<double>(const Vector3T<double>&, const Vector3T<double>&, Vector4T<double>&,
-                                   Matrix43T<double>*, Matrix43T<double>*);
+#define STRAPDOWN_AQUA_INSTANTIATE(S)                                                                              \
+    template AquaStatus aquaUnnormalised<S>(const Vector3T<S>&, const Vector3T<S>&, AquaSolutionT<S>&);           \
+    template Vector4T<S> accelerometerQuaternion<S>(const Vector3T<S>&);                                         \
+    template Matrix43T<S> accelerometerQuaternionJacobian<S>(const Vector3T<S>&);                                \
+    template Vector4T<S> headingQuaternion<S>(S, S);                                                             \
+    template Matrix42T<S> headingQuaternionJacobian<S>(S, S);                                                    \
+    template AquaStatus aqua6D<S>(const Vector3T<S>&, Vector4T<S>&);                                             \
+    template AquaStatus aqua6D<S>(const Vector3T<S>&, Vector4T<S>&, Matrix43T<S>*);                              \
+    template AquaStatus aqua9D<S>(const Vector3T<S>&, const Vector3T<S>&, Vector4T<S>&);                         \
+    template AquaStatus aqua9D<S>(const Vector3T<S>&, const Vector3T<S>&, Vector4T<S>&, Matrix43T<S>*, Matrix43T<S>*); \
+    template bool aquaAttitude<S>(const Vector3T<S>&, const Vector3T<S>*, Vector4T<S>&);
+
+STRAPDOWN_AQUA_INSTANTIATE(float)
+STRAPDOWN_AQUA_INSTANTIATE(double)
+#undef STRAPDOWN_AQUA_INSTANTIATE
 
 }  // namespace strapdown

@@ -33,15 +33,16 @@ enum class AquaStatus : unsigned char {
     MagnetometerInvalid,   // not finite, zero length, or (nearly) parallel to gravity: no heading
 };
 
-// Quaternion of the accelerometer alone (6D AQUA, eq. 25) from a *unit* specific-force vector.
-// Heading is arbitrary (a different one on each branch). Optionally returns ∂q_acc/∂â (4×3).
-template <typename Scalar>
-Vector4T<Scalar> accelerometerQuaternion(const Vector3T<Scalar>& aUnit, Matrix43T<Scalar>* jacobian = nullptr);
+// Quaternion of the accelerometer alone (6D AQUA, eq. 25) from a *unit* specific-force vector:
+// eq. 25's scaled factor (aquaUnnormalised) over its norm. Heading is arbitrary (a different one on
+// each branch). Its Jacobian ∂q_acc/∂â (4×3) is apart, so an attitude-only build links none of it.
+template <typename Scalar> Vector4T<Scalar> accelerometerQuaternion(const Vector3T<Scalar>& aUnit);
+template <typename Scalar> Matrix43T<Scalar> accelerometerQuaternionJacobian(const Vector3T<Scalar>& aUnit);
 
 // Heading quaternion (eq. 35 in ENU) from the levelled field l = R(q_acc) m. Only the direction
-// of (l_x, l_y) matters; it must not be zero. Optionally returns ∂q_mag/∂(l_x, l_y) (4×2).
-template <typename Scalar>
-Vector4T<Scalar> headingQuaternion(Scalar lx, Scalar ly, Matrix42T<Scalar>* jacobian = nullptr);
+// of (l_x, l_y) matters; it must not be zero. Its Jacobian ∂q_mag/∂(l_x, l_y) (4×2) is apart.
+template <typename Scalar> Vector4T<Scalar> headingQuaternion(Scalar lx, Scalar ly);
+template <typename Scalar> Matrix42T<Scalar> headingQuaternionJacobian(Scalar lx, Scalar ly);
 
 // Smallest ratio |horizontal part of the levelled field| / |m| for which a heading is computed:
 // below it (field within ~0.6° of vertical) the heading is ill-conditioned and refused.
@@ -63,16 +64,20 @@ template <typename Scalar> struct AquaSolutionT {
 template <typename Scalar>
 AquaStatus aquaUnnormalised(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, AquaSolutionT<Scalar>& out);
 
-// Full AQUA: q_EB from raw accelerometer (any unit) and magnetometer (any unit) samples.
-// On MagnetometerInvalid `q` is still written with the accelerometer-only quaternion.
-// When non-null, dqdAcc/dqdMag receive ∂q/∂a and ∂q/∂m (4×3 each) for the raw vectors.
+// Full AQUA: q_EB from raw accelerometer (any unit) and magnetometer (any unit) samples: the
+// attitude alone (aquaUnnormalised's, normalised), or with ∂q/∂a and ∂q/∂m (4×3 each) for the raw
+// vectors. Two overloads, not default arguments, so that a build taking attitudes only links no
+// Jacobian code; both compose q from the same code. On MagnetometerInvalid `q` is still written
+// with the accelerometer-only quaternion (and only ∂q/∂a).
+template <typename Scalar>
+AquaStatus aqua9D(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, Vector4T<Scalar>& q);
 template <typename Scalar>
 AquaStatus aqua9D(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, Vector4T<Scalar>& q,
-                  Matrix43T<Scalar>* dqdAcc = nullptr, Matrix43T<Scalar>* dqdMag = nullptr);
+                  Matrix43T<Scalar>* dqdAcc, Matrix43T<Scalar>* dqdMag);
 
-// Accelerometer-only AQUA from a raw accelerometer sample; optional ∂q/∂a (4×3).
-template <typename Scalar>
-AquaStatus aqua6D(const Vector3T<Scalar>& acc, Vector4T<Scalar>& q, Matrix43T<Scalar>* dqdAcc = nullptr);
+// Accelerometer-only AQUA from a raw accelerometer sample; with ∂q/∂a (4×3) in the second form.
+template <typename Scalar> AquaStatus aqua6D(const Vector3T<Scalar>& acc, Vector4T<Scalar>& q);
+template <typename Scalar> AquaStatus aqua6D(const Vector3T<Scalar>& acc, Vector4T<Scalar>& q, Matrix43T<Scalar>* dqdAcc);
 
 // The best attitude one sample gives: 9D when the field allows a heading, else 6D (heading from the
 // branch). False only when the accelerometer is unusable. This is how the filters initialise.

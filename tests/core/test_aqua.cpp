@@ -221,3 +221,111 @@ TEST_CASE("AQUA's noise covariance from its Jacobians equals the earth-frame til
     CHECK(cases > 2000);
     CHECK(worst < 1e-10);
 }
+
+namespace {
+
+// The paper's unit forms, written out as the textbook gives them (and as aqua.cpp had them before
+// the attitude-only path): eq. 25 from â, eq. 26 R(q_acc) m, eq. 35 from the unit levelled field
+// (ENU: onto +y), eq. 36 q = q_mag ⊗ q_acc. The reference the scaled, shared implementation must equal.
+Vec4 paperAccelerometerQuaternion(const Vec3& a) {
+    if (a(2) >= 0) {
+        const double s = std::sqrt(2 * (1 + a(2)));
+        return Vec4(s / 2, a(1) / s, -a(0) / s, 0);
+    }
+    const double t = std::sqrt(2 * (1 - a(2)));
+    return Vec4(a(1) / t, t / 2, 0, a(0) / t);
+}
+
+Vec4 paperHeadingQuaternion(double lx, double ly) {
+    const double g = std::sqrt(lx * lx + ly * ly), ux = lx / g, uy = ly / g;
+    if (uy >= 0) {
+        const double s = std::sqrt(2 * (1 + uy));
+        return Vec4(s / 2, 0, 0, ux / s);
+    }
+    const double t = std::sqrt(2 * (1 - uy));
+    return Vec4(ux / t, 0, 0, t / 2);
+}
+
+Vec4 paperAqua(const Vec3& acc, const Vec3& mag) {
+    const Vec4 qAcc = paperAccelerometerQuaternion(acc.normalized());
+    const Vec3 l = quat::toRotationMatrix<double>(qAcc) * mag;
+    return quat::multiply<double>(paperHeadingQuaternion(l(0), l(1)), qAcc);
+}
+
+}  // namespace
+
+TEST_CASE("the attitude-only AQUA is the attitude of the Jacobian path, bit for bit, on both branches of both factors") {
+    Noise noise(2015);
+    int branches[2][2] = {{0, 0}, {0, 0}};
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 acc = noise.vec(5.0), mag = noise.vec(30.0);
+        Vec4 q, full;
+        Matrix43T<double> dqda, dqdm;
+        const AquaStatus status = aqua9D<double>(acc, mag, q);
+        REQUIRE(aqua9D<double>(acc, mag, full, &dqda, &dqdm) == status);
+        CHECK(q == full);
+        Vec4 q6, full6;
+        REQUIRE(aqua6D<double>(acc, q6) == AquaStatus::Ok);
+        REQUIRE(aqua6D<double>(acc, full6, &dqda) == AquaStatus::Ok);
+        CHECK(q6 == full6);
+        Vec4 attitude;
+        REQUIRE(aquaAttitude<double>(acc, &mag, attitude));
+        CHECK(attitude == q);
+        REQUIRE(aquaAttitude<double>(acc, nullptr, attitude));
+        CHECK(attitude == q6);
+        if (status == AquaStatus::Ok) {
+            const Vec3 l = quat::toRotationMatrix<double>(paperAccelerometerQuaternion(acc.normalized())) * mag;
+            ++branches[acc(2) >= 0][l(1) >= 0];
+        }
+        // The same in float (the firmware's precision).
+        Vector4T<float> qf, fullf;
+        Matrix43T<float> ja, jm;
+        const AquaStatus statusf = aqua9D<float>(acc.cast<float>(), mag.cast<float>(), qf);
+        REQUIRE(aqua9D<float>(acc.cast<float>(), mag.cast<float>(), fullf, &ja, &jm) == statusf);
+        CHECK(qf == fullf);
+    }
+    for (auto& accBranch : branches)
+        for (int count : accBranch) CHECK(count > 3000);
+}
+
+TEST_CASE("AQUA's shared scaled implementation equals the paper's unit forms (eq. 25, 26, 35, 36) on random samples") {
+    Noise noise(1930);
+    double worst9D = 0, worst6D = 0, worstFloat = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const Vec3 acc = noise.vec(5.0), mag = noise.vec(30.0);
+        Vec4 q;
+        const AquaStatus status = aqua9D<double>(acc, mag, q);
+        REQUIRE(status != AquaStatus::AccelerometerInvalid);
+        Vec4 q6;
+        REQUIRE(aqua6D<double>(acc, q6) == AquaStatus::Ok);
+        const Vec4 paper6D = paperAccelerometerQuaternion(acc.normalized());
+        worst6D = std::max(worst6D, (q6 - paper6D).norm());  // same branch, same sign: no ± to take
+        CHECK((accelerometerQuaternion<double>(acc.normalized()) - paper6D).norm() < 1e-14);
+        if (status != AquaStatus::Ok) {
+            CHECK((q - paper6D).norm() < 1e-14);  // the accelerometer factor alone
+            continue;
+        }
+        const Vec4 paper = paperAqua(acc, mag);
+        worst9D = std::max(worst9D, (q - paper).norm());
+        Vector4T<float> qf;
+        REQUIRE(aqua9D<float>(acc.cast<float>(), mag.cast<float>(), qf) == AquaStatus::Ok);
+        // Float against the double paper form: a few float roundings, the heading's amplified by
+        // |m|/|m_h| (the field's conditioning, up to 1/aquaMinimumHorizontalFieldRatio); compared
+        // as attitudes, since where the heading branch flips on rounding (l_y ≈ 0) q becomes −q.
+        const Vec3 l = quat::toRotationMatrix<double>(paper) * mag;
+        const double conditioning = mag.norm() / std::hypot(l(0), l(1));
+        worstFloat = std::max(worstFloat, attitudeError(qf.cast<double>(), paper) / conditioning);
+    }
+    CHECK(worst6D < 1e-14);
+    CHECK(worst9D < 1e-13);
+    CHECK(worstFloat < 1e-6);
+    MESSAGE("largest difference from the paper's forms: 6D " << worst6D << ", 9D " << worst9D << ", float "
+            << worstFloat << " rad (per unit of |m|/|m_h|)");
+}
+
+TEST_CASE("the heading factor equals the paper's eq. 35 on both branches") {
+    for (double angle = -3.14; angle < 3.14; angle += 0.01) {
+        const double lx = 17.0 * std::sin(angle), ly = 17.0 * std::cos(angle);
+        CHECK((headingQuaternion<double>(lx, ly) - paperHeadingQuaternion(lx, ly)).norm() < 1e-14);
+    }
+}
