@@ -20,9 +20,53 @@ S inverseDeviationScaleSquared(const Parameters& p) {
     return p.accelerationDeviationScale > 0.0f ? S(1) / (scale * scale) : S(0);
 }
 
+// The screening's limits as it compares them, with |v|²: squared once, when the parameters are set,
+// instead of two multiplications per vector and step (the same products: the same decisions).
+template <typename S> struct SampleLimitsT {
+    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
+    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
+    S maximumAngularRate2 = S(0);
+    float maximumTimeStep = 0.0f;
+
+    SampleLimitsT() = default;
+    template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
+    template <typename Parameters> void set(const Parameters& p) {
+        minimumAcceleration2 = S(p.minimumAcceleration) * S(p.minimumAcceleration);
+        maximumAcceleration2 = S(p.maximumAcceleration) * S(p.maximumAcceleration);
+        minimumMagneticField2 = S(p.minimumMagneticField) * S(p.minimumMagneticField);
+        maximumMagneticField2 = S(p.maximumMagneticField) * S(p.maximumMagneticField);
+        maximumAngularRate2 = S(p.maximumAngularRate) * S(p.maximumAngularRate);
+        maximumTimeStep = p.maximumTimeStep;
+    }
+};
+
 // Screens the accelerometer and magnetometer of one step: sets `accOk`, adds the flags and returns
 // the magnetometer to use (nullptr when absent or refused). `acc2` and `mag2` receive |a|² and
 // |m|² of the samples accepted, for a filter that uses them too.
+template <typename S>
+const Vector3T<S>* screenFieldSamples(const SampleLimitsT<S>& limits, const Vector3T<S>& acc, const Vector3T<S>* mag,
+                                      bool& accOk, uint16_t& flags, S& acc2, S& mag2) {
+    accOk = squaredNormWithin<S>(acc, limits.minimumAcceleration2, limits.maximumAcceleration2, acc2);
+    if (!accOk) flags |= kFlagAccelerometerRejected;
+    if (mag == nullptr) {
+        flags |= kFlagMagnetometerAbsent;
+        return nullptr;
+    }
+    if (!squaredNormWithin<S>(*mag, limits.minimumMagneticField2, limits.maximumMagneticField2, mag2)) {
+        flags |= kFlagMagnetometerRejected;
+        return nullptr;
+    }
+    return mag;
+}
+
+template <typename S>
+const Vector3T<S>* screenFieldSamples(const SampleLimitsT<S>& limits, const Vector3T<S>& acc, const Vector3T<S>* mag,
+                                      bool& accOk, uint16_t& flags) {
+    S acc2, mag2;
+    return screenFieldSamples<S>(limits, acc, mag, accOk, flags, acc2, mag2);
+}
+
+// The same from the estimator's parameters, squaring the limits on each call.
 template <typename Parameters, typename S>
 const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
                                       bool& accOk, uint16_t& flags, S& acc2, S& mag2) {
@@ -47,10 +91,18 @@ const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& ac
 }
 
 // Screens the gyroscope and the time step of one step; returns whether a prediction may run.
+template <typename S> bool screenMotionSamples(const SampleLimitsT<S>& limits, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
+    const bool dtOk = timeStepValid<S>(dt, limits.maximumTimeStep);
+    const bool gyrOk = squaredNormAtMost<S>(gyr, limits.maximumAngularRate2);
+    if (!dtOk) flags |= kFlagTimeStepRejected;
+    if (!gyrOk) flags |= kFlagGyroscopeRejected;
+    return dtOk && gyrOk;
+}
+
 template <typename Parameters, typename S>
 bool screenMotionSamples(const Parameters& p, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
     const bool dtOk = timeStepValid<S>(dt, p.maximumTimeStep);
-    const bool gyrOk = normWithin<S>(gyr, 0.0f, p.maximumAngularRate);
+    const bool gyrOk = squaredNormAtMost<S>(gyr, S(p.maximumAngularRate) * S(p.maximumAngularRate));
     if (!dtOk) flags |= kFlagTimeStepRejected;
     if (!gyrOk) flags |= kFlagGyroscopeRejected;
     return dtOk && gyrOk;

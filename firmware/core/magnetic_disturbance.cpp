@@ -12,6 +12,7 @@ template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT(const Magnet
 template <typename S> void MagneticDisturbanceT<S>::setParameters(const MagneticDisturbanceParameters& p) {
     inverseNormScaleSquared_ = p.normDeviationScale > 0.0f ? S(1) / (S(p.normDeviationScale) * S(p.normDeviationScale)) : S(0);
     inverseDipScaleSquared_ = p.dipDeviationScale > 0.0f ? S(1) / (S(p.dipDeviationScale) * S(p.dipDeviationScale)) : S(0);
+    enabled_ = inverseNormScaleSquared_ > S(0) || inverseDipScaleSquared_ > S(0);
     timeConstant_ = p.referenceTimeConstant > 0.0f ? S(p.referenceTimeConstant) : S(1);
     alphaDt_ = S(-1);
 }
@@ -23,16 +24,21 @@ template <typename S> void MagneticDisturbanceT<S>::reset() {
 }
 
 template <typename S> S MagneticDisturbanceT<S>::update(const Vector3& up, const Vector3& mag, S dt, bool& disturbed) {
+    return update(up, up.squaredNorm(), mag, mag.squaredNorm(), dt, disturbed);
+}
+
+template <typename S>
+S MagneticDisturbanceT<S>::update(const Vector3& up, S up2, const Vector3& mag, S mag2, S dt, bool& disturbed) {
     disturbed = false;
-    if (!enabled()) return S(1);
-    const S norm = mag.norm();
-    return weigh(norm, -mag.dot(up) / (norm * up.norm()), dt, disturbed);
+    if (!enabled_) return S(1);
+    const S norm = std::sqrt(mag2);
+    return weigh(norm, -mag.dot(up) / (norm * std::sqrt(up2)), dt, disturbed);
 }
 
 template <typename S>
 S MagneticDisturbanceT<S>::updateUnitUp(const Vector3& unitUp, const Vector3& mag, S magNorm, S dt, bool& disturbed) {
     disturbed = false;
-    if (!enabled()) return S(1);
+    if (!enabled_) return S(1);
     return weigh(magNorm, -mag.dot(unitUp) / magNorm, dt, disturbed);
 }
 
@@ -45,10 +51,11 @@ template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, b
     }
     const S dn = norm - normReference_;
     const S dSinDip = sinDip - sinDipReference_;
-    // A change of sin(dip) by δ is a dip change of about δ / cos(dip) rad (spares an atan2).
-    const S cosDip = std::sqrt(std::max(S(1) - sinDip * sinDip, S(1e-4)));
-    const S dDip = dSinDip / cosDip;
-    const S d = dn * dn * inverseNormScaleSquared_ + dDip * dDip * inverseDipScaleSquared_;
+    // A change of sin(dip) by δ is a dip change of about δ / cos(dip) rad (spares an atan2); only
+    // its square enters d, (δ / cos dip)² = δ² / (1 − sin² dip), so no square root is taken (cos²
+    // floored at 1e-4: cos dip at 0.01, as before).
+    const S cosDip2 = std::max(S(1) - sinDip * sinDip, S(1e-4));
+    const S d = dn * dn * inverseNormScaleSquared_ + dSinDip * dSinDip / cosDip2 * inverseDipScaleSquared_;
     const S factor = (S(1) + d) * (S(1) + d);
     disturbed = d > S(1);
     if (dt > S(0)) {

@@ -39,6 +39,8 @@ public:
     // Variance factor (≥ 1) for one finite sample: `up` (any length > 0) and m [µT] in the body
     // frame; Δt [s]. Updates the reference. `disturbed` is set when d > 1 (one deviation scale).
     Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
+    // The same with |up|² = up2 and |m|² = mag2 given (a filter that has them spares two squared norms).
+    Scalar update(const Vector3& up, Scalar up2, const Vector3& mag, Scalar mag2, Scalar dt, bool& disturbed);
     // The same for a unit `up` and a known |m| = magNorm [µT] (no square root here).
     Scalar updateUnitUp(const Vector3& unitUp, const Vector3& mag, Scalar magNorm, Scalar dt, bool& disturbed);
 
@@ -48,10 +50,10 @@ public:
 
 private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
-    bool enabled() const { return inverseNormScaleSquared_ > Scalar(0) || inverseDipScaleSquared_ > Scalar(0); }
 
     Scalar inverseNormScaleSquared_ = Scalar(0);
     Scalar inverseDipScaleSquared_ = Scalar(0);
+    bool enabled_ = false;  // either scale set (from the parameters once, not compared per sample)
     Scalar timeConstant_ = Scalar(1);
     Scalar normReference_ = Scalar(0);
     Scalar sinDipReference_ = Scalar(0);

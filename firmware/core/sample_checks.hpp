@@ -11,23 +11,26 @@ namespace strapdown {
 
 // Finite: the exponent bits are not all ones (IEEE 754 binary32/binary64). A bit test, where
 // std::isfinite compiles, without an FPU, to a software comparison of |x| with the largest float.
-// By size, not type: avr-gcc's double is binary32 (and avr-gcc 5 has no `if constexpr`).
+// By size, not type: avr-gcc's double is binary32 (and avr-gcc 5 has no `if constexpr`). The value
+// is taken by value and copied from the local: a copy from a pointer of unknown alignment is a
+// call to memcpy on the cores without unaligned loads (RV32: 41 instructions a test, 37 tests per
+// AQUA-KF update), from the local it is a register move.
 template <unsigned Bytes> struct FloatBits;
 template <> struct FloatBits<4> {
-    static bool finite(const void* x) {
+    template <typename S> static bool finite(S x) {
         uint32_t bits;
-        std::memcpy(&bits, x, 4);
+        std::memcpy(&bits, &x, 4);
         return (bits & 0x7f800000ul) != 0x7f800000ul;
     }
 };
 template <> struct FloatBits<8> {
-    static bool finite(const void* x) {
+    template <typename S> static bool finite(S x) {
         uint64_t bits;
-        std::memcpy(&bits, x, 8);
+        std::memcpy(&bits, &x, 8);
         return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
     }
 };
-template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(&x); }
+template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(x); }
 
 // Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
 // coefficient from itself: a software subtraction per entry on the cores without an FPU).
@@ -41,13 +44,25 @@ template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
     return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
 }
 
-// Finite, and minimum ≤ |v| ≤ maximum; `norm2` receives |v|² when v is finite (for a caller that
-// needs it too).
-template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
+// Finite, and minimum² ≤ |v|² ≤ maximum² for limits already squared; `norm2` receives |v|² when v
+// is finite (for a caller that needs it too).
+template <typename S> inline bool squaredNormWithin(const Vector3T<S>& v, S minimum2, S maximum2, S& norm2) {
     if (!allFinite3(v)) return false;
     const S n2 = v.squaredNorm();
     norm2 = n2;
-    return n2 >= S(minimum) * S(minimum) && n2 <= S(maximum) * S(maximum);
+    return n2 >= minimum2 && n2 <= maximum2;
+}
+
+// Finite, and |v|² ≤ maximum² for the limit already squared: no lower bound to test, a sum of
+// squares of finite values is never below 0 (nor NaN).
+template <typename S> inline bool squaredNormAtMost(const Vector3T<S>& v, S maximum2) {
+    return allFinite3(v) && v.squaredNorm() <= maximum2;
+}
+
+// Finite, and minimum ≤ |v| ≤ maximum (the limits squared here: callers that screen every step
+// square them once, SampleLimitsT in estimator_common.hpp); `norm2` receives |v|² when v is finite.
+template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
+    return squaredNormWithin<S>(v, S(minimum) * S(minimum), S(maximum) * S(maximum), norm2);
 }
 
 template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum) {

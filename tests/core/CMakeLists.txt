@@ -7,6 +7,8 @@ add_executable(core_tests
   test_compensation.cpp
   test_aqua.cpp
   test_rest_bias_estimator.cpp
+  test_magnetic_disturbance.cpp
+  test_sample_checks.cpp
   test_thermal_gyro_bias.cpp
   test_hard_iron_learning.cpp
   test_aqua_kalman_filter.cpp
