@@ -30,38 +30,43 @@ template <typename S> struct AquaFactorsT {
 // AQUA itself, once, for every entry point (the attitude-only ones, the Kalman filter's scaled one
 // and the one with Jacobians): eq. 25, 26, 35 and 36 in their scaled forms (aqua.hpp,
 // aquaUnnormalised). `mag` null: the accelerometer factor alone (returned as MagnetometerInvalid).
-// `factors`, when non-null, receives the factors q is composed of.
+// `accNorm2` is |a|² (the caller's, when it has it). `factors`, when non-null, receives the
+// factors q is composed of.
 template <typename S>
-AquaStatus aquaSolve(const Vector3T<S>& acc, const Vector3T<S>* mag, AquaSolutionT<S>& out, AquaFactorsT<S>* factors) {
+AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag, AquaSolutionT<S>& out,
+                     AquaFactorsT<S>* factors) {
     if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
-    const S accNorm = std::sqrt(acc.squaredNorm());
+    const S accNorm = std::sqrt(accNorm2);
     if (!(accNorm > S(0)) || !isFiniteValue(accNorm)) return AquaStatus::AccelerometerInvalid;
     // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
     // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
-    // written out without its zero component of r.
+    // written out without its zero component of r. Its two scalars by identities of the branch
+    // (|a|² = a_x² + a_y² + a_z²), two multiplications and up to three additions fewer than w² ± rᵀr:
+    //   a_z ≥ 0: |q_acc'|² = 2 |a| (|a| + a_z) = |a| · 2w,   w² − rᵀr = 2 a_z (|a| + a_z) = a_z · 2w;
+    //   a_z < 0: |q_acc'|² = 2 |a| (|a| − a_z) = |a| · 2x,   w² − rᵀr = 2w² − |q_acc'|².
+    // The field read only when it is finite (it is used then only); zero otherwise.
     const S ax = acc(0), ay = acc(1), az = acc(2);
     const bool magFinite = mag != nullptr && allFinite3(*mag);
-    const Vector3T<S> m = magFinite ? *mag : Vector3T<S>::Zero();
-    const S magNorm2 = m.squaredNorm();
+    const S m0 = magFinite ? (*mag)(0) : S(0), m1 = magFinite ? (*mag)(1) : S(0), m2 = magFinite ? (*mag)(2) : S(0);
+    const S magNorm2 = magFinite ? mag->squaredNorm() : S(0);
     const bool magOk = magNorm2 > S(0) && isFiniteValue(magNorm2);
-    const S m0 = m(0), m1 = m(1), m2 = m(2);
     S w, x, y, z, lx, ly, lz, accScale;
     if (az >= S(0)) {
         w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
-        const S ww = w * w, rr = x * x + y * y;
-        accScale = ww + rr;
-        const S k = ww - rr, d2 = S(2) * (x * m0 + y * m1), w2 = S(2) * w;
-        lx = k * m0 + d2 * x + w2 * (y * m2);
-        ly = k * m1 + d2 * y - w2 * (x * m2);
+        const S w2 = w + w;
+        accScale = accNorm * w2;
+        const S k = az * w2, d2 = S(2) * (x * m0 + y * m1), wm = w2 * m2;
+        lx = k * m0 + d2 * x + wm * y;
+        ly = k * m1 + d2 * y - wm * x;
         lz = k * m2 + w2 * (x * m1 - y * m0);
     } else {
         w = ay, x = accNorm - az, y = S(0), z = ax;  // r = (x, 0, z)
-        const S ww = w * w, rr = x * x + z * z;
-        accScale = ww + rr;
-        const S k = ww - rr, d2 = S(2) * (x * m0 + z * m2), w2 = S(2) * w;
-        lx = k * m0 + d2 * x - w2 * (z * m1);
+        const S w2 = w + w;
+        accScale = accNorm * (x + x);
+        const S k = w2 * w - accScale, d2 = S(2) * (x * m0 + z * m2), wm = w2 * m1;
+        lx = k * m0 + d2 * x - wm * z;
         ly = k * m1 + w2 * (z * m0 - x * m2);
-        lz = k * m2 + d2 * z + w2 * (x * m1);
+        lz = k * m2 + d2 * z + wm * x;
     }
     out.q = Vector4T<S>(w, x, y, z);
     out.accelerometerScale = accScale;
@@ -155,7 +160,7 @@ void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFac
 
 template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) {
     AquaSolutionT<S> solution;
-    aquaSolve<S>(a, nullptr, solution, nullptr);
+    aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr);
     return normalised<S>(solution.q);
 }
 
@@ -216,12 +221,17 @@ template <typename S> Matrix42T<S> headingQuaternionJacobian(S lx, S ly) {
 
 template <typename S>
 AquaStatus aquaUnnormalised(const Vector3T<S>& acc, const Vector3T<S>& mag, AquaSolutionT<S>& out) {
-    return aquaSolve<S>(acc, &mag, out, nullptr);
+    return aquaSolve<S>(acc, acc.squaredNorm(), &mag, out, nullptr);
+}
+
+template <typename S>
+AquaStatus aquaUnnormalised(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>& mag, AquaSolutionT<S>& out) {
+    return aquaSolve<S>(acc, accNorm2, &mag, out, nullptr);
 }
 
 template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) {
     AquaSolutionT<S> solution;
-    if (aquaSolve<S>(acc, nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
+    if (aquaSolve<S>(acc, acc.squaredNorm(), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
     q = normalised<S>(solution.q);
     return AquaStatus::Ok;
@@ -230,7 +240,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) 
 template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) {
     AquaSolutionT<S> solution;
     AquaFactorsT<S> factors;
-    if (aquaSolve<S>(acc, nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
+    if (aquaSolve<S>(acc, acc.squaredNorm(), nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
     q = normalised<S>(solution.q);
     if (dqdAcc) aquaJacobians<S>(acc, nullptr, factors, dqdAcc, nullptr);
@@ -240,7 +250,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, 
 template <typename S> AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q) {
     // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
     AquaSolutionT<S> solution;
-    const AquaStatus status = aquaSolve<S>(acc, &mag, solution, nullptr);
+    const AquaStatus status = aquaSolve<S>(acc, acc.squaredNorm(), &mag, solution, nullptr);
     if (status != AquaStatus::AccelerometerInvalid) q = normalised<S>(solution.q);
     return status;
 }
@@ -250,7 +260,7 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
                   Matrix43T<S>* dqdMag) {
     AquaSolutionT<S> solution;
     AquaFactorsT<S> factors;
-    const AquaStatus status = aquaSolve<S>(acc, &mag, solution, &factors);
+    const AquaStatus status = aquaSolve<S>(acc, acc.squaredNorm(), &mag, solution, &factors);
     if (status == AquaStatus::AccelerometerInvalid) return status;
     q = normalised<S>(solution.q);
     if (dqdAcc != nullptr || dqdMag != nullptr)
@@ -261,13 +271,14 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
 template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
     // 9D when the field gives a heading, else the accelerometer factor alone (aquaSolve returns it).
     AquaSolutionT<S> solution;
-    if (aquaSolve<S>(acc, mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
+    if (aquaSolve<S>(acc, acc.squaredNorm(), mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
     q = normalised<S>(solution.q);
     return true;
 }
 
 #define STRAPDOWN_AQUA_INSTANTIATE(S)                                                                              \
     template AquaStatus aquaUnnormalised<S>(const Vector3T<S>&, const Vector3T<S>&, AquaSolutionT<S>&);           \
+    template AquaStatus aquaUnnormalised<S>(const Vector3T<S>&, S, const Vector3T<S>&, AquaSolutionT<S>&);        \
     template Vector4T<S> accelerometerQuaternion<S>(const Vector3T<S>&);                                         \
     template Matrix43T<S> accelerometerQuaternionJacobian<S>(const Vector3T<S>&);                                \
     template Vector4T<S> headingQuaternion<S>(S, S);                                                             \

@@ -63,6 +63,10 @@ template <typename Scalar> struct AquaSolutionT {
 };
 template <typename Scalar>
 AquaStatus aquaUnnormalised(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, AquaSolutionT<Scalar>& out);
+// The same with |a|² = accNorm2 given (a filter that has it spares a squared norm; the same result).
+template <typename Scalar>
+AquaStatus aquaUnnormalised(const Vector3T<Scalar>& acc, Scalar accNorm2, const Vector3T<Scalar>& mag,
+                            AquaSolutionT<Scalar>& out);
 
 // Full AQUA: q_EB from raw accelerometer (any unit) and magnetometer (any unit) samples: the
 // attitude alone (aquaUnnormalised's, normalised), or with ∂q/∂a and ∂q/∂m (4×3 each) for the raw

@@ -268,6 +268,13 @@ TEST_CASE("the attitude-only AQUA is the attitude of the Jacobian path, bit for 
         REQUIRE(aqua6D<double>(acc, q6) == AquaStatus::Ok);
         REQUIRE(aqua6D<double>(acc, full6, &dqda) == AquaStatus::Ok);
         CHECK(q6 == full6);
+        AquaSolutionT<double> s, given;
+        REQUIRE(aquaUnnormalised<double>(acc, mag, s) == status);
+        REQUIRE(aquaUnnormalised<double>(acc, acc.squaredNorm(), mag, given) == status);
+        CHECK(s.q == given.q);
+        CHECK(s.accelerometerScale == given.accelerometerScale);
+        CHECK(s.levelledFieldVertical == given.levelledFieldVertical);
+        CHECK(s.levelledFieldHorizontal == given.levelledFieldHorizontal);
         Vec4 attitude;
         REQUIRE(aquaAttitude<double>(acc, &mag, attitude));
         CHECK(attitude == q);
