@@ -20,26 +20,6 @@ S inverseDeviationScaleSquared(const Parameters& p) {
     return p.accelerationDeviationScale > 0.0f ? S(1) / (scale * scale) : S(0);
 }
 
-// The screening's limits as it compares them, with |v|²: squared once, when the parameters are set,
-// instead of two multiplications per vector and step (the same products: the same decisions).
-template <typename S> struct SampleLimitsT {
-    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
-    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
-    S maximumAngularRate2 = S(0);
-    float maximumTimeStep = 0.0f;
-
-    SampleLimitsT() = default;
-    template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
-    template <typename Parameters> void set(const Parameters& p) {
-        minimumAcceleration2 = S(p.minimumAcceleration) * S(p.minimumAcceleration);
-        maximumAcceleration2 = S(p.maximumAcceleration) * S(p.maximumAcceleration);
-        minimumMagneticField2 = S(p.minimumMagneticField) * S(p.minimumMagneticField);
-        maximumMagneticField2 = S(p.maximumMagneticField) * S(p.maximumMagneticField);
-        maximumAngularRate2 = S(p.maximumAngularRate) * S(p.maximumAngularRate);
-        maximumTimeStep = p.maximumTimeStep;
-    }
-};
-
 // Screens the accelerometer and magnetometer of one step: sets `accOk`, adds the flags and returns
 // the magnetometer to use (nullptr when absent or refused). `acc2` and `mag2` receive |a|² and
 // |m|² of the samples accepted, for a filter that uses them too.

@@ -60,7 +60,7 @@ template <typename S> inline bool squaredNormAtMost(const Vector3T<S>& v, S maxi
 }
 
 // Finite, and minimum ≤ |v| ≤ maximum (the limits squared here: callers that screen every step
-// square them once, SampleLimitsT in estimator_common.hpp); `norm2` receives |v|² when v is finite.
+// square them once, SampleLimitsT below); `norm2` receives |v|² when v is finite.
 template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
     return squaredNormWithin<S>(v, S(minimum) * S(minimum), S(maximum) * S(maximum), norm2);
 }
@@ -69,6 +69,28 @@ template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum
     S norm2;
     return normWithin<S>(v, minimum, maximum, norm2);
 }
+
+// The screening's limits (screenFieldSamples, screenMotionSamples in estimator_common.hpp) as it
+// compares them, with |v|²: squared once, when the parameters are set, instead of two
+// multiplications per vector and step (the same products: the same decisions). Set from any
+// estimator parameter struct that names the limits.
+template <typename S> struct SampleLimitsT {
+    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
+    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
+    S maximumAngularRate2 = S(0);
+    float maximumTimeStep = 0.0f;
+
+    SampleLimitsT() = default;
+    template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
+    template <typename Parameters> void set(const Parameters& p) {
+        minimumAcceleration2 = S(p.minimumAcceleration) * S(p.minimumAcceleration);
+        maximumAcceleration2 = S(p.maximumAcceleration) * S(p.maximumAcceleration);
+        minimumMagneticField2 = S(p.minimumMagneticField) * S(p.minimumMagneticField);
+        maximumMagneticField2 = S(p.maximumMagneticField) * S(p.maximumMagneticField);
+        maximumAngularRate2 = S(p.maximumAngularRate) * S(p.maximumAngularRate);
+        maximumTimeStep = p.maximumTimeStep;
+    }
+};
 
 // Finite, positive and not above the limit.
 template <typename S> inline bool timeStepValid(S dt, float maximum) {
