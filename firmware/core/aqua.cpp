@@ -12,7 +12,7 @@ namespace {
 // q_mag' = (G + l_y, 0, 0, l_x) for l_y ≥ 0, (l_x, 0, 0, G − l_y) otherwise (the branch whose
 // first or last component stays away from zero), returned as its two non-zero components.
 template <typename S> inline void headingFactor(S lx, S ly, S horizontal, S& h0, S& h3) {
-    if (ly >= S(0)) {
+    if (notNegativeValue(ly)) {  // l_y ≥ 0 (l_y is not NaN: G would be, and the field refused)
         h0 = horizontal + ly, h3 = lx;
     } else {
         h0 = lx, h3 = horizontal - ly;
@@ -37,7 +37,8 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
                      AquaFactorsT<S>* factors) {
     if (!allFinite3(acc)) return AquaStatus::AccelerometerInvalid;
     const S accNorm = std::sqrt(accNorm2);
-    if (!(accNorm > S(0)) || !isFiniteValue(accNorm)) return AquaStatus::AccelerometerInvalid;
+    // |a| > 0 by its bits: a NaN (from a caller's |a|² < 0) fails the finite test as well.
+    if (!positiveValue(accNorm) || !isFiniteValue(accNorm)) return AquaStatus::AccelerometerInvalid;
     // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
     // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
     // written out without its zero component of r. Its two scalars by identities of the branch
@@ -49,9 +50,10 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     const bool magFinite = mag != nullptr && allFinite3(*mag);
     const S m0 = magFinite ? (*mag)(0) : S(0), m1 = magFinite ? (*mag)(1) : S(0), m2 = magFinite ? (*mag)(2) : S(0);
     const S magNorm2 = magFinite ? mag->squaredNorm() : S(0);
-    const bool magOk = magNorm2 > S(0) && isFiniteValue(magNorm2);
+    const bool magOk = positiveValue(magNorm2) && isFiniteValue(magNorm2);
     S w, x, y, z, lx, ly, lz, accScale;
-    if (az >= S(0)) {
+    const bool upperBranch = notNegativeValue(az);  // a_z ≥ 0 (a_z is finite here)
+    if (upperBranch) {
         w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
         const S w2 = w + w;
         accScale = accNorm * w2;
@@ -82,7 +84,7 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     S h0, h3;  // q_mag' = (h0, 0, 0, h3), eq. 35 times its denominator
     headingFactor<S>(lx, ly, horizontal, h0, h3);
     // Eq. 36, q' = q_mag' ⊗ q_acc', written out without the zero components.
-    if (az >= S(0)) {  // z = 0
+    if (upperBranch) {  // z = 0
         out.q = Vector4T<S>(h0 * w, h0 * x - h3 * y, h0 * y + h3 * x, h3 * w);
     } else {           // y = 0
         out.q = Vector4T<S>(h0 * w - h3 * z, h0 * x, h3 * x, h0 * z + h3 * w);

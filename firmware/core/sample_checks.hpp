@@ -17,20 +17,35 @@ namespace strapdown {
 // AQUA-KF update), from the local it is a register move.
 template <unsigned Bytes> struct FloatBits;
 template <> struct FloatBits<4> {
-    template <typename S> static bool finite(S x) {
-        uint32_t bits;
+    template <typename S> static int32_t signedBits(S x) {
+        int32_t bits;
         std::memcpy(&bits, &x, 4);
-        return (bits & 0x7f800000ul) != 0x7f800000ul;
+        return bits;
     }
+    template <typename S> static bool finite(S x) { return (uint32_t(signedBits(x)) & 0x7f800000ul) != 0x7f800000ul; }
 };
 template <> struct FloatBits<8> {
-    template <typename S> static bool finite(S x) {
-        uint64_t bits;
+    template <typename S> static int64_t signedBits(S x) {
+        int64_t bits;
         std::memcpy(&bits, &x, 8);
-        return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
+        return bits;
+    }
+    template <typename S> static bool finite(S x) {
+        return (uint64_t(signedBits(x)) & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
     }
 };
 template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(x); }
+
+// Sign tests of a value that is not NaN, on its bits: IEEE 754 orders such values as their bits
+// read as sign and magnitude, so x > 0 is "sign clear and not +0" and x ≥ 0 is "sign clear, or
+// −0". A soft-float comparison call each otherwise (__gtsf2, __gesf2: ~25 instructions on RV32).
+// For NaN they differ from the comparison: callers use them where NaN cannot occur or is refused
+// by a finite test as well.
+template <typename S> inline bool positiveValue(S x) { return FloatBits<sizeof(S)>::signedBits(x) > 0; }
+template <typename S> inline bool notNegativeValue(S x) {
+    const auto bits = FloatBits<sizeof(S)>::signedBits(x);
+    return bits >= 0 || bits == decltype(bits)(uint64_t(1) << (8 * sizeof(S) - 1));  // −0 = sign bit alone
+}
 
 // Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
 // coefficient from itself: a software subtraction per entry on the cores without an FPU).
@@ -92,9 +107,10 @@ template <typename S> struct SampleLimitsT {
     }
 };
 
-// Finite, positive and not above the limit.
+// Finite, positive and not above the limit. dt > 0 by its bits (dt is finite there); dt ≤ maximum
+// stays a comparison (the limit may be anything a parameter can be).
 template <typename S> inline bool timeStepValid(S dt, float maximum) {
-    return isFiniteValue(dt) && dt > S(0) && dt <= S(maximum);
+    return isFiniteValue(dt) && positiveValue(dt) && dt <= S(maximum);
 }
 
 }  // namespace strapdown

@@ -56,6 +56,41 @@ TEST_CASE("the finite bit test is std::isfinite, on every class of float and dou
     CHECK(isFiniteValue(back));
 }
 
+TEST_CASE("the sign tests on the bits are the comparisons with zero, for every value but NaN") {
+    std::mt19937_64 rng(7);
+    int tested = 0;
+    for (int i = 0; i < 400000; ++i) {
+        const uint64_t bits = rng();
+        const float f = fromBits<float>(bits);
+        const double d = fromBits<double>(bits);
+        if (!std::isnan(f)) {
+            REQUIRE(positiveValue(f) == (f > 0.0f));
+            REQUIRE(notNegativeValue(f) == (f >= 0.0f));
+            ++tested;
+        }
+        if (!std::isnan(d)) {
+            REQUIRE(positiveValue(d) == (d > 0.0));
+            REQUIRE(notNegativeValue(d) == (d >= 0.0));
+        }
+    }
+    CHECK(tested > 390000);
+    const float inf = std::numeric_limits<float>::infinity(), tiny = std::numeric_limits<float>::denorm_min();
+    for (float f : {0.0f, -0.0f, tiny, -tiny, 1.0f, -1.0f, inf, -inf, std::numeric_limits<float>::max(),
+                    -std::numeric_limits<float>::max()}) {
+        CHECK(positiveValue(f) == (f > 0.0f));
+        CHECK(notNegativeValue(f) == (f >= 0.0f));
+        CHECK(positiveValue(double(f)) == (double(f) > 0.0));
+        CHECK(notNegativeValue(double(f)) == (double(f) >= 0.0));
+    }
+}
+
+TEST_CASE("the time step test is finite, positive and not above the limit") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (float dt : {0.01f, 0.1f, 0.1000001f, 0.0f, -0.0f, -0.01f, 1e-30f, inf, -inf, nan})
+        for (float maximum : {0.1f, 0.0f, -1.0f, inf, nan})
+            CHECK(timeStepValid(dt, maximum) == (std::isfinite(dt) && dt > 0.0f && dt <= maximum));
+}
+
 TEST_CASE("screening with the limits squared once decides as screening from the parameters") {
     const Limits p;
     const SampleLimitsT<float> limits(p);
