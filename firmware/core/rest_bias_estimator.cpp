@@ -33,24 +33,6 @@ template <typename S> void RestBiasEstimatorT<S>::reset() {
     alpha_ = S(0);
 }
 
-namespace {
-
-// x_lp ← x_lp + α (x − x_lp) for each axis, written out (Eigen's expression with its temporaries is
-// a chain of out-of-line evaluator calls at -Os); the same operations in the same order.
-template <typename S> inline void lowPass(Vector3T<S>& lowPassed, const Vector3T<S>& x, S alpha) {
-    for (int i = 0; i < 3; ++i) lowPassed(i) += alpha * (x(i) - lowPassed(i));
-}
-
-// |a − b|² and |a|², summed as Eigen's squaredNorm of a fixed 3-vector does (its unrolled
-// reduction halves the range: x² + (y² + z²)), so the values are the same to the bit.
-template <typename S> inline S squaredDistance(const Vector3T<S>& a, const Vector3T<S>& b) {
-    const S d0 = a(0) - b(0), d1 = a(1) - b(1), d2 = a(2) - b(2);
-    return d0 * d0 + (d1 * d1 + d2 * d2);
-}
-template <typename S> inline S squaredLength(const Vector3T<S>& a) { return a(0) * a(0) + (a(1) * a(1) + a(2) * a(2)); }
-
-}  // namespace
-
 template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
     if (!filtersStarted_) {
         gyrLowPass_ = gyr;
@@ -63,18 +45,18 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
             alpha_ = S(1) - std::exp(-dt / S(parameters_.filterTimeConstant));
             alphaDt_ = dt;
         }
-        lowPass<S>(gyrLowPass_, gyr, alpha_);
-        lowPass<S>(accLowPass_, acc, alpha_);
+        gyrLowPass_ += alpha_ * (gyr - gyrLowPass_);
+        accLowPass_ += alpha_ * (acc - accLowPass_);
     }
     // The five conditions of rest (header comment), the one a turn fails first (|ω_lp|) first, so
-    // that a moving sensor is told apart after one squared norm rather than five: the result of the
+    // that a moving sensor is told apart after one squared norm rather than four: the result of the
     // conjunction does not depend on its order.
     const S thG2 = gyroscopeThreshold2_;
-    bool still = squaredLength<S>(gyrLowPass_) < thG2;
+    bool still = gyrLowPass_.squaredNorm() < thG2;
     if (still) {
-        const S accLowPassNorm2 = squaredLength<S>(accLowPass_);
+        const S accLowPassNorm2 = accLowPass_.squaredNorm();
         still = accLowPassNorm2 > accelerometerLowPassMin2_ && accLowPassNorm2 < accelerometerLowPassMax2_ &&
-                squaredDistance<S>(gyr, gyrLowPass_) < thG2 && squaredDistance<S>(acc, accLowPass_) < accelerometerThreshold2_;
+                (gyr - gyrLowPass_).squaredNorm() < thG2 && (acc - accLowPass_).squaredNorm() < accelerometerThreshold2_;
     }
     if (!still) {
         if (biasPending_) takeMean();  // the mean of the rest that ends is kept
