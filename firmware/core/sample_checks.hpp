@@ -11,23 +11,41 @@ namespace strapdown {
 
 // Finite: the exponent bits are not all ones (IEEE 754 binary32/binary64). A bit test, where
 // std::isfinite compiles, without an FPU, to a software comparison of |x| with the largest float.
-// By size, not type: avr-gcc's double is binary32 (and avr-gcc 5 has no `if constexpr`).
+// By size, not type: avr-gcc's double is binary32 (and avr-gcc 5 has no `if constexpr`). The value
+// is taken by value and copied from the local: a copy from a pointer of unknown alignment is a
+// call to memcpy on the cores without unaligned loads (RV32: 41 instructions a test, 37 tests per
+// AQUA-KF update), from the local it is a register move.
 template <unsigned Bytes> struct FloatBits;
 template <> struct FloatBits<4> {
-    static bool finite(const void* x) {
-        uint32_t bits;
-        std::memcpy(&bits, x, 4);
-        return (bits & 0x7f800000ul) != 0x7f800000ul;
+    template <typename S> static int32_t signedBits(S x) {
+        int32_t bits;
+        std::memcpy(&bits, &x, 4);
+        return bits;
     }
+    template <typename S> static bool finite(S x) { return (uint32_t(signedBits(x)) & 0x7f800000ul) != 0x7f800000ul; }
 };
 template <> struct FloatBits<8> {
-    static bool finite(const void* x) {
-        uint64_t bits;
-        std::memcpy(&bits, x, 8);
-        return (bits & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
+    template <typename S> static int64_t signedBits(S x) {
+        int64_t bits;
+        std::memcpy(&bits, &x, 8);
+        return bits;
+    }
+    template <typename S> static bool finite(S x) {
+        return (uint64_t(signedBits(x)) & 0x7ff0000000000000ull) != 0x7ff0000000000000ull;
     }
 };
-template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(&x); }
+template <typename S> inline bool isFiniteValue(S x) { return FloatBits<sizeof(S)>::finite(x); }
+
+// Sign tests of a value that is not NaN, on its bits: IEEE 754 orders such values as their bits
+// read as sign and magnitude, so x > 0 is "sign clear and not +0" and x ≥ 0 is "sign clear, or
+// −0". A soft-float comparison call each otherwise (__gtsf2, __gesf2: ~25 instructions on RV32).
+// For NaN they differ from the comparison: callers use them where NaN cannot occur or is refused
+// by a finite test as well.
+template <typename S> inline bool positiveValue(S x) { return FloatBits<sizeof(S)>::signedBits(x) > 0; }
+template <typename S> inline bool notNegativeValue(S x) {
+    const auto bits = FloatBits<sizeof(S)>::signedBits(x);
+    return bits >= 0 || bits == decltype(bits)(uint64_t(1) << (8 * sizeof(S) - 1));  // −0 = sign bit alone
+}
 
 // Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
 // coefficient from itself: a software subtraction per entry on the cores without an FPU).
@@ -41,13 +59,25 @@ template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
     return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
 }
 
-// Finite, and minimum ≤ |v| ≤ maximum; `norm2` receives |v|² when v is finite (for a caller that
-// needs it too).
-template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
+// Finite, and minimum² ≤ |v|² ≤ maximum² for limits already squared; `norm2` receives |v|² when v
+// is finite (for a caller that needs it too).
+template <typename S> inline bool squaredNormWithin(const Vector3T<S>& v, S minimum2, S maximum2, S& norm2) {
     if (!allFinite3(v)) return false;
     const S n2 = v.squaredNorm();
     norm2 = n2;
-    return n2 >= S(minimum) * S(minimum) && n2 <= S(maximum) * S(maximum);
+    return n2 >= minimum2 && n2 <= maximum2;
+}
+
+// Finite, and |v|² ≤ maximum² for the limit already squared: no lower bound to test, a sum of
+// squares of finite values is never below 0 (nor NaN).
+template <typename S> inline bool squaredNormAtMost(const Vector3T<S>& v, S maximum2) {
+    return allFinite3(v) && v.squaredNorm() <= maximum2;
+}
+
+// Finite, and minimum ≤ |v| ≤ maximum (the limits squared here: callers that screen every step
+// square them once, SampleLimitsT below); `norm2` receives |v|² when v is finite.
+template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum, S& norm2) {
+    return squaredNormWithin<S>(v, S(minimum) * S(minimum), S(maximum) * S(maximum), norm2);
 }
 
 template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum, float maximum) {
@@ -55,9 +85,32 @@ template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum
     return normWithin<S>(v, minimum, maximum, norm2);
 }
 
-// Finite, positive and not above the limit.
+// The screening's limits (screenFieldSamples, screenMotionSamples in estimator_common.hpp) as it
+// compares them, with |v|²: squared once, when the parameters are set, instead of two
+// multiplications per vector and step (the same products: the same decisions). Set from any
+// estimator parameter struct that names the limits.
+template <typename S> struct SampleLimitsT {
+    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
+    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
+    S maximumAngularRate2 = S(0);
+    float maximumTimeStep = 0.0f;
+
+    SampleLimitsT() = default;
+    template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
+    template <typename Parameters> void set(const Parameters& p) {
+        minimumAcceleration2 = S(p.minimumAcceleration) * S(p.minimumAcceleration);
+        maximumAcceleration2 = S(p.maximumAcceleration) * S(p.maximumAcceleration);
+        minimumMagneticField2 = S(p.minimumMagneticField) * S(p.minimumMagneticField);
+        maximumMagneticField2 = S(p.maximumMagneticField) * S(p.maximumMagneticField);
+        maximumAngularRate2 = S(p.maximumAngularRate) * S(p.maximumAngularRate);
+        maximumTimeStep = p.maximumTimeStep;
+    }
+};
+
+// Finite, positive and not above the limit. dt > 0 by its bits (dt is finite there); dt ≤ maximum
+// stays a comparison (the limit may be anything a parameter can be).
 template <typename S> inline bool timeStepValid(S dt, float maximum) {
-    return isFiniteValue(dt) && dt > S(0) && dt <= S(maximum);
+    return isFiniteValue(dt) && positiveValue(dt) && dt <= S(maximum);
 }
 
 }  // namespace strapdown
