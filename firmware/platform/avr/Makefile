@@ -75,12 +75,18 @@ SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 # instantiates (half/bfloat16 helpers), and so are the warnings it gives under avr-gcc 5. Warnings
 # are errors in our own files only (the compile rule below), as in the native build.
 # -fconserve-stack: 140 bytes less stack on the deepest path.
+# -mcall-prologues: functions save and restore their registers through libgcc's shared
+# __prologue_saves__/__epilogue_restores__ instead of each its own pushes and pops; -mrelax: the
+# linker shortens calls and jumps within reach (rcall/rjmp). Together 5,148 B less flash on the
+# ATmega328P's board firmware (69,228 -> 64,080 B of text); the estimator update on the Mega costs
+# 0.9 % (AQUA-KF 109,038 -> 109,971 cycles) and 0.3 % (MEKF 112,605 -> 112,980) more (make bench-avr's
+# bench programs), so the core is not exempted.
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
             -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
             -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -I$(MAVLINK)
 CXXFLAGS := -mmcu=$(MCU) -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
-            -ffunction-sections -fdata-sections -fconserve-stack -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
+            -ffunction-sections -fdata-sections -fconserve-stack -mcall-prologues -mrelax -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
 LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections
 # Link-time optimisation of everything but the estimator core: on the Mega it takes 70 bytes off
 # the deepest stack (a signed, refused PARAM_SET: 2212 instead of 2281 bytes) and 3 KB of flash;
