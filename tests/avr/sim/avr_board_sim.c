@@ -525,12 +525,42 @@ int main(int argc, char **argv) {
     const double start = monotonic();
     int state = cpu_Running;
     uint16_t min_sp = 0xFFFF;
+    int sp_half_written = 0;  /* SPH written, SPL not yet (below) */
+    /* STRAPDOWN_SIM_STACK_DUMP=PATH: the stack at its deepest point (the PC, then the bytes from SP+1
+       to RAMEND), for finding which call chain it was (the return addresses in it, against avr-nm). */
+    const char *stack_dump = getenv("STRAPDOWN_SIM_STACK_DUMP");
+    static uint8_t deepest[0x10000];
+    uint32_t deepest_pc = 0;
+    /* and the deepest SP seen at each instruction (by its byte address), to attribute depth to functions */
+    static uint16_t sp_at_pc[0x40000 / 2];
     while (!g_stop && avr->cycle < limit) {
         for (int i = 0; i < 2000 && state != cpu_Done && state != cpu_Crashed; ++i) {
+            /* The instruction about to run: avr-gcc moves SP by `cli; out SPH; out SREG; out SPL`
+               (interrupts off, and the SREG write holds them off one more instruction), so between
+               the two halves SP reads as the new high byte with the old low byte, up to 255 bytes
+               off where the stack never is. Such a half-written SP is not a reading. */
+            const uint32_t at = avr->pc;
+            const uint16_t op = at + 1 < avr->flashend + 1 ? (uint16_t)(avr->flash[at] | avr->flash[at + 1] << 8) : 0;
             state = avr_run(avr);
+            if ((op & 0xF800) == 0xB800) {  /* OUT A, Rr: A = bits 10-9 and 3-0 */
+                const unsigned port = ((op >> 5) & 0x30) | (op & 0x0F);
+                if (port == 0x3E) sp_half_written = 1;
+                else if (port == 0x3D) sp_half_written = 0;
+            }
+            if (sp_half_written) continue;
             /* the stack's deepest point, instruction by instruction (SPL/SPH at I/O 0x3D/0x3E) */
             const uint16_t sp = (uint16_t)(avr->data[0x5D] | avr->data[0x5E] << 8);
-            if (sp < min_sp) min_sp = sp;
+            if (stack_dump && avr->pc < 0x40000) {
+                uint16_t *at = &sp_at_pc[avr->pc / 2];
+                if (*at == 0 || sp < *at) *at = sp;
+            }
+            if (sp < min_sp) {
+                min_sp = sp;
+                if (stack_dump) {
+                    deepest_pc = avr->pc;
+                    memcpy(deepest + sp, avr->data + sp, (size_t)(avr->ramend + 1 - sp));
+                }
+            }
         }
         if (state == cpu_Done || state == cpu_Crashed) break;
         uart_pump(&u);
@@ -542,6 +572,17 @@ int main(int argc, char **argv) {
     }
 
     if (eeprom) eeprom_save(avr, eeprom, (uint32_t)(avr->e2end + 1));
+    if (stack_dump && min_sp != 0xFFFF) {
+        FILE *f = fopen(stack_dump, "w");
+        if (f) {
+            fprintf(f, "pc 0x%x sp 0x%x\n", (unsigned)deepest_pc, (unsigned)min_sp);
+            for (uint32_t a = (uint32_t)min_sp + 1; a <= avr->ramend; ++a) fprintf(f, "%04x %02x\n", (unsigned)a, deepest[a]);
+            fprintf(f, "ramend 0x%x\n", (unsigned)avr->ramend);
+            for (uint32_t w = 0; w < 0x40000 / 2; ++w)
+                if (sp_at_pc[w]) fprintf(f, "at 0x%x 0x%x\n", (unsigned)(w * 2), (unsigned)sp_at_pc[w]);
+            fclose(f);
+        }
+    }
     if (m.served_log) fclose(m.served_log);
     /* Stack: the deepest the stack pointer went, and whether it went below the static data's end
        (--stack-from, the ELF's _end): then the stack overwrote variables. The SP trace is exact
