@@ -105,7 +105,7 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     const int stream = StreamSchedule::find(messageId);
     if (stream < 0) return 0;  // MESSAGE_INTERVAL's "not available"
     const int64_t interval = streams_.interval(StreamId(stream));
-    if (interval == StreamSchedule::kEveryStep) return int64_t(1e6f / settings_.sampleRateHz + 0.5f);
+    if (interval == StreamSchedule::kEveryStep) return StreamSchedule::intervalOf(1e6f / settings_.sampleRateHz + 0.5f);
     return interval;
 }
 
@@ -115,14 +115,15 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
     lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
-    const float dt = haveSample_ ? float(raw.timeUsec - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
+    // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
+    const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
 
-    const uint64_t start = clock_.nanoseconds();
+    const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
     Vector4T<float> q;
     Vector3T<float> bias;
     const uint16_t flags =
         estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr, dt, q, bias);
-    lastExecutionTimeUs_ = float(clock_.nanoseconds() - start) * 1e-3f;
+    lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
     lastOutput_.timeUsec = raw.timeUsec;
     lastOutput_.quaternion = q;
@@ -140,7 +141,7 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
                                               lastMag_, dt))
         reportInUseCalibration(events);
     lastRaw_ = raw;
-    lastSampleUs_ = raw.timeUsec;
+    lastSampleUs_ = uint32_t(raw.timeUsec);
     haveSample_ = true;
     ++samples_;
 }
@@ -157,7 +158,7 @@ bool DeviceApplication::step() {
     RawImuSample raw;
     const bool sampled = imu_.read(raw);
     if (sampled) processSample(raw);
-    const uint64_t now = clock_.microseconds();
+    const uint32_t now = uint32_t(clock_.microseconds());
     warnWhileImuUnhealthy(now);
     publishDue(now, sampled);
     return sampled;
@@ -166,63 +167,84 @@ bool DeviceApplication::step() {
 // SYS_STATUS carries the IMU's health bit, but a user watching a console or a ground station's
 // message list needs words: a sensor that does not answer (wiring, power, address) is said in a
 // STATUSTEXT at once and again every 10 s, so one connecting later still reads it.
-void DeviceApplication::warnWhileImuUnhealthy(uint64_t now) {
+void DeviceApplication::warnWhileImuUnhealthy(uint32_t now) {
     if (imu_.healthy()) return;
-    if (imuWarned_ && now - imuWarnedUs_ < 10000000ULL) return;
+    if (imuWarned_ && now - imuWarnedUs_ < 10000000u) return;
     imuWarned_ = true;
     imuWarnedUs_ = now;
     outbox_.statusText(MAV_SEVERITY_CRITICAL, SD_TEXT("IMU not answering: check wiring, power, address"));
 }
 
-// Out of line, as are the other senders: a frame buffer (280 bytes) in step() or handleMessage()
-// would sit on the stack under every call they make, and on an 8 KB AVR the deepest path (a
-// signing request) has no 280 bytes to spare.
-[[gnu::noinline]] void DeviceApplication::publishDue(uint64_t now, bool sampled) {
-    uint8_t frame[kMaximumFrameLength];
+// The streams in their table's order; the heartbeat and SYS_STATUS before the first sample too.
+// A stream is asked whether it is due only when it could be sent (its schedule then moves on).
+void DeviceApplication::publishDue(uint32_t now, bool sampled) {
+    for (uint8_t id = 0; id < kStreamCount; ++id) {
+        if (id >= kStreamAttitudeQuaternion && !haveSample_) return;
+        if (streams_.due(StreamId(id), now, sampled)) publish(StreamId(id));
+    }
+}
+
+// Out of line, as are the other senders, with a frame the size of the largest telemetry frame
+// (kTelemetryFrameLength, 91 bytes, not MAVLink's 280): it sits on the stack under one frame's
+// packing only, not under publishDue's whole pass — which on the ATmega328P was its deepest path.
+[[gnu::noinline]] void DeviceApplication::publish(StreamId stream) {
+    uint8_t frame[kTelemetryFrameLength];
     const bool initialised = (lastOutput_.flags & kFlagInitialized) != 0;
-    if (streams_.due(kStreamHeartbeat, now, sampled))
-        outbox_.send(frame, frames_.heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY));
-    if (streams_.due(kStreamSysStatus, now, sampled)) {
-        // Load: the estimator's share of one sample period, per mille.
-        const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
-        outbox_.send(frame, frames_.sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(),
-                                              lastRaw_.hasMagnetometer, 0, rejectedSignatures(), outbox_.bytesDropped(),
-                                              outbox_.link().packetsLost(), frame, sizeof frame));
+    size_t length = 0;
+    switch (stream) {
+        case kStreamHeartbeat:
+            length = frames_.heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY);
+            break;
+        case kStreamSysStatus: {
+            // Load: the estimator's share of one sample period, per mille.
+            const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
+            length = frames_.sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
+                                       rejectedSignatures(), outbox_.bytesDropped(), outbox_.link().packetsLost(), frame,
+                                       sizeof frame);
+            break;
+        }
+        case kStreamAttitudeQuaternion:
+            if (initialised) length = frames_.attitudeQuaternion(lastOutput_, frame, sizeof frame);
+            break;
+        case kStreamAttitude:
+            if (initialised) length = frames_.attitude(lastOutput_, frame, sizeof frame);
+            break;
+        case kStreamHighresImu:
+            length = frames_.highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
+                                        sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            break;
+        case kStreamRawImu:
+            length = frames_.rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+                                    frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            break;
+        case kStreamScaledImu: {
+            // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
+            const BoardDefaults& nominal = config_.defaults;
+            const Vector3T<float> acc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
+            const Vector3T<float> gyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
+            const Vector3T<float> mag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
+            length = frames_.scaledImu(lastRaw_.timeUsec, acc * nominal.accelerometerSensitivity,
+                                       gyr * nominal.gyroscopeSensitivity, mag * nominal.magnetometerSensitivity, frame,
+                                       sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            break;
+        }
+        case kStreamEstimatorStatus:
+            length = frames_.estimatorStatus(lastOutput_, frame, sizeof frame);
+            break;
+        default:
+            break;
     }
-    if (!haveSample_) return;
-    if (streams_.due(kStreamAttitudeQuaternion, now, sampled) && initialised)
-        outbox_.send(frame, frames_.attitudeQuaternion(lastOutput_, frame, sizeof frame));
-    if (streams_.due(kStreamAttitude, now, sampled) && initialised)
-        outbox_.send(frame, frames_.attitude(lastOutput_, frame, sizeof frame));
-    if (streams_.due(kStreamHighresImu, now, sampled))
-        outbox_.send(frame, frames_.highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer,
-                                               frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
-    if (streams_.due(kStreamRawImu, now, sampled))
-        outbox_.send(frame, frames_.rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope,
-                                           lastRaw_.magnetometer, frame, sizeof frame, lastRaw_.hasTemperature,
-                                           lastRaw_.temperature));
-    if (streams_.due(kStreamScaledImu, now, sampled)) {
-        // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
-        const BoardDefaults& nominal = config_.defaults;
-        const Vector3T<float> acc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
-        const Vector3T<float> gyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
-        const Vector3T<float> mag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
-        outbox_.send(frame, frames_.scaledImu(lastRaw_.timeUsec, acc * nominal.accelerometerSensitivity,
-                                              gyr * nominal.gyroscopeSensitivity, mag * nominal.magnetometerSensitivity,
-                                              frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature));
-    }
-    if (streams_.due(kStreamEstimatorStatus, now, sampled))
-        outbox_.send(frame, frames_.estimatorStatus(lastOutput_, frame, sizeof frame));
+    outbox_.send(frame, length);
 }
 
 [[gnu::noinline]] void DeviceApplication::sendCommandAck(uint16_t command, uint8_t result, uint8_t system,
                                                          uint8_t component) {
-    uint8_t frame[kMaximumFrameLength];
+    uint8_t frame[kTelemetryFrameLength];
     outbox_.send(frame, frames_.commandAck(command, result, system, component, frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendTimesync(int64_t nowNs, int64_t theirs) {
-    uint8_t frame[kMaximumFrameLength];
+    uint8_t frame[kTelemetryFrameLength];
     outbox_.send(frame, frames_.timesync(nowNs, theirs, frame, sizeof frame));
 }
 
@@ -252,18 +274,18 @@ void DeviceApplication::handleIncoming() {
 }
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
-    uint8_t frame[kMaximumFrameLength];
+    uint8_t frame[kTelemetryFrameLength];
     outbox_.send(frame, frames_.protocolVersion(frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendMessageInterval(uint32_t messageId) {
-    uint8_t frame[kMaximumFrameLength];
+    uint8_t frame[kTelemetryFrameLength];
     outbox_.send(frame, frames_.messageInterval(uint16_t(messageId), int32_t(messageIntervalUs(messageId)), frame,
                                                 sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component) {
-    uint8_t frame[kMaximumFrameLength];
+    uint8_t frame[kTelemetryFrameLength];
     outbox_.send(frame, frames_.fileTransferNak(system, component, request, frame, sizeof frame));
 }
 
@@ -297,14 +319,23 @@ void DeviceApplication::sendVersion() {
     outbox_.statusText(MAV_SEVERITY_INFO, text);
 }
 
+// Out of line: the defaults are built in a DeviceSettings temporary (~370 bytes on the AVR), which
+// inlined into handleCommand sat on the stack under every command it handles — a save's STATUSTEXT
+// was the Uno's deepest path (754 bytes measured in simavr, 400 of them handleCommand's frame).
+[[gnu::noinline]] void DeviceApplication::resetSettings() {
+    const uint8_t previousEstimator = settings_.estimator;
+    settings_ = defaultSettings(config_.defaults);
+    applySettings(previousEstimator, StreamSchedule::kAll);
+    outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
+}
+
 uint8_t DeviceApplication::setMessageIntervalCommand(float messageId, float intervalUs) {
     // µs; −1 off; 0 back to the stored rate (SR_*); at or below the sample period: every estimator step.
     const int stream = StreamSchedule::find(uint32_t(messageId));
     if (stream < 0) return MAV_RESULT_DENIED;
-    int64_t us = intervalUs < 0.0f ? StreamSchedule::kOff : int64_t(intervalUs);
+    int32_t us = StreamSchedule::intervalOf(intervalUs);
     if (intervalUs == 0.0f) {
-        const float stored = settings_.streamIntervalUs[stream];
-        us = stored < 0.0f ? StreamSchedule::kOff : int64_t(stored);
+        us = StreamSchedule::intervalOf(settings_.streamIntervalUs[stream]);
     } else if (us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) {
         us = StreamSchedule::kEveryStep;
     }
@@ -331,13 +362,9 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
             outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? SD_TEXT("settings saved") : SD_TEXT("settings NOT saved: no storage"));
             return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
         }
-        case DeviceAction::ResetSettings: {
-            const uint8_t previousEstimator = settings_.estimator;
-            settings_ = defaultSettings(config_.defaults);
-            applySettings(previousEstimator, StreamSchedule::kAll);
-            outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
+        case DeviceAction::ResetSettings:
+            resetSettings();
             return MAV_RESULT_ACCEPTED;
-        }
         case DeviceAction::CalibrateGyroscope:
             gyroCalibration_.start();
             outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("gyro calibration: keep the board still for 2 s"));

@@ -109,8 +109,12 @@ private:
     void processSample(const RawImuSample& raw);
     void finishGyroCalibration(GyroCalibrationStep result, const float bias[3]);
     void reportInUseCalibration(uint8_t events);
-    void publishDue(uint64_t nowUs, bool sampleStep);  // the streams that are due
-    void warnWhileImuUnhealthy(uint64_t nowUs);       // a STATUSTEXT now and every 10 s while it is
+    // Times in the application's loop are the low 32 bits of the device clock (µs), compared by
+    // their difference: they wrap every 71.6 minutes, harmlessly for intervals of seconds (and
+    // 64-bit arithmetic is several hundred bytes of libgcc on the AVR).
+    void publishDue(uint32_t nowUs, bool sampleStep);  // the streams that are due
+    void publish(StreamId stream);                     // one stream's frame, now
+    void warnWhileImuUnhealthy(uint32_t nowUs);       // a STATUSTEXT now and every 10 s while it is
     void sendCommandAck(uint16_t command, uint8_t result, uint8_t system, uint8_t component);
     void sendTimesync(int64_t nowNs, int64_t theirs);
     void sendVersion();  // AUTOPILOT_VERSION and a STATUSTEXT naming the firmware, board and IMU
@@ -121,6 +125,7 @@ private:
     void handleFileTransfer(const ReceivedFrame& message);  // MAVLink FTP: a NAK, no files here
     void sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component);
     uint8_t handleCommand(uint16_t command, float param1, float param2);
+    void resetSettings();  // MAV_CMD_PREFLIGHT_STORAGE's reset: the board's defaults, not yet saved
     uint8_t setMessageIntervalCommand(float messageId, float intervalUs);
     // `stream`: the one whose SR_* setting to apply (a PARAM_SET of it), StreamSchedule::kAll, or −1.
     void applySettings(uint8_t previousEstimator, int stream);
@@ -135,7 +140,7 @@ private:
     DeviceSettings settings_;
     SettingsLoad settingsLoad_;
     bool settingsReported_ = false;
-    uint64_t imuWarnedUs_ = 0;      // when the last "IMU not answering" STATUSTEXT went out
+    uint32_t imuWarnedUs_ = 0;      // when the last "IMU not answering" STATUSTEXT went out
     bool imuWarned_ = false;        // one has gone out (they are 10 s apart at least)
     bool rebootRequested_ = false;
     Outbox outbox_;
@@ -150,7 +155,7 @@ private:
     AttitudeSample lastOutput_;
     RawImuSample lastRaw_;
     Vector3T<float> lastAcc_, lastGyr_, lastMag_;
-    uint64_t lastSampleUs_ = 0;
+    uint32_t lastSampleUs_ = 0;  // the low 32 bits of the last sample's time (dt is their difference)
     uint32_t samples_ = 0;
     float lastExecutionTimeUs_ = 0.0f;
     bool haveSample_ = false;

@@ -11,10 +11,10 @@ void GyroCalibration::start() {
 
 GyroCalibrationStep GyroCalibration::step(const RawImuSample& raw, const Vector3T<float>& gyroscope,
                                           const Vector3T<float>& accelerometer, float dt, float bias[3]) {
-    if (startUs_ == 0) startUs_ = raw.timeUsec;
+    if (startUs_ == 0) startUs_ = uint32_t(raw.timeUsec);
     mean_.addSample(float(raw.gyroscope[0]), float(raw.gyroscope[1]), float(raw.gyroscope[2]));
     stillness_.update(gyroscope, accelerometer, dt);
-    if (raw.timeUsec - startUs_ < kWindowUs) return GyroCalibrationStep::Running;
+    if (uint32_t(raw.timeUsec) - startUs_ < kWindowUs) return GyroCalibrationStep::Running;
     running_ = false;
     // Still for (nearly) the whole window: the rest detector needs its minimum time to say so.
     if (!stillness_.atRest() || stillness_.restTime() < 1.5f) return GyroCalibrationStep::Moved;

@@ -21,7 +21,7 @@ enum class GyroCalibrationStep : uint8_t {
 
 class GyroCalibration {
 public:
-    static constexpr uint64_t kWindowUs = 2000000;
+    static constexpr uint32_t kWindowUs = 2000000;
 
     void start();
     bool running() const { return running_; }
@@ -32,7 +32,9 @@ public:
 
 private:
     bool running_ = false;
-    uint64_t startUs_ = 0;  // set by the first sample
+    // Set by the first sample: the low 32 bits of its time, compared by difference (exact across
+    // their wrap, every 71.6 minutes).
+    uint32_t startUs_ = 0;
     GyroBiasEstimator mean_;
     RestBiasEstimatorT<float> stillness_;
 };

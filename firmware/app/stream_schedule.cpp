@@ -10,10 +10,16 @@ int32_t StreamSchedule::clampInterval(int64_t intervalUs) {
     return int32_t(intervalUs > kLongest ? kLongest : intervalUs);
 }
 
+int32_t StreamSchedule::intervalOf(float intervalUs) {
+    if (intervalUs < 0.0f) return int32_t(kOff);
+    // 2^31 and above: the longest interval (every float below 2^31 converts exactly as it did in 64 bits).
+    return intervalUs >= 2147483648.0f ? int32_t(0x7FFFFFFF) : int32_t(intervalUs);
+}
+
 void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
     for (size_t i = 0; i < kStreamCount; ++i) {
         if (stream != kAll && stream != int(i)) continue;
-        const int32_t interval = clampInterval(settings.streamIntervalUs[i] < 0.0f ? kOff : int64_t(settings.streamIntervalUs[i]));
+        const int32_t interval = intervalOf(settings.streamIntervalUs[i]);
         if (interval != streams_[i].intervalUs) {
             streams_[i].intervalUs = interval;
             streams_[i].scheduled = false;
@@ -41,7 +47,7 @@ bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     return true;
 }
 
-bool StreamSchedule::due(StreamId id, uint64_t nowUs, bool sampleStep) {
+bool StreamSchedule::due(StreamId id, uint32_t now, bool sampleStep) {
     Stream& stream = streams_[id];
     if (stream.requested) {  // MAV_CMD_REQUEST_MESSAGE: once, now
         stream.requested = false;
@@ -49,7 +55,6 @@ bool StreamSchedule::due(StreamId id, uint64_t nowUs, bool sampleStep) {
     }
     if (stream.intervalUs < 0) return false;
     if (stream.intervalUs == kEveryStep) return sampleStep;
-    const uint32_t now = uint32_t(nowUs);
     const uint32_t interval = uint32_t(stream.intervalUs);
     if (!stream.scheduled) {  // due at once, then on the phase of the clock's zero
         stream.scheduled = true;

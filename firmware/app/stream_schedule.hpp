@@ -25,8 +25,14 @@ public:
     int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
     // MAV_CMD_REQUEST_MESSAGE: `stream` is due once at the next pass, whatever its interval.
     void request(StreamId stream) { streams_[stream].requested = true; }
-    // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample).
-    bool due(StreamId stream, uint64_t nowUs, bool sampleStep);
+    // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample). `nowUs`: the
+    // low 32 bits of the device clock, which wrap every 71.6 minutes; times are compared by their
+    // difference, so the wrap is harmless (an interval is at most 35 minutes).
+    bool due(StreamId stream, uint32_t nowUs, bool sampleStep);
+    // An interval in µs as SR_* and MAV_CMD_SET_MESSAGE_INTERVAL's float gives it: −1 (off) for a
+    // negative one, at most 35 minutes. In 32 bits: a float to int64 conversion is 120 bytes of
+    // libgcc on the AVR, and the int64 arithmetic around it more.
+    static int32_t intervalOf(float intervalUs);
 
 private:
     // 32-bit: an interval is at most SR_*'s 10 s (a requested one is clamped to 35 min), and

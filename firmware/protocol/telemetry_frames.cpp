@@ -19,6 +19,16 @@ FrameSigner g_signer = nullptr;
 
 void setFrameSigner(FrameSigner signer) { g_signer = signer; }
 
+uint32_t millisecondsOf(uint64_t us) {
+    uint32_t quotient = 0, remainder = 0;
+    for (int shift = 48; shift >= 0; shift -= 16) {
+        const uint32_t part = remainder << 16 | uint16_t(us >> shift);  // remainder < 1000: no overflow
+        quotient = quotient << 16 | part / 1000u;                       // the digits above 32 bits fall off
+        remainder = part % 1000u;
+    }
+    return quotient;
+}
+
 // MAVLink 2 framing (mavlink.io, "Packet Serialization"), what mavgen's pack functions and
 // mavlink_finalize_message do, but from the payload struct straight into `buffer`: no 291-byte
 // mavlink_message_t on the way (the AVR's stack has no room for one under every sender).
@@ -54,9 +64,11 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     return unsignedLength + MAVLINK_SIGNATURE_BLOCK_LEN;
 }
 
-// A message of this file's telemetry: the payload struct `p` of MAVLink message NAME.
+// Returns the frame of a message of this file's telemetry: the payload struct `p` of MAVLink
+// message NAME, which fits a buffer of kTelemetryFrameLength (what the application gives them).
 #define SD_PACK(NAME, p)                                                                                         \
-    packFrame(buffer, capacity, systemId_, componentId_, channel_, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, \
+    static_assert(sizeof(p) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload"); \
+    return packFrame(buffer, capacity, systemId_, componentId_, channel_, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, \
               &(p), sizeof(p))
 
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
@@ -67,14 +79,14 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
     p.autopilot = MAV_AUTOPILOT_GENERIC;
     p.system_status = systemStatus;
     p.mavlink_version = MAVLINK_VERSION;
-    return SD_PACK(HEARTBEAT, p);
+    SD_PACK(HEARTBEAT, p);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     mavlink_attitude_quaternion_t p{};  // repr_offset_q: none (zeros)
-    p.time_boot_ms = static_cast<uint32_t>(s.timeUsec / 1000u);
+    p.time_boot_ms = millisecondsOf(s.timeUsec);
     p.q1 = q(0);
     p.q2 = q(1);
     p.q3 = q(2);
@@ -82,21 +94,21 @@ size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buf
     p.rollspeed = w(0);
     p.pitchspeed = w(1);
     p.yawspeed = w(2);
-    return SD_PACK(ATTITUDE_QUATERNION, p);
+    SD_PACK(ATTITUDE_QUATERNION, p);
 }
 
 size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     mavlink_attitude_t p{};
-    p.time_boot_ms = static_cast<uint32_t>(s.timeUsec / 1000u);
+    p.time_boot_ms = millisecondsOf(s.timeUsec);
     p.roll = euler(0);
     p.pitch = euler(1);
     p.yaw = euler(2);
     p.rollspeed = w(0);
     p.pitchspeed = w(1);
     p.yawspeed = w(2);
-    return SD_PACK(ATTITUDE, p);
+    SD_PACK(ATTITUDE, p);
 }
 
 size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
@@ -109,7 +121,7 @@ size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer
     p.execution_time = s.executionTimeUs;
     p.flags = s.flags;
     p.estimator = s.estimator;
-    return SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, p);
+    SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, p);
 }
 
 namespace {
@@ -143,7 +155,7 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.
     p.fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
-    return SD_PACK(HIGHRES_IMU, p);
+    SD_PACK(HIGHRES_IMU, p);
 }
 
 size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
@@ -160,7 +172,7 @@ size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const in
     p.ymag = mag[1];
     p.zmag = mag[2];
     p.temperature = centidegrees(hasTemperature, temperature);
-    return SD_PACK(RAW_IMU, p);
+    SD_PACK(RAW_IMU, p);
 }
 
 size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
@@ -172,7 +184,7 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc,
     };
     const float mg = 1000.0f / 9.80665f;  // m/s² → mg
     mavlink_scaled_imu_t p{};
-    p.time_boot_ms = static_cast<uint32_t>(timeUsec / 1000u);
+    p.time_boot_ms = millisecondsOf(timeUsec);
     p.xacc = clamp16(acc(0) * mg);
     p.yacc = clamp16(acc(1) * mg);
     p.zacc = clamp16(acc(2) * mg);
@@ -183,7 +195,7 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc,
     p.ymag = clamp16(mag(1) * 10.0f);
     p.zmag = clamp16(mag(2) * 10.0f);
     p.temperature = centidegrees(hasTemperature, temperature);
-    return SD_PACK(SCALED_IMU, p);
+    SD_PACK(SCALED_IMU, p);
 }
 
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
@@ -203,7 +215,7 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
     p.errors_comm = saturated(rejectedFrames);
     p.errors_count1 = saturated(linkBytesRefused);
     p.errors_count2 = saturated(linkPacketsLost);
-    return SD_PACK(SYS_STATUS, p);
+    SD_PACK(SYS_STATUS, p);
 }
 
 size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
@@ -213,7 +225,7 @@ size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t tar
     p.result = result;
     p.target_system = targetSystem;
     p.target_component = targetComponent;
-    return SD_PACK(COMMAND_ACK, p);
+    SD_PACK(COMMAND_ACK, p);
 }
 
 size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const {
@@ -222,14 +234,14 @@ size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const 
     p.version = 200;
     p.min_version = 200;
     p.max_version = 200;
-    return SD_PACK(PROTOCOL_VERSION, p);
+    SD_PACK(PROTOCOL_VERSION, p);
 }
 
 size_t TelemetryFrames::messageInterval(uint16_t messageId, int32_t intervalUs, uint8_t* buffer, size_t capacity) const {
     mavlink_message_interval_t p{};
     p.message_id = messageId;
     p.interval_us = intervalUs;
-    return SD_PACK(MESSAGE_INTERVAL, p);
+    SD_PACK(MESSAGE_INTERVAL, p);
 }
 
 size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComponent, const uint8_t request[12],
@@ -252,14 +264,14 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
     ftp[4] = 1;           // size of the data: the error code
     ftp[5] = request[3];  // the opcode refused
     ftp[12] = 7;          // UnknownCommand: this board has no file server
-    return SD_PACK(FILE_TRANSFER_PROTOCOL, out);
+    SD_PACK(FILE_TRANSFER_PROTOCOL, out);
 }
 
 size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
     mavlink_timesync_t p{};
     p.tc1 = tc1;
     p.ts1 = ts1;
-    return SD_PACK(TIMESYNC, p);
+    SD_PACK(TIMESYNC, p);
 }
 
 #undef SD_PACK

@@ -14,6 +14,11 @@ constexpr size_t kMaximumFrameLength = 280;  // MAVLINK_MAX_PACKET_LEN, signatur
 constexpr size_t kFrameHeaderLength = 10;   // MAVLink 2: start byte to message id
 // The longest frame of a message whose payload is `payloadLength` bytes: header, payload, CRC, signature.
 constexpr size_t frameLength(size_t payloadLength) { return kFrameHeaderLength + payloadLength + 2 + 13; }
+// The largest payload of the messages TelemetryFrames packs (HIGHRES_IMU's 63 bytes, 64 where
+// the host compiler pads mavgen's struct; checked against each in telemetry_frames.cpp), and a
+// buffer that holds any of their frames.
+constexpr size_t kLargestTelemetryPayload = 64;
+constexpr size_t kTelemetryFrameLength = frameLength(kLargestTelemetryPayload);
 
 // Packs a MAVLink 2 frame of message `messageId` (`crcExtra` its CRC extra, mavgen's
 // MAVLINK_MSG_ID_*_CRC) from `payload`, the message's struct as mavgen lays it out (the wire's
@@ -22,6 +27,10 @@ constexpr size_t frameLength(size_t payloadLength) { return kFrameHeaderLength +
 // small for it.
 size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
                  uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length);
+// time_boot_ms of a time in µs: ⌊us / 1000⌋ modulo 2^32, exact for every uint64 (long division
+// in 16-bit digits, each step a 32-bit division: a 64-bit one is a libgcc routine of 160 bytes on
+// the AVR, which otherwise needs none).
+uint32_t millisecondsOf(uint64_t us);
 // Appends the signature (13 bytes) to the `length` bytes of a frame of `channel` whose signing is
 // on. Set by who turns signing on (app/message_signing.cpp), so that a build without signing
 // links no SHA-256.

@@ -8,6 +8,7 @@ add_executable(app_tests
   test_device_commands.cpp
   test_number_text.cpp
   test_stream_schedule.cpp
+  test_telemetry_time.cpp
   test_settings_store.cpp)
 target_include_directories(app_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/core")
 target_link_libraries(app_tests PRIVATE strapdown_app strapdown_mavlink doctest::doctest)

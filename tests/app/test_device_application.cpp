@@ -644,3 +644,41 @@ TEST_CASE("an IMU that does not answer is said in a STATUSTEXT at once and every
     CHECK(notAnswering(received(rig.link), unhealthy) == 0);
     CHECK_FALSE(unhealthy);
 }
+
+TEST_CASE("the loop's 32-bit times wrap harmlessly: across 2^32 µs the streams keep their rates and the estimator its dt") {
+    // The same 3 s of samples from boot and from 1.5 s before the clock's low 32 bits wrap (71.6
+    // minutes): the same frames, the same attitudes.
+    auto attitudes = [](uint64_t startUs, size_t& heartbeats, uint32_t& samples) {
+        Rig rig;
+        rig.clock.now = startUs;
+        rig.imu.next = startUs + rig.imu.periodUs;
+        run(rig.app, rig.clock, startUs + 3000000);
+        std::vector<mavlink_attitude_quaternion_t> out;
+        const auto messages = received(rig.link);
+        heartbeats = count(messages, MAVLINK_MSG_ID_HEARTBEAT);
+        samples = rig.app.samplesProcessed();
+        for (const auto& m : messages) {
+            if (m.msgid != MAVLINK_MSG_ID_ATTITUDE_QUATERNION) continue;
+            mavlink_attitude_quaternion_t q;
+            mavlink_msg_attitude_quaternion_decode(&m, &q);
+            out.push_back(q);
+        }
+        return out;
+    };
+    size_t heartbeatsFromBoot = 0, heartbeatsAcross = 0;
+    uint32_t samplesFromBoot = 0, samplesAcross = 0;
+    const auto fromBoot = attitudes(0, heartbeatsFromBoot, samplesFromBoot);
+    const auto across = attitudes((uint64_t(1) << 32) - 1500000, heartbeatsAcross, samplesAcross);
+    CHECK(samplesAcross == 600);
+    CHECK(samplesAcross == samplesFromBoot);
+    CHECK(heartbeatsFromBoot == 4);  // at once, then on the clock's whole seconds: 1, 2 and 3 s
+    CHECK(heartbeatsAcross == 3);    // at once, then every second from there: across the wrap too
+    REQUIRE(across.size() == fromBoot.size());
+    REQUIRE(across.size() == 600);
+    for (size_t i = 0; i < across.size(); ++i) {
+        CHECK(across[i].q1 == fromBoot[i].q1);
+        CHECK(across[i].q2 == fromBoot[i].q2);
+        CHECK(across[i].q3 == fromBoot[i].q3);
+        CHECK(across[i].q4 == fromBoot[i].q4);
+    }
+}

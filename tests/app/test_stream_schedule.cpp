@@ -60,3 +60,32 @@ TEST_CASE("a requested stream is due once at the next pass, whatever its interva
     CHECK(schedule.due(kStreamRawImu, 1001, false));
     CHECK_FALSE(schedule.due(kStreamRawImu, 1002, true));
 }
+
+TEST_CASE("the schedule's 32-bit times wrap every 71.6 minutes harmlessly: the phase and the rate go on across it") {
+    DeviceSettings settings;
+    settings.streamIntervalUs[kStreamSysStatus] = 1000.0f;
+    StreamSchedule schedule;
+    schedule.apply(settings);
+    const uint32_t t0 = 0xFFFFFFFFu - 1500u;  // 1.5 ms before the wrap
+    CHECK(schedule.due(kStreamSysStatus, t0, false));
+    CHECK_FALSE(schedule.due(kStreamSysStatus, t0 + 999u, false));
+    CHECK(schedule.due(kStreamSysStatus, t0 + 1000u, false));
+    CHECK_FALSE(schedule.due(kStreamSysStatus, t0 + 1999u, false));  // 0x...FFF: across the wrap, not yet
+    CHECK(schedule.due(kStreamSysStatus, t0 + 2000u, false));        // 499 after the wrap: on the phase
+    CHECK_FALSE(schedule.due(kStreamSysStatus, t0 + 2999u, false));
+    CHECK(schedule.due(kStreamSysStatus, t0 + 3100u, false));
+    CHECK(schedule.due(kStreamSysStatus, t0 + 60000u, false));  // a stall across it: one frame, then from now
+    CHECK_FALSE(schedule.due(kStreamSysStatus, t0 + 60999u, false));
+    CHECK(schedule.due(kStreamSysStatus, t0 + 61000u, false));
+}
+
+TEST_CASE("an interval from its float (SR_*, SET_MESSAGE_INTERVAL): off when negative, at most 2^31 - 1 µs") {
+    CHECK(StreamSchedule::intervalOf(-1.0f) == StreamSchedule::kOff);
+    CHECK(StreamSchedule::intervalOf(-1e30f) == StreamSchedule::kOff);
+    CHECK(StreamSchedule::intervalOf(0.0f) == 0);
+    CHECK(StreamSchedule::intervalOf(20000.7f) == 20000);  // truncated, as the int64 conversion was
+    CHECK(StreamSchedule::intervalOf(1e7f) == 10000000);
+    CHECK(StreamSchedule::intervalOf(2147483520.0f) == 2147483520);  // the largest float below 2^31, exactly
+    CHECK(StreamSchedule::intervalOf(2147483648.0f) == 0x7FFFFFFF);  // 2^31
+    CHECK(StreamSchedule::intervalOf(1e12f) == 0x7FFFFFFF);
+}
