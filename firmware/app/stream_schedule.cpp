@@ -4,6 +4,15 @@
 
 namespace strapdown {
 
+StreamSchedule::StreamSchedule() {
+    for (Stream& stream : streams_) {
+        stream.intervalUs = int32_t(kOff);
+        stream.nextDueUs = 0;
+        stream.scheduled = false;
+        stream.requested = false;
+    }
+}
+
 int32_t StreamSchedule::clampInterval(int64_t intervalUs) {
     constexpr int64_t kLongest = 0x7FFFFFFF;  // µs: 35 minutes
     if (intervalUs < 0) return int32_t(kOff);

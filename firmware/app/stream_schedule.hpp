@@ -12,6 +12,9 @@ namespace strapdown {
 
 class StreamSchedule {
 public:
+    // Every stream off until apply(): written by a loop, since the members' initialisers made
+    // avr-gcc copy the whole array from an 80-byte image in .data, which on the AVR is RAM.
+    StreamSchedule();
     static constexpr int64_t kEveryStep = 0;
     static constexpr int64_t kOff = -1;
     static constexpr int kAll = kStreamCount;
@@ -39,10 +42,10 @@ private:
     // the next time due is compared as the difference of the clock's low 32 bits, which wraps
     // every 71 minutes, harmlessly. Half the RAM of 64-bit fields, and far less code on an AVR.
     struct Stream {
-        int32_t intervalUs = int32_t(kOff);
-        uint32_t nextDueUs = 0;
-        bool scheduled = false;  // nextDueUs holds a time (a new interval is due at once)
-        bool requested = false;
+        int32_t intervalUs;
+        uint32_t nextDueUs;
+        bool scheduled;  // nextDueUs holds a time (a new interval is due at once)
+        bool requested;
     };
     static int32_t clampInterval(int64_t intervalUs);
     Stream streams_[kStreamCount];

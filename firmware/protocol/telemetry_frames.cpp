@@ -19,7 +19,8 @@ FrameSigner g_signer = nullptr;
 
 void setFrameSigner(FrameSigner signer) { g_signer = signer; }
 
-uint32_t millisecondsOf(uint64_t us) {
+// Out of line: three frames take it, and inlined in each (link-time optimisation) it was three copies.
+[[gnu::noinline]] uint32_t millisecondsOf(uint64_t us) {
     uint32_t quotient = 0, remainder = 0;
     for (int shift = 48; shift >= 0; shift -= 16) {
         const uint32_t part = remainder << 16 | uint16_t(us >> shift);  // remainder < 1000: no overflow
