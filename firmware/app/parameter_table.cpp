@@ -23,7 +23,8 @@ namespace {
 #define SD_VECTOR(prefix, member, lo, hi) \
     SD_FLOAT(prefix "X", member[0], lo, hi), SD_FLOAT(prefix "Y", member[1], lo, hi), SD_FLOAT(prefix "Z", member[2], lo, hi)
 
-const ParameterInfo kParameters[] SD_READ_ONLY = {
+// The parameters as written, for the compiler only: the program keeps the compact table below.
+constexpr ParameterInfo kDefinitions[] = {
     {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
     {"SD_GYRO_BOOT", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, gyroBiasAtBoot)), 0.0f, 1.0f},
     // The estimators' (estimator_parameters.hpp), those of this build (estimator_settings.hpp).
@@ -54,26 +55,98 @@ const ParameterInfo kParameters[] SD_READ_ONLY = {
 #undef SD_VECTOR
 #undef SD_STREAM
 
-constexpr size_t kCount = sizeof kParameters / sizeof kParameters[0];
+constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
+
+// The table the program keeps (read_only_data.hpp: in flash on the AVR): per parameter its name
+// without the terminating NUL (MAVLink's param_id is 16 characters, NUL-padded, not terminated),
+// its offset, and its type with the index of its range in a table of the distinct ranges (most
+// parameters share one): 19 bytes instead of ParameterInfo's 28 (72 parameters on the Uno: 1,368 +
+// 120 bytes instead of 2,016). Built from kDefinitions by the compiler.
+constexpr size_t kNameLength = kParameterNameCapacity - 1;
+struct StoredParameter {
+    char name[kNameLength];
+    uint8_t typeAndRange;  // ParameterType in bits 0-1, the range's index above
+    uint16_t offset;
+};
+struct ParameterRange {
+    float minimum;
+    float maximum;
+};
+
+constexpr bool sameRange(const ParameterInfo& a, const ParameterInfo& b) {
+    return a.minimum == b.minimum && a.maximum == b.maximum;
+}
+
+constexpr size_t countRanges() {
+    size_t n = 0;
+    for (size_t i = 0; i < kCount; ++i) {
+        bool seen = false;
+        for (size_t j = 0; j < i; ++j) seen = seen || sameRange(kDefinitions[j], kDefinitions[i]);
+        n += seen ? 0 : 1;
+    }
+    return n;
+}
+constexpr size_t kRangeCount = countRanges();
+static_assert(kRangeCount <= 63, "a range index takes 6 bits of typeAndRange");
+
+struct ParameterTable {
+    StoredParameter parameters[kCount];
+    ParameterRange ranges[kRangeCount];
+};
+
+constexpr ParameterTable buildTable() {
+    ParameterTable table{};
+    size_t ranges = 0;
+    for (size_t i = 0; i < kCount; ++i) {
+        const ParameterInfo& definition = kDefinitions[i];
+        size_t range = 0;
+        while (range < ranges && !(table.ranges[range].minimum == definition.minimum &&
+                                   table.ranges[range].maximum == definition.maximum))
+            ++range;
+        if (range == ranges) table.ranges[ranges++] = ParameterRange{definition.minimum, definition.maximum};
+        StoredParameter& stored = table.parameters[i];
+        for (size_t k = 0; k < kNameLength; ++k) stored.name[k] = definition.name[k];
+        stored.typeAndRange = uint8_t(uint8_t(definition.type) | range << 2);
+        stored.offset = definition.offset;
+    }
+    return table;
+}
+
+constexpr ParameterTable kTable SD_READ_ONLY = buildTable();
+
+uint16_t storedOffset(size_t index) {
+    uint16_t offset;
+    readOnlyCopy(&offset, &kTable.parameters[index].offset, sizeof offset);
+    return offset;
+}
 
 }  // namespace
 
 size_t parameterCount() { return kCount; }
 ParameterInfo parameterInfo(size_t index) {
+    StoredParameter stored;
+    readOnlyCopy(&stored, &kTable.parameters[index < kCount ? index : 0], sizeof stored);
+    ParameterRange range;
+    readOnlyCopy(&range, &kTable.ranges[stored.typeAndRange >> 2], sizeof range);
     ParameterInfo info;
-    readOnlyCopy(&info, &kParameters[index < kCount ? index : 0], sizeof info);
+    std::memcpy(info.name, stored.name, kNameLength);
+    info.name[kNameLength] = '\0';
+    info.type = ParameterType(stored.typeAndRange & 3u);
+    info.offset = stored.offset;
+    info.minimum = range.minimum;
+    info.maximum = range.maximum;
     return info;
 }
 
 int findParameter(const char* name) {
     for (size_t i = 0; i < kCount; ++i)
-        if (readOnlyCompare(name, kParameters[i].name, 16) == 0) return int(i);
+        if (readOnlyCompare(name, kTable.parameters[i].name, kNameLength) == 0) return int(i);
     return -1;
 }
 
 int findParameterAt(size_t offset) {
     for (size_t i = 0; i < kCount; ++i)
-        if (parameterInfo(i).offset == offset) return int(i);
+        if (storedOffset(i) == offset) return int(i);
     return -1;
 }
 
