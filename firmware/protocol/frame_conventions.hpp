@@ -15,7 +15,19 @@
 
 namespace strapdown {
 
+// The product above written out: with q_EB = (w, x, y, z),
+//   q_EB ⊗ (0, 1, 0, 0)           = (−x, w, z, −y)
+//   (0, h, h, 0) ⊗ (−x, w, z, −y) = (−h(w + z), −h(x + y), h(y − x), h(z − w)),   h = 1/√2,
+// 4 multiplications and 4 additions instead of two general products' 32 and 24 (on an AVR without
+// a floating-point unit, some 14,000 cycles per sample for ATTITUDE and ATTITUDE_QUATERNION).
+// toNedFrdByProducts is the formula as written; tests/app/test_frame_conventions.cpp holds them equal.
 template <typename S> Vector4T<S> toNedFrd(const Vector4T<S>& qEnuFlu) {
+    const S h = S(0.70710678118654752440);
+    const S w = qEnuFlu(0), x = qEnuFlu(1), y = qEnuFlu(2), z = qEnuFlu(3);
+    return Vector4T<S>(-h * (w + z), -h * (x + y), h * (y - x), h * (z - w));
+}
+
+template <typename S> Vector4T<S> toNedFrdByProducts(const Vector4T<S>& qEnuFlu) {
     const S h = S(0.70710678118654752440);
     const Vector4T<S> nedFromEnu(S(0), h, h, S(0));
     const Vector4T<S> fluFromFrd(S(0), S(1), S(0), S(0));

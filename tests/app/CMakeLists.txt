@@ -9,6 +9,7 @@ add_executable(app_tests
   test_number_text.cpp
   test_stream_schedule.cpp
   test_telemetry_time.cpp
+  test_frame_conventions.cpp
   test_settings_store.cpp)
 target_include_directories(app_tests PRIVATE "${PROJECT_SOURCE_DIR}/tests/core")
 target_link_libraries(app_tests PRIVATE strapdown_app strapdown_mavlink doctest::doctest)
