@@ -38,12 +38,10 @@ struct DeviceSettings {
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
     float sampleRateHz = kDefaultSampleRateHz;  // the platform's IMU rate, applied at boot
-    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp).
-    float streamIntervalUs[kStreamCount] = {
-        kStreams[0].defaultIntervalUs, kStreams[1].defaultIntervalUs, kStreams[2].defaultIntervalUs,
-        kStreams[3].defaultIntervalUs, kStreams[4].defaultIntervalUs, kStreams[5].defaultIntervalUs,
-        kStreams[6].defaultIntervalUs, kStreams[7].defaultIntervalUs};
-    static_assert(kStreamCount == 8, "one default above per stream of the table");
+    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp), set
+    // by the constructor one by one: an array initialiser here made avr-gcc copy them from an image
+    // in .data, which on the AVR is RAM.
+    float streamIntervalUs[kStreamCount];
     // Links, applied at boot by platforms that have them.
     uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
     uint32_t serialBaud = kDefaultSerialBaud;  // USB serial

@@ -16,7 +16,11 @@ struct RecordHeader {
 
 }  // namespace
 
-DeviceSettings::DeviceSettings() = default;
+DeviceSettings::DeviceSettings() {
+#define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) streamIntervalUs[id] = interval;
+    STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)
+#undef STRAPDOWN_STREAM_DEFAULT
+}
 
 uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
     // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
