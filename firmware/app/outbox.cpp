@@ -13,6 +13,10 @@ void Outbox::send(const uint8_t* frame, size_t length) {
     if (written < length) bytesDropped_ += uint32_t(length - written);
 }
 
+void Outbox::sendPayload(uint8_t* frame, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
+                         size_t length) {
+    send(frame, packFrame(frame, capacity, systemId_, componentId_, channel_, messageId, crcExtra, payload, length));
+}
 
 void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool readOnly) {
     // MAVLink 2 chunks a text longer than one frame's 50 characters: frames with one non-zero `id`

@@ -24,11 +24,12 @@ public:
     void send(const uint8_t* frame, size_t length);
     // A message from its payload struct (mavgen's mavlink_*_t), packed straight into a frame sized
     // for it (packFrame): `SD_MESSAGE(PARAM_VALUE)` gives the id and CRC extra.
+    // The packing is out of line (sendPayload), one copy for every message type: only the frame's
+    // size is the type's.
     template <typename Payload>
     void send(uint32_t messageId, uint8_t crcExtra, const Payload& payload) {
         uint8_t frame[frameLength(sizeof(Payload))];
-        send(frame, packFrame(frame, sizeof frame, systemId_, componentId_, channel_, messageId, crcExtra, &payload,
-                              sizeof payload));
+        sendPayload(frame, sizeof frame, messageId, crcExtra, &payload, sizeof payload);
     }
     // STATUSTEXT: a text longer than its 50 characters in chunks (id, chunk_seq), as MAVLink 2 has it.
     void statusText(uint8_t severity, const char* text) { statusText(severity, text, std::strlen(text), false); }
@@ -47,6 +48,8 @@ public:
     uint32_t bytesDropped() const { return bytesDropped_; }
 
 private:
+    void sendPayload(uint8_t* frame, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
+                     size_t length);
     void statusText(uint8_t severity, const void* text, size_t length, bool readOnly);
 
     Link& link_;

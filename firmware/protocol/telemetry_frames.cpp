@@ -69,8 +69,12 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
 // message NAME, which fits a buffer of kTelemetryFrameLength (what the application gives them).
 #define SD_PACK(NAME, p)                                                                                         \
     static_assert(sizeof(p) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload"); \
-    return packFrame(buffer, capacity, systemId_, componentId_, channel_, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, \
-              &(p), sizeof(p))
+    return pack(buffer, capacity, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, &(p), sizeof(p))
+
+[[gnu::noinline]] size_t TelemetryFrames::pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra,
+                                               const void* payload, size_t length) const {
+    return packFrame(buffer, capacity, systemId_, componentId_, channel_, messageId, crcExtra, payload, length);
+}
 
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
     // A vehicle's autopilot (INVALID is what non-vehicles, ground stations among them, declare):

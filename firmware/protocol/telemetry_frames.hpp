@@ -91,6 +91,11 @@ public:
                            size_t capacity) const;
 
 private:
+    // packFrame with this device's system, component and channel: out of line, so that each frame
+    // passes six arguments, not nine (on the AVR, some 12 bytes less per frame).
+    size_t pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
+                size_t length) const;
+
     uint8_t systemId_;
     uint8_t componentId_;
     uint8_t channel_;
