@@ -220,12 +220,10 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
         case kStreamScaledImu: {
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
-            const Vector3T<float> acc(lastRaw_.accelerometer[0], lastRaw_.accelerometer[1], lastRaw_.accelerometer[2]);
-            const Vector3T<float> gyr(lastRaw_.gyroscope[0], lastRaw_.gyroscope[1], lastRaw_.gyroscope[2]);
-            const Vector3T<float> mag(lastRaw_.magnetometer[0], lastRaw_.magnetometer[1], lastRaw_.magnetometer[2]);
-            length = frames_.scaledImu(lastRaw_.timeUsec, acc * nominal.accelerometerSensitivity,
-                                       gyr * nominal.gyroscopeSensitivity, mag * nominal.magnetometerSensitivity, frame,
-                                       sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            length = frames_.scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+                                       nominal.accelerometerSensitivity, nominal.gyroscopeSensitivity,
+                                       nominal.magnetometerSensitivity, frame, sizeof frame, lastRaw_.hasTemperature,
+                                       lastRaw_.temperature);
             break;
         }
         case kStreamEstimatorStatus:

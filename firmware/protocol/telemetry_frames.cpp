@@ -6,6 +6,7 @@
 
 #include <checksum.h>  // MAVLink's CRC (mavlink_helpers.h includes it, which the AVR build keeps to one file)
 
+#include <cstddef>
 #include <cstring>
 
 namespace strapdown {
@@ -180,25 +181,28 @@ size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const in
     SD_PACK(RAW_IMU, p);
 }
 
-size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
-                                  const Vector3T<float>& mag, uint8_t* buffer, size_t capacity, bool hasTemperature,
-                                  float temperature) const {
+size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
+                                  float accSensitivity, float gyrSensitivity, float magSensitivity, uint8_t* buffer,
+                                  size_t capacity, bool hasTemperature, float temperature) const {
     const auto clamp16 = [](float v) -> int16_t {
         const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;  // nearest, not towards zero
         return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
     };
-    const float mg = 1000.0f / 9.80665f;  // m/s² → mg
+    // The nine fields in a loop (x, y, z of the accelerometer, the gyroscope, the magnetometer:
+    // mavgen's order), each (counts × sensitivity) × unit: m/s² → mg, rad/s → mrad/s, µT → mgauss.
+    const int16_t* const counts[3] = {acc, gyr, mag};
+    const float sensitivity[3] = {accSensitivity, gyrSensitivity, magSensitivity};
+    int16_t scaled[9];
+    for (int sensor = 0; sensor < 3; ++sensor) {
+        const float unit = sensor == 0 ? 1000.0f / 9.80665f : (sensor == 1 ? 1000.0f : 10.0f);
+        for (int axis = 0; axis < 3; ++axis)
+            scaled[3 * sensor + axis] = clamp16(float(counts[sensor][axis]) * sensitivity[sensor] * unit);
+    }
     mavlink_scaled_imu_t p{};
+    static_assert(offsetof(mavlink_scaled_imu_t, zmag) - offsetof(mavlink_scaled_imu_t, xacc) == 8 * sizeof(int16_t),
+                  "SCALED_IMU's nine fields follow one another");
     p.time_boot_ms = millisecondsOf(timeUsec);
-    p.xacc = clamp16(acc(0) * mg);
-    p.yacc = clamp16(acc(1) * mg);
-    p.zacc = clamp16(acc(2) * mg);
-    p.xgyro = clamp16(gyr(0) * 1000.0f);
-    p.ygyro = clamp16(gyr(1) * 1000.0f);
-    p.zgyro = clamp16(gyr(2) * 1000.0f);
-    p.xmag = clamp16(mag(0) * 10.0f);
-    p.ymag = clamp16(mag(1) * 10.0f);
-    p.zmag = clamp16(mag(2) * 10.0f);
+    std::memcpy(&p.xacc, scaled, sizeof scaled);
     p.temperature = centidegrees(hasTemperature, temperature);
     SD_PACK(SCALED_IMU, p);
 }

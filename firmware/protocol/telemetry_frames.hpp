@@ -67,11 +67,12 @@ public:
     // Raw counts as RAW_IMU, in the board's own axes (for calibration, which works in those).
     size_t rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                   uint8_t* buffer, size_t capacity, bool hasTemperature = false, float temperature = 0.0f) const;
-    // Nominally scaled but uncalibrated sensors (counts × the IMU's nominal sensitivity) as
-    // SCALED_IMU in mg, mrad/s and mgauss, in the board's own axes like RAW_IMU.
-    size_t scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
-                     const Vector3T<float>& mag, uint8_t* buffer, size_t capacity, bool hasTemperature = false,
-                     float temperature = 0.0f) const;
+    // Nominally scaled but uncalibrated sensors (the raw counts × the IMU's nominal sensitivities
+    // [(m/s²)/count, (rad/s)/count, µT/count]) as SCALED_IMU in mg, mrad/s and mgauss, in the
+    // board's own axes like RAW_IMU.
+    size_t scaledImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
+                     float accSensitivity, float gyrSensitivity, float magSensitivity, uint8_t* buffer,
+                     size_t capacity, bool hasTemperature = false, float temperature = 0.0f) const;
     // SYS_STATUS: load in per mille of the loop's time budget; IMU health.
     // errors_comm carries the count of frames refused for their signature.
     // errors_count1: bytes the link refused (a full USB serial or radio queue); errors_count2:

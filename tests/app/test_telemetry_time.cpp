@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <random>
 
+#include "protocol/mavlink.hpp"
 #include "protocol/telemetry_frames.hpp"
 
 using namespace strapdown;
@@ -25,4 +26,39 @@ TEST_CASE("time_boot_ms by 16-bit long division equals the 64-bit division, modu
         const uint64_t us = random() >> (random() % 64);  // every magnitude
         REQUIRE(millisecondsOf(us) == uint32_t(us / 1000u));
     }
+}
+
+TEST_CASE("SCALED_IMU: each count times its nominal sensitivity in mg, mrad/s and mgauss, nearest, saturated") {
+    const int16_t acc[3] = {4096, -4096, 32767}, gyr[3] = {-1, 0, 32767}, mag[3] = {133, -300, -32768};
+    const float accSensitivity = 9.80665f / 4096, gyrSensitivity = 0.000532f, magSensitivity = 0.15f;
+    TelemetryFrames frames(1, 1, 0);
+    uint8_t buffer[kTelemetryFrameLength];
+    const size_t length = frames.scaledImu(1234567, acc, gyr, mag, accSensitivity, gyrSensitivity, magSensitivity, buffer,
+                                           sizeof buffer, true, 25.0f);
+    REQUIRE(length > 0);
+    mavlink_message_t message;
+    mavlink_status_t status;
+    bool parsed = false;
+    for (size_t i = 0; i < length; ++i) parsed = mavlink_parse_char(3, buffer[i], &message, &status) == MAVLINK_FRAMING_OK;
+    REQUIRE(parsed);
+    mavlink_scaled_imu_t p;
+    mavlink_msg_scaled_imu_decode(&message, &p);
+    // The form it had: the counts scaled in float first, then each converted and rounded.
+    const auto nearest = [](float v) {
+        const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;
+        return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
+    };
+    const float mg = 1000.0f / 9.80665f;
+    CHECK(p.time_boot_ms == 1234);
+    CHECK(p.xacc == nearest(float(acc[0]) * accSensitivity * mg));
+    CHECK(p.xacc == 1000);
+    CHECK(p.yacc == -1000);
+    CHECK(p.zacc == nearest(float(acc[2]) * accSensitivity * mg));
+    CHECK(p.xgyro == nearest(float(gyr[0]) * gyrSensitivity * 1000.0f));
+    CHECK(p.ygyro == 0);
+    CHECK(p.zgyro == nearest(float(gyr[2]) * gyrSensitivity * 1000.0f));
+    CHECK(p.xmag == nearest(float(mag[0]) * magSensitivity * 10.0f));
+    CHECK(p.ymag == -450);
+    CHECK(p.zmag == -32768);  // −49,152 mgauss saturates
+    CHECK(p.temperature == 2500);
 }
