@@ -144,19 +144,20 @@ int16_t centidegrees(bool hasTemperature, float celsius) {
 size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
                                    const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity,
                                    bool hasTemperature, float temperature) const {
-    const Vector3T<float> a = toFrd<float>(acc), w = toFrd<float>(gyr);
-    const Vector3T<float> m = toFrd<float>(mag) * 0.01f;  // µT → gauss
+    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
+    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01).
+    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
+    float fields[9];
+    for (int sensor = 0; sensor < 3; ++sensor)
+        for (int axis = 0; axis < 3; ++axis) {
+            const float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
+            fields[3 * sensor + axis] = sensor == 2 ? v * 0.01f : v;
+        }
     mavlink_highres_imu_t p{};
+    static_assert(offsetof(mavlink_highres_imu_t, zmag) - offsetof(mavlink_highres_imu_t, xacc) == 8 * sizeof(float),
+                  "HIGHRES_IMU's nine fields follow one another");
     p.time_usec = timeUsec;
-    p.xacc = a(0);
-    p.yacc = a(1);
-    p.zacc = a(2);
-    p.xgyro = w(0);
-    p.ygyro = w(1);
-    p.zgyro = w(2);
-    p.xmag = m(0);
-    p.ymag = m(1);
-    p.zmag = m(2);
+    std::memcpy(&p.xacc, fields, sizeof fields);
     p.temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.

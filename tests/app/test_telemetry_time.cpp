@@ -4,6 +4,7 @@
 #include <random>
 
 #include "protocol/mavlink.hpp"
+#include "protocol/frame_conventions.hpp"
 #include "protocol/telemetry_frames.hpp"
 
 using namespace strapdown;
@@ -61,4 +62,24 @@ TEST_CASE("SCALED_IMU: each count times its nominal sensitivity in mg, mrad/s an
     CHECK(p.ymag == -450);
     CHECK(p.zmag == -32768);  // −49,152 mgauss saturates
     CHECK(p.temperature == 2500);
+}
+
+TEST_CASE("HIGHRES_IMU: the calibrated vectors in FRD, the field in gauss, as toFrd gives them") {
+    const Vector3T<float> acc(0.1f, -9.8f, 3.3f), gyr(-0.01f, 0.02f, -1.5f), mag(20.3f, -4.7f, -45.1f);
+    TelemetryFrames frames(1, 1, 0);
+    uint8_t buffer[kTelemetryFrameLength];
+    const size_t length = frames.highresImu(987654321, acc, gyr, mag, true, buffer, sizeof buffer, false, 0.0f);
+    mavlink_message_t message;
+    mavlink_status_t status;
+    bool parsed = false;
+    for (size_t i = 0; i < length; ++i) parsed = mavlink_parse_char(3, buffer[i], &message, &status) == MAVLINK_FRAMING_OK;
+    REQUIRE(parsed);
+    mavlink_highres_imu_t p;
+    mavlink_msg_highres_imu_decode(&message, &p);
+    const Vector3T<float> a = toFrd<float>(acc), w = toFrd<float>(gyr), m = toFrd<float>(mag) * 0.01f;
+    CHECK(p.time_usec == 987654321u);
+    CHECK((p.xacc == a(0) && p.yacc == a(1) && p.zacc == a(2)));
+    CHECK((p.xgyro == w(0) && p.ygyro == w(1) && p.zgyro == w(2)));
+    CHECK((p.xmag == m(0) && p.ymag == m(1) && p.zmag == m(2)));
+    CHECK(p.fields_updated == 0x1FF);
 }
