@@ -82,9 +82,10 @@ SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 # -mcall-prologues: functions save and restore their registers through libgcc's shared
 # __prologue_saves__/__epilogue_restores__ instead of each its own pushes and pops; -mrelax: the
 # linker shortens calls and jumps within reach (rcall/rjmp). Together 5,148 B less flash on the
-# ATmega328P's board firmware (69,228 -> 64,080 B of text); the estimator update on the Mega costs
-# 0.9 % (AQUA-KF 109,038 -> 109,971 cycles) and 0.3 % (MEKF 112,605 -> 112,980) more (make bench-avr's
-# bench programs), so the core is not exempted.
+# ATmega328P's board firmware (69,228 -> 64,080 B of text). The call prologues alone cost the Mega's
+# estimator update 0.9 % (AQUA-KF 109,038 -> 109,971 cycles) and 0.3 % (MEKF 112,605 -> 112,980);
+# with the relaxed calls the update is faster than without either: 108,054 and 111,030 cycles (make
+# bench-avr's bench programs), so the core is not exempted.
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
             -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
