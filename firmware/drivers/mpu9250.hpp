@@ -9,7 +9,7 @@ namespace strapdown {
 
 class Mpu9250 : public Imu {
 public:
-    static constexpr uint64_t kFieldStaleUs = 50000;  // five periods of the AK8963's 100 Hz
+    static constexpr uint32_t kFieldStaleUs = 50000;  // five periods of the AK8963's 100 Hz
     static constexpr uint16_t kSamplesBeforeMagnetometerRestart = 1000;  // ≈ 5 s at 200 Hz
 
     Mpu9250(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings())
@@ -40,12 +40,12 @@ public:
         if (magnetometerPresent_ && magnetometer_.read(field)) {
             for (int i = 0; i < 3; ++i) lastField_[i] = field[i];
             haveField_ = true;
-            lastFieldUs_ = sample.timeUsec;
+            lastFieldUs_ = uint32_t(sample.timeUsec);
             samplesWithoutField_ = 0;
         } else if (magnetometerPresent_) {
             // A magnetometer that stopped answering leaves a frozen field: after a few of its
             // periods it is no longer current (6D); after a long silence it is set up again.
-            if (haveField_ && sample.timeUsec - lastFieldUs_ > kFieldStaleUs) haveField_ = false;
+            if (haveField_ && uint32_t(sample.timeUsec) - lastFieldUs_ > kFieldStaleUs) haveField_ = false;
             if (++samplesWithoutField_ >= kSamplesBeforeMagnetometerRestart) {
                 samplesWithoutField_ = 0;
                 magnetometer_.begin();
@@ -63,7 +63,9 @@ private:
     int16_t lastField_[3] = {0, 0, 0};
     bool haveField_ = false;
     bool magnetometerPresent_ = false;
-    uint64_t lastFieldUs_ = 0;
+    // The low 32 bits of the last field's time, compared by difference: exact across their wrap
+    // (every 71.6 minutes), and no 64-bit arithmetic on an AVR.
+    uint32_t lastFieldUs_ = 0;
     uint16_t samplesWithoutField_ = 0;
     uint32_t inertialResets_ = 0;  // re-initialisations of the MPU already followed by the AK8963's
 };

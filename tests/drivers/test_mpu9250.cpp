@@ -175,3 +175,25 @@ TEST_CASE("MPU-9250: a magnetometer that stops answering leaves no frozen field,
     CHECK(s.hasMagnetometer);
     CHECK(s.magnetometer[0] == -6);
 }
+
+TEST_CASE("MPU-9250: the field's age is right across the wrap of the clock's low 32 bits (71.6 min)") {
+    FakeClock clock;
+    clock.now = (uint64_t(1) << 32) - 20000;  // the last field 20 ms before the wrap
+    FakeMpu9250Bus bus;
+    Mpu9250 imu(bus, clock);
+    REQUIRE(imu.begin() == InvensenseModel::Mpu9250);
+    RawImuSample s{};
+    bus.fieldSample(10, 20, 30);
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    REQUIRE(s.hasMagnetometer);
+    bus.magnetometerFitted = false;
+    clock.now += 45000;  // 25 ms after the wrap: 45 ms old, still current
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    CHECK(s.hasMagnetometer);
+    clock.now += 10000;  // 55 ms old: frozen, not current
+    bus.inertialSample(4096);
+    REQUIRE(imu.read(s));
+    CHECK_FALSE(s.hasMagnetometer);
+}
