@@ -109,26 +109,29 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     return interval;
 }
 
+// The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
+// frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its
+// quaternion and bias straight into lastOutput_, not into locals.
 void DeviceApplication::processSample(const RawImuSample& raw) {
-    const Vector3T<float> rawAcc(raw.accelerometer[0], raw.accelerometer[1], raw.accelerometer[2]);
-    const Vector3T<float> rawMag(raw.magnetometer[0], raw.magnetometer[1], raw.magnetometer[2]);
-    lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
+    {
+        const Vector3T<float> rawAcc(raw.accelerometer[0], raw.accelerometer[1], raw.accelerometer[2]);
+        lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
+    }
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
-    lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
+    {
+        const Vector3T<float> rawMag(raw.magnetometer[0], raw.magnetometer[1], raw.magnetometer[2]);
+        lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
+    }
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
     const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
-    Vector4T<float> q;
-    Vector3T<float> bias;
-    const uint16_t flags =
-        estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr, dt, q, bias);
+    const uint16_t flags = estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr,
+                                              dt, lastOutput_.quaternion, lastOutput_.gyroscopeBias);
     lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
     lastOutput_.timeUsec = raw.timeUsec;
-    lastOutput_.quaternion = q;
-    lastOutput_.angularRate = lastGyr_ - bias;
-    lastOutput_.gyroscopeBias = bias;
+    lastOutput_.angularRate = lastGyr_ - lastOutput_.gyroscopeBias;
     lastOutput_.executionTimeUs = lastExecutionTimeUs_;
     lastOutput_.flags = flags;
     lastOutput_.estimator = EstimatorBank::resolve(settings_.estimator);
