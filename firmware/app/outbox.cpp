@@ -1,5 +1,6 @@
 #include "app/outbox.hpp"
 
+#include <cstddef>
 #include <cstring>
 
 #include "app/number_text.hpp"
@@ -28,20 +29,27 @@ void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool 
         if (++statusTextId_ == 0) statusTextId_ = 1;
         id = statusTextId_;
     }
+    // Each chunk's payload is written where the frame holds it (packFrame leaves it in place), field
+    // by field at mavgen's offsets: no mavlink_statustext_t beside the frame on the stack, under
+    // which the deepest path of the smallest board (a refused PARAM_SET's text) ran.
+    uint8_t frame[frameLength(sizeof(mavlink_statustext_t))];
+    uint8_t* const payload = frame + kFrameHeaderLength;
     for (uint8_t seq = 0;; ++seq) {
         const size_t offset = size_t(seq) * kChunk;
-        mavlink_statustext_t message{};
-        message.severity = severity;
-        message.id = id;
-        message.chunk_seq = seq;
+        std::memset(payload, 0, sizeof(mavlink_statustext_t));
+        payload[offsetof(mavlink_statustext_t, severity)] = severity;
+        payload[offsetof(mavlink_statustext_t, id)] = uint8_t(id);  // little-endian, as the wire
+        payload[offsetof(mavlink_statustext_t, id) + 1] = uint8_t(id >> 8);
+        payload[offsetof(mavlink_statustext_t, chunk_seq)] = seq;
+        char* const chunk = reinterpret_cast<char*>(payload + offsetof(mavlink_statustext_t, text));
         if (offset < length) {
             const char* part = static_cast<const char*>(text) + offset;
             if (readOnly)
-                readOnlyTextCopy(message.text, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
+                readOnlyTextCopy(chunk, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
             else
-                copyPadded(message.text, part, kChunk);
+                copyPadded(chunk, part, kChunk);
         }
-        send(SD_MESSAGE(STATUSTEXT), message);
+        sendPayload(frame, sizeof frame, SD_MESSAGE(STATUSTEXT), payload, sizeof(mavlink_statustext_t));
         if (id == 0 || offset + kChunk > length) break;  // this chunk held the end (or a NUL after it)
     }
 }

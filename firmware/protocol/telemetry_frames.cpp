@@ -54,7 +54,7 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     buffer[7] = uint8_t(messageId);
     buffer[8] = uint8_t(messageId >> 8);
     buffer[9] = uint8_t(messageId >> 16);
-    std::memcpy(buffer + kFrameHeaderLength, bytes, n);
+    if (bytes != buffer + kFrameHeaderLength) std::memcpy(buffer + kFrameHeaderLength, bytes, n);  // else in place already
     // CRC-16/MCRF4XX of everything after the start byte, then the message's CRC extra.
     uint16_t crc = crc_calculate(buffer + 1, kFrameHeaderLength - 1);
     crc_accumulate_buffer(&crc, reinterpret_cast<const char*>(buffer + kFrameHeaderLength), uint16_t(n));

@@ -24,7 +24,7 @@ constexpr size_t kTelemetryFrameLength = frameLength(kLargestTelemetryPayload);
 // MAVLINK_MSG_ID_*_CRC) from `payload`, the message's struct as mavgen lays it out (the wire's
 // order; the boards are little-endian as the wire is), with the channel's next sequence number,
 // signed when the channel's signing is on. Returns the frame's length, or 0 if `capacity` is too
-// small for it.
+// small for it. `payload` may already be in place, at `buffer` + kFrameHeaderLength.
 size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
                  uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length);
 // time_boot_ms of a time in µs: ⌊us / 1000⌋ modulo 2^32, exact for every uint64 (long division
