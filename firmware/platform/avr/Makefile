@@ -48,14 +48,14 @@ RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
 # Measured on the ATmega2560 running the Uno's configuration (ESTIMATORS=mekf SIGNING=none OUT=...,
-# then bench_avr.py's deepest_stack: a parameter list, refused sets, a save): 601 B, the MEKF's
-# update under a sample with a UART interrupt on top (the application's deepest, a refused
-# PARAM_SET's STATUSTEXT, 572 B). It was 1441 B on unofit's branch (cadfc94) and 754 B before the
-# application's cuts of issue 14, read with the simulator's SP trace corrected (a half-written SP is
-# no reading: tests/avr/sim). The 328P's return addresses are 2 bytes, not 3, so its own is a
+# then bench_avr.py's deepest_stack: a parameter list, refused sets, a save): 554 B, a UART
+# interrupt on top of a refused PARAM_SET's STATUSTEXT or of the MEKF's update (538 and 535 B
+# without it). It was 1441 B on unofit's branch (cadfc94) and 754 B before the application's cuts
+# of issue 14, read with the simulator's SP trace corrected (a half-written SP is no reading:
+# tests/avr/sim). The 328P's return addresses are 2 bytes, not 3, so its own is a
 # little less: once its ELF runs, `STACK_RESERVE=0 make test-avr` (the tests print the peak it
 # measured, failing above the reserve) and write that figure here.
-STACK_RESERVE ?= 601
+STACK_RESERVE ?= 554
 else
 ESTIMATORS ?= all
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
