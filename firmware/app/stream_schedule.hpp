@@ -12,6 +12,9 @@ namespace strapdown {
 
 class StreamSchedule {
 public:
+    // Every stream off until apply(): written by a loop, since the members' initialisers made
+    // avr-gcc copy the whole array from an 80-byte image in .data, which on the AVR is RAM.
+    StreamSchedule();
     static constexpr int64_t kEveryStep = 0;
     static constexpr int64_t kOff = -1;
     static constexpr int kAll = kStreamCount;
@@ -25,18 +28,24 @@ public:
     int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
     // MAV_CMD_REQUEST_MESSAGE: `stream` is due once at the next pass, whatever its interval.
     void request(StreamId stream) { streams_[stream].requested = true; }
-    // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample).
-    bool due(StreamId stream, uint64_t nowUs, bool sampleStep);
+    // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample). `nowUs`: the
+    // low 32 bits of the device clock, which wrap every 71.6 minutes; times are compared by their
+    // difference, so the wrap is harmless (an interval is at most 35 minutes).
+    bool due(StreamId stream, uint32_t nowUs, bool sampleStep);
+    // An interval in µs as SR_* and MAV_CMD_SET_MESSAGE_INTERVAL's float gives it: −1 (off) for a
+    // negative one, at most 35 minutes. In 32 bits: a float to int64 conversion is 120 bytes of
+    // libgcc on the AVR, and the int64 arithmetic around it more.
+    static int32_t intervalOf(float intervalUs);
 
 private:
     // 32-bit: an interval is at most SR_*'s 10 s (a requested one is clamped to 35 min), and
     // the next time due is compared as the difference of the clock's low 32 bits, which wraps
     // every 71 minutes, harmlessly. Half the RAM of 64-bit fields, and far less code on an AVR.
     struct Stream {
-        int32_t intervalUs = int32_t(kOff);
-        uint32_t nextDueUs = 0;
-        bool scheduled = false;  // nextDueUs holds a time (a new interval is due at once)
-        bool requested = false;
+        int32_t intervalUs;
+        uint32_t nextDueUs;
+        bool scheduled;  // nextDueUs holds a time (a new interval is due at once)
+        bool requested;
     };
     static int32_t clampInterval(int64_t intervalUs);
     Stream streams_[kStreamCount];

@@ -14,14 +14,23 @@ constexpr size_t kMaximumFrameLength = 280;  // MAVLINK_MAX_PACKET_LEN, signatur
 constexpr size_t kFrameHeaderLength = 10;   // MAVLink 2: start byte to message id
 // The longest frame of a message whose payload is `payloadLength` bytes: header, payload, CRC, signature.
 constexpr size_t frameLength(size_t payloadLength) { return kFrameHeaderLength + payloadLength + 2 + 13; }
+// The largest payload of the messages TelemetryFrames packs (HIGHRES_IMU's 63 bytes, 64 where
+// the host compiler pads mavgen's struct; checked against each in telemetry_frames.cpp), and a
+// buffer that holds any of their frames.
+constexpr size_t kLargestTelemetryPayload = 64;
+constexpr size_t kTelemetryFrameLength = frameLength(kLargestTelemetryPayload);
 
 // Packs a MAVLink 2 frame of message `messageId` (`crcExtra` its CRC extra, mavgen's
 // MAVLINK_MSG_ID_*_CRC) from `payload`, the message's struct as mavgen lays it out (the wire's
 // order; the boards are little-endian as the wire is), with the channel's next sequence number,
 // signed when the channel's signing is on. Returns the frame's length, or 0 if `capacity` is too
-// small for it.
+// small for it. `payload` may already be in place, at `buffer` + kFrameHeaderLength.
 size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
                  uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length);
+// time_boot_ms of a time in µs: ⌊us / 1000⌋ modulo 2^32, exact for every uint64 (long division
+// in 16-bit digits, each step a 32-bit division: a 64-bit one is a libgcc routine of 160 bytes on
+// the AVR, which otherwise needs none).
+uint32_t millisecondsOf(uint64_t us);
 // Appends the signature (13 bytes) to the `length` bytes of a frame of `channel` whose signing is
 // on. Set by who turns signing on (app/message_signing.cpp), so that a build without signing
 // links no SHA-256.
@@ -58,11 +67,12 @@ public:
     // Raw counts as RAW_IMU, in the board's own axes (for calibration, which works in those).
     size_t rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                   uint8_t* buffer, size_t capacity, bool hasTemperature = false, float temperature = 0.0f) const;
-    // Nominally scaled but uncalibrated sensors (counts × the IMU's nominal sensitivity) as
-    // SCALED_IMU in mg, mrad/s and mgauss, in the board's own axes like RAW_IMU.
-    size_t scaledImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
-                     const Vector3T<float>& mag, uint8_t* buffer, size_t capacity, bool hasTemperature = false,
-                     float temperature = 0.0f) const;
+    // Nominally scaled but uncalibrated sensors (the raw counts × the IMU's nominal sensitivities
+    // [(m/s²)/count, (rad/s)/count, µT/count]) as SCALED_IMU in mg, mrad/s and mgauss, in the
+    // board's own axes like RAW_IMU.
+    size_t scaledImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
+                     float accSensitivity, float gyrSensitivity, float magSensitivity, uint8_t* buffer,
+                     size_t capacity, bool hasTemperature = false, float temperature = 0.0f) const;
     // SYS_STATUS: load in per mille of the loop's time budget; IMU health.
     // errors_comm carries the count of frames refused for their signature.
     // errors_count1: bytes the link refused (a full USB serial or radio queue); errors_count2:
@@ -82,6 +92,11 @@ public:
                            size_t capacity) const;
 
 private:
+    // packFrame with this device's system, component and channel: out of line, so that each frame
+    // passes six arguments, not nine (on the AVR, some 12 bytes less per frame).
+    size_t pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
+                size_t length) const;
+
     uint8_t systemId_;
     uint8_t componentId_;
     uint8_t channel_;
