@@ -89,6 +89,7 @@ AquaKalmanFilterT<S>::AquaKalmanFilterT(const AquaKalmanFilterParameters& parame
 
 template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanFilterParameters& p) {
     parameters_ = p;
+    limits_.set(p);
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
     // A quarter of each variance: δz = ½ E ⊗ z (correct()); scaling by ¼ is exact in binary float.
     coefficients_.quarterAccelerometerVariance = S(0.25) * (S(p.accelerometerNoise) * S(p.accelerometerNoise));
@@ -153,7 +154,7 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
     uint16_t flags = 0;
     bool accOk = false;
     S acc2 = S(0), mag2 = S(0);  // |a|², |m|² of the samples, which the correction needs too
-    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags, acc2, mag2);
+    const Vector3* usableMag = screenFieldSamples(limits_, acc, mag, accOk, flags, acc2, mag2);
 
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
@@ -161,7 +162,7 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
         return flags;
     }
 
-    if (screenMotionSamples(parameters_, gyr, dt, flags)) {
+    if (screenMotionSamples(limits_, gyr, dt, flags)) {
         if (parameters_.restBiasEstimation && accOk && rest_.update(gyr, acc, dt)) flags |= kFlagAtRest;
         predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
     }
@@ -256,6 +257,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     }
     const S deviation2 = lowPassAccelerometer(turnedAcc, rawAcc2, dt);
     const Vector3& acc = state_.accLowPass;
+    const S acc2 = acc(0) * acc(0) + acc(1) * acc(1) + acc(2) * acc(2);  // |ā|², for AQUA, the weighting and R_k
     const Vector4& x = state_.qInFrame;
     // The predicted earth axes in the frame c are rows of R(x̃) (quaternion.hpp's formula), each
     // entry 2 (…) or 1 − 2 (…): the sum first, then doubled by an addition (exact, and cheaper than
@@ -272,7 +274,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         const S ratio = aquaMinimumHorizontalFieldRatio<S>();
         if (horizontal2 > ratio * ratio * fieldNorm2) {
             bool disturbed = false;
-            const S disturbance = magneticDisturbance_.update(acc, field, dt, disturbed);  // ā: up
+            const S disturbance = magneticDisturbance_.update(acc, acc2, field, fieldNorm2, dt, disturbed);  // ā: up
             if (disturbed) flags |= kFlagMagnetometerDisturbed;
             quarterFieldVariance = coefficients_.quarterMagnetometerVariance * disturbance;
             if (parameters_.levelFieldWithPrediction) {
@@ -280,9 +282,9 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
                 // heading from the magnetometer and tilt from the accelerometer alone (header
                 // comment). Its heading variance, σ_m² / |m_h|², follows from its length (below).
                 const Vector3 levelled(field(0) - vertical * up(0), field(1) - vertical * up(1), field(2) - vertical * up(2));
-                haveField = aquaUnnormalised<S>(acc, levelled, aqua) == AquaStatus::Ok;
+                haveField = aquaUnnormalised<S>(acc, acc2, levelled, aqua) == AquaStatus::Ok;
             } else {
-                haveField = aquaUnnormalised<S>(acc, field, aqua) == AquaStatus::Ok;  // Valenti: the raw field
+                haveField = aquaUnnormalised<S>(acc, acc2, field, aqua) == AquaStatus::Ok;  // Valenti: the raw field
             }
         }
         if (!haveField) flags |= kFlagMagnetometerDegenerate;
@@ -293,7 +295,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
                 north2 = x(2) * x(3) - x(0) * x(1);
         const Vector3 north(north0 + north0, S(1) - (north1 + north1), north2 + north2);  // R(x̃)ᵀ e_y
         quarterFieldVariance = coefficients_.quarterHeadingVariance6D;
-        haveField = aquaUnnormalised<S>(acc, north, aqua) == AquaStatus::Ok;
+        haveField = aquaUnnormalised<S>(acc, acc2, north, aqua) == AquaStatus::Ok;
     }
     if (!haveField) return flags | kFlagCorrectionSkipped;
 
@@ -308,7 +310,6 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         quarterAccVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
     }
     const S quarterMaximum = S(0.25) * maximumDirectionVariance<S>();
-    const S acc2 = acc(0) * acc(0) + acc(1) * acc(1) + acc(2) * acc(2);
     const S quarterTilt = std::min(quarterAccVariance / acc2, quarterMaximum);  // ¼ var_tilt
     const S inverseHorizontal = S(1) / aqua.levelledFieldHorizontal;
     const S slope = aqua.levelledFieldVertical * inverseHorizontal;

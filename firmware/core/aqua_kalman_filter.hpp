@@ -89,6 +89,7 @@
 #include "core/magnetic_disturbance.hpp"
 #include "core/quaternion.hpp"
 #include "core/rest_bias_estimator.hpp"
+#include "core/sample_checks.hpp"
 
 namespace strapdown {
 
@@ -185,6 +186,7 @@ private:
     void setAttitude(const Vector4& q);  // x = q (unit), x̃ to match; P kept
 
     AquaKalmanFilterParameters parameters_;
+    SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)
     Coefficients coefficients_;
     State state_;
     RestBiasEstimatorT<Scalar> rest_;
