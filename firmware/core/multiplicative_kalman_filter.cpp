@@ -1,6 +1,7 @@
 #include "core/multiplicative_kalman_filter.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/aqua.hpp"
 #include "core/estimator_common.hpp"
@@ -37,6 +38,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
+    state_.noiseDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
@@ -49,6 +51,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
     state_.b.setZero();
     state_.P.setZero();
     state_.dx.setZero();
+    state_.corrected = false;
+    state_.noiseDt = S(-1);
     state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
     state_.accAlpha = S(0);
@@ -85,6 +89,7 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.q = q;
     state_.b.setZero();
     state_.dx.setZero();
+    state_.corrected = false;
     state_.P.setZero();
     const S tilt = S(parameters_.initialTiltSigma), heading = S(parameters_.initialHeadingSigma);
     const S bias = S(parameters_.initialBiasSigma);
@@ -108,8 +113,9 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    const Vector3 theta = (gyr - state_.b) * dt;  // the step's rotation vector, body frame
-    const S theta2 = theta.squaredNorm();
+    const Vector3 theta((gyr(0) - state_.b(0)) * dt, (gyr(1) - state_.b(1)) * dt,
+                        (gyr(2) - state_.b(2)) * dt);  // the step's rotation vector, body frame
+    const S theta2 = theta(0) * theta(0) + theta(1) * theta(1) + theta(2) * theta(2);
     if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
@@ -156,12 +162,18 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
     // without an FPU.
     Matrix6& P = state_.P;
-    const S attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+    if (dt != state_.noiseDt) {  // formed once per Δt (a fixed sample rate: once)
+        state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+        state_.minusHalfDt = -half(dt);
+        state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
+        state_.noiseDt = dt;
+    }
+    const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
-    const S halfDt = S(0.5) * dt;
+    const S minusHalfDt = state_.minusHalfDt;
     S H[3][3], HC[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) H[i][j] = -halfDt * R(i, j);
+        for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
             // Sums start from their first term: 0 + x is a real addition in software float.
@@ -180,7 +192,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
-            S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
+            S a = P(i, j) + twice(sum);  // exact
             if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
@@ -191,7 +203,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
-    const S biasNoise = coefficients_.biasVariancePerSecond * dt;
+    const S biasNoise = state_.biasNoise;
     for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
@@ -210,55 +222,71 @@ template <typename S>
 bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, bool headingOnly, bool keepBias,
                                                   bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
-    // step's corrections, so the corrections already made in this step are subtracted first.
+    // step's corrections, so the corrections already made in this step are subtracted first (none
+    // before the first: δx is zero then, and x − 0 is x).
     Matrix6& P = state_.P;
-    const S nu = innovation - state_.dx(index);
+    Vector6& dx = state_.dx;
+    const bool first = !state_.corrected;
+    const S nu = first ? innovation : innovation - dx(index);
     const S s = P(index, index) + variance;
     const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
-    const S inverse = S(1) / s;  // one division; the gain is c / s = c × (1/s)
+    const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
     S c[6];  // P h, h = e_index (a copy: P is written below)
     for (int i = 0; i < 6; ++i) c[i] = P(index, i);
-    // A field sample may only turn heading: zero inclination rows, and zero bias rows too, since a
-    // bias learned from a disturbed field would tilt the attitude once the body turns (the bias is
-    // observable from the accelerometer and at rest). An outlier's error is not white: it may
-    // nudge the attitude, never the bias, which would keep it. Without heading information
-    // (fixedBiasDirection) the heading stays the gyroscope's.
+    // The gain k = W c / s, W the rows a correction may change. A field sample may only turn
+    // heading: zero inclination rows, and zero bias rows too, since a bias learned from a disturbed
+    // field would tilt the attitude once the body turns (the bias is observable from the
+    // accelerometer and at rest). An outlier's error is not white: it may nudge the attitude, never
+    // the bias, which would keep it. Without heading information (fixedBiasDirection v, 6D) the
+    // heading stays the gyroscope's and the bias gain loses its part along v: W = diag(1, 1, 0,
+    // I − v vᵀ). Otherwise W is a 0/1 mask.
     const bool zeroBias = outlier || keepBias;
-    if (fixedBiasDirection == nullptr || zeroBias) {
-        const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
-        S k[6];
-        for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
-        // The optimal gain with some rows set to zero (a mask m): the Joseph form
-        // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ reduces, with k = m ∘ c / s, to
-        // P_ij −= c_i c_j / s where m_i or m_j (the optimal P − c cᵀ / s when no row is zeroed).
-        for (int i = 0; i < 6; ++i) {
-            if (use[i]) state_.dx(i) += k[i] * nu;
-            for (int j = i; j < 6; ++j) {
-                if (!use[i] && !use[j]) continue;
-                const S p = P(i, j) - (use[i] ? k[i] * c[j] : c[i] * k[j]);
-                P(i, j) = p;
-                P(j, i) = p;
-            }
-        }
-        return outlier;
-    }
-    // No heading information (6D): k = W c / s with W = diag(1, 1, 0, I − v vᵀ), the bias gain
-    // without its part along the fixed direction v. With e = (I − W) c = (0, 0, c_2, v (v · c_b)),
-    // the Joseph form P − W c cᵀ/s − c cᵀ Wᵀ/s + W c cᵀ Wᵀ/s + r k kᵀ = P − (c cᵀ − e eᵀ) / s,
-    // symmetric, and e is zero on the inclination rows.
-    const Vector3& v = *fixedBiasDirection;
-    const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
-    S cs[6], e[6], es[6];  // c / s; e (from index 2 on) and e / s
-    for (int i = 0; i < 6; ++i) cs[i] = c[i] * inverse;
-    e[2] = c[2];
-    for (int i = 0; i < 3; ++i) e[3 + i] = v(i) * along;
-    for (int i = 2; i < 6; ++i) es[i] = e[i] * inverse;
+    const bool projected = fixedBiasDirection != nullptr && !zeroBias;
+    const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+    S e[6];        // e = (I − W) c, the part of c the gain leaves out
+    bool hasE[6];  // e_i may be non-zero
     for (int i = 0; i < 6; ++i) {
-        state_.dx(i) += (i >= 2 ? cs[i] - es[i] : cs[i]) * nu;  // k = W c / s
+        hasE[i] = !use[i];
+        e[i] = c[i];
+    }
+    if (projected) {
+        const Vector3& v = *fixedBiasDirection;
+        const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+        for (int i = 3; i < 6; ++i) {
+            e[i] = v(i - 3) * along;
+            hasE[i] = true;
+        }
+    }
+    S k[6];
+    for (int i = 0; i < 6; ++i) {
+        if (!use[i]) {
+            k[i] = S(0);
+            continue;
+        }
+        k[i] = (hasE[i] ? c[i] - e[i] : c[i]) * inverse;
+        const S step = k[i] * nu;
+        dx(i) = first ? step : dx(i) + step;
+    }
+    state_.corrected = true;
+    // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
+    // = P − k cᵀ − c kᵀ + s k kᵀ, and with W c = c − e and k = (c − e)/s this is P − k cᵀ − e kᵀ,
+    // symmetric (tests/core/test_multiplicative_kalman_filter.cpp checks it against the matrix
+    // form). Where W = I it is the optimal P − c cᵀ/s. Its row `index` is c_j (1 − c_index/s) =
+    // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
+    // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
+    const S rowScale = variance * inverse;  // r/s
+    for (int i = 0; i < 6; ++i) {
         for (int j = i; j < 6; ++j) {
-            S p = P(i, j) - cs[i] * c[j];
-            if (i >= 2) p += es[i] * e[j];
+            S p;
+            if (i == index || j == index) {
+                p = c[i == index ? j : i] * rowScale;
+            } else {
+                if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+                p = P(i, j);
+                if (use[i]) p -= k[i] * c[j];
+                if (hasE[i] && use[j]) p -= e[i] * k[j];
+            }
             P(i, j) = p;
             P(j, i) = p;
         }
@@ -269,7 +297,12 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
     const S norm = std::sqrt(norm2);
-    const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
+    // Specific force, earth frame (x⁻); element by element, as in the rest of this file: Eigen's
+    // small products are not all inlined at -Os, and each call costs more than a float operation's
+    // worth of moves on a core without an FPU.
+    const Vector3 accEarth(R(0, 0) * acc(0) + R(0, 1) * acc(1) + R(0, 2) * acc(2),
+                           R(1, 0) * acc(0) + R(1, 1) * acc(1) + R(1, 2) * acc(2),
+                           R(2, 0) * acc(0) + R(2, 1) * acc(1) + R(2, 2) * acc(2));
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -281,10 +314,11 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
             state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
             state_.accAlphaDt = dt;
         }
-        state_.accLowPass += state_.accAlpha * (accEarth - state_.accLowPass);
+        const S alpha = state_.accAlpha;
+        for (int i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
     }
     const Vector3& f = state_.accLowPass;
-    const S inverseLength = S(1) / std::sqrt(f.squaredNorm());  // up = f / |f|, measured up, earth frame
+    const S inverseLength = S(1) / std::sqrt(f(0) * f(0) + f(1) * f(1) + f(2) * f(2));  // up = f / |f|, measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
@@ -308,8 +342,11 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 
 template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
-    const Vector3 l = R * mag;  // field in the earth frame
-    const S horizontal2 = l(0) * l(0) + l(1) * l(1);
+    // The field's horizontal part in the earth frame, (R m)_x and (R m)_y; its vertical part is
+    // not needed here (the dip is taken below from R's last row).
+    const S lx = R(0, 0) * mag(0) + R(0, 1) * mag(1) + R(0, 2) * mag(2);
+    const S ly = R(1, 0) * mag(0) + R(1, 1) * mag(1) + R(1, 2) * mag(2);
+    const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
     if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
     bool disturbed = false;
@@ -320,7 +357,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
-    const S sinPsi = l(0) * inverseHorizontal;
+    const S sinPsi = lx * inverseHorizontal;
     const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
     const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
@@ -334,10 +371,20 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    const S dtheta2 = dtheta.squaredNorm();
+    const S dtheta2 = state_.corrected ? dtheta(0) * dtheta(0) + dtheta(1) * dtheta(1) + dtheta(2) * dtheta(2) : S(0);
     if (dtheta2 > S(0)) {
-        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
-        state_.q = quat::multiply<S>(correction, state_.q);
+        Vector4 correction;
+        if (dtheta2 <= S(2) * std::numeric_limits<S>::epsilon()) {
+            // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2)
+            // here (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an ulp
+            // below 1/2), nearly every step: the product without its four products by 1, the same bits.
+            const Vector3 halfAngle(half(dtheta(0)), half(dtheta(1)), half(dtheta(2)));
+            correction = Vector4(S(1), halfAngle(0), halfAngle(1), halfAngle(2));
+            state_.q = quat::multiplyUnitScalar<S>(halfAngle, state_.q);
+        } else {
+            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
+            state_.q = quat::multiply<S>(correction, state_.q);
+        }
         // The low-passed specific force was expressed with the old estimate: turn it alike. For
         // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
         // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
@@ -351,12 +398,14 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);
+    if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = S(parameters_.maximumGyroscopeBias);
     for (int i = 0; i < 3; ++i) {
         const S b = state_.b(i) + state_.dx(3 + i);
         state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
     }
     state_.dx.setZero();
+    state_.corrected = false;
 }
 
 template class MultiplicativeKalmanFilterT<float>;

@@ -120,6 +120,11 @@ private:
         Vector3 b;
         Matrix6 P;
         Vector6 dx;  // error-state estimate of the current step, injected at its end
+        bool corrected;      // dx is not zero: a correction of this step has been made
+        Scalar noiseDt;      // the Δt the prediction's coefficients below were formed for
+        Scalar attitudeNoise;  // σ_ω² Δt²
+        Scalar minusHalfDt;    // −Δt/2
+        Scalar biasNoise;      // σ_b² Δt
         Vector3 accLowPass;  // low-passed specific force in the earth frame, m/s²
         Scalar accAlphaDt;   // the Δt accAlpha was computed for
         Scalar accAlpha;     // 1 − exp(−Δt/τ_a)

@@ -14,6 +14,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 
 namespace strapdown {
 
@@ -21,6 +24,33 @@ template <typename Scalar> using Vector3T = Eigen::Matrix<Scalar, 3, 1>;
 template <typename Scalar> using Vector4T = Eigen::Matrix<Scalar, 4, 1>;
 template <typename Scalar> using Matrix3T = Eigen::Matrix<Scalar, 3, 3>;
 template <typename Scalar> using Matrix4T = Eigen::Matrix<Scalar, 4, 4>;
+
+// 2x and x/2, exact in binary floating point: for a float whose result is normal, a step of the
+// exponent field instead of a software addition or multiplication (on the cores without an FPU,
+// ~10 integer instructions instead of a ~65-instruction __addsf3 or ~105-instruction __mulsf3);
+// zero, subnormals, infinities and NaN, and results that would leave the normal range, take the
+// arithmetic. The same bits as x + x and x * 0.5 (tests/core/test_quaternion.cpp).
+// By type, not template: avr-gcc's double is binary32 too, and double on the host has an FPU.
+inline float twice(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, 4);
+    const uint32_t exponent = bits & 0x7f800000ul;
+    if (exponent == 0 || exponent >= 0x7f000000ul) return x + x;
+    bits += 0x00800000ul;
+    std::memcpy(&x, &bits, 4);
+    return x;
+}
+inline float half(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, 4);
+    const uint32_t exponent = bits & 0x7f800000ul;
+    if (exponent <= 0x00800000ul || exponent == 0x7f800000ul) return x * 0.5f;
+    bits -= 0x00800000ul;
+    std::memcpy(&x, &bits, 4);
+    return x;
+}
+inline double twice(double x) { return x + x; }
+inline double half(double x) { return x * 0.5; }
 
 namespace quat {
 
@@ -36,6 +66,16 @@ template <typename S> inline Vector4T<S> multiply(const Vector4T<S>& p, const Ve
                        p(0) * q(1) + p(1) * q(0) + p(2) * q(3) - p(3) * q(2),
                        p(0) * q(2) - p(1) * q(3) + p(2) * q(0) + p(3) * q(1),
                        p(0) * q(3) + p(1) * q(2) - p(2) * q(1) + p(3) * q(0));
+}
+
+// (1, v) ⊗ q: the Hamilton product with a quaternion whose scalar part is exactly 1, the same
+// operations as multiply() less the four products by 1 (12 multiplications instead of 16), so
+// the same bits.
+template <typename S> inline Vector4T<S> multiplyUnitScalar(const Vector3T<S>& v, const Vector4T<S>& q) {
+    return Vector4T<S>(q(0) - v(0) * q(1) - v(1) * q(2) - v(2) * q(3),
+                       q(1) + v(0) * q(0) + v(1) * q(3) - v(2) * q(2),
+                       q(2) - v(0) * q(3) + v(1) * q(0) + v(2) * q(1),
+                       q(3) + v(0) * q(2) - v(1) * q(1) + v(2) * q(0));
 }
 
 // [p]_L such that p ⊗ q = [p]_L q.
@@ -63,7 +103,7 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 // bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S tx = x + x, ty = y + y, tz = z + z;
+    const S tx = twice(x), ty = twice(y), tz = twice(z);
     const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
     const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
@@ -122,9 +162,17 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 // q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
 // square root or a division: (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − …, |e| < 1e-5 leaves < 4e-16;
 // anything farther from unit takes the square root.
+// For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
+// quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    const S n2 = q.squaredNorm();
+    const S n2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
     const S e = n2 - S(1);
+    const S small = S(256) * std::numeric_limits<S>::epsilon();
+    if (e < small && e > -small) {
+        const S scale = S(1) - half(e);
+        if (scale == S(1)) return q;
+        return Vector4T<S>(q(0) * scale, q(1) * scale, q(2) * scale, q(3) * scale);
+    }
     if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
     return q / std::sqrt(n2);
 }
@@ -133,9 +181,9 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
 template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, const Vector3T<S>& v) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
     S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
-    tx += tx;  // doubled by addition: exact, and cheaper than a multiplication in software float
-    ty += ty;
-    tz += tz;
+    tx = twice(tx);  // exact, and cheaper than a multiplication in software float
+    ty = twice(ty);
+    tz = twice(tz);
     return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
                        v(2) + w * tz + (x * ty - y * tx));
 }
