@@ -106,6 +106,10 @@ public:
     bool atRest() const { return rest_.atRest(); }
 
 private:
+    // tests/core/test_multiplicative_kalman_filter.cpp: the prediction and the scalar update
+    // against their textbook matrix forms.
+    template <typename> friend struct MultiplicativeKalmanFilterInternals;
+
     struct Coefficients {  // derived from the parameters once
         Scalar gyroscopeVariance;
         Scalar biasVariancePerSecond;

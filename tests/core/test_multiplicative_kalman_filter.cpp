@@ -21,7 +21,136 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 // A tumbling motion at time t (rad/s, body frame).
 Vec3 tumble(double t) { return Vec3(1.5 * std::sin(0.7 * t), std::cos(0.4 * t), 0.8 * std::sin(0.3 * t + 1.0)); }
 
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// A random symmetric positive definite covariance with the MEKF's scales (rad², rad²/s, rad²/s²).
+Mat6 randomCovariance(Noise& noise, double headingVariance) {
+    Mat6 a;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) a(i, j) = noise.vec(1.0)(0) * (i < 3 ? 0.05 : 0.01);
+    Mat6 p = a * a.transpose() + Mat6::Identity() * 1e-6;
+    const double scale = std::sqrt(headingVariance / p(2, 2));
+    p.row(2) *= scale;
+    p.col(2) *= scale;
+    return p;
+}
+
 }  // namespace
+
+namespace strapdown {
+// The MEKF's private steps, for the tests below that compare them with their textbook forms.
+template <typename S> struct MultiplicativeKalmanFilterInternals {
+    using Filter = MultiplicativeKalmanFilterT<S>;
+    static Mat6& covariance(Filter& f) { return f.state_.P; }
+    static Vec6& errorState(Filter& f) { return f.state_.dx; }
+    static void setCorrected(Filter& f, bool corrected) { f.state_.corrected = corrected; }
+    static void predict(Filter& f, const Eigen::Matrix3d& R, double dt, double theta2) { f.predictCovariance(R, dt, theta2); }
+    static bool update(Filter& f, int index, double innovation, double variance, bool headingOnly, bool keepBias,
+                       bool outlierTest, const Vec3* fixed) {
+        return f.scalarUpdate(index, innovation, variance, headingOnly, keepBias, outlierTest, fixed);
+    }
+};
+}  // namespace strapdown
+
+using Internals = MultiplicativeKalmanFilterInternals<double>;
+
+TEST_CASE("the covariance prediction is the textbook Phi P Phi^T + Q, and the heading cap D P D") {
+    Noise noise(99);
+    const MultiplicativeKalmanFilterParameters p;
+    const double dt = 0.0035;
+    for (int trial = 0; trial < 50; ++trial) {
+        const bool capped = trial % 5 == 4;  // heading variance beyond π² after the prediction
+        MekfD f;
+        const Mat6 before = randomCovariance(noise, capped ? 12.0 : 0.01);
+        Internals::covariance(f) = before;
+        const Vec3 axis = noise.vec(1.0);
+        const Eigen::Matrix3d R = quat::toRotationMatrix<double>(quat::fromAxisAngle<double>(axis.normalized(), 2.0 * trial));
+        Internals::predict(f, R, dt, 0.0);
+        Mat6 phi = Mat6::Identity();
+        phi.block<3, 3>(0, 3) = -R * dt;
+        Vec6 q;
+        const double gyro = double(p.gyroscopeNoise) * double(p.gyroscopeNoise) * dt * dt;
+        const double bias = double(p.biasRandomWalk) * double(p.biasRandomWalk) * dt;
+        q << gyro, gyro, gyro, bias, bias, bias;
+        Mat6 expected = phi * before * phi.transpose();
+        expected.diagonal() += q;
+        if (capped) {
+            REQUIRE(expected(2, 2) > kPi * kPi);
+            Vec6 d = Vec6::Ones();
+            d(2) = std::sqrt(kPi * kPi / expected(2, 2));
+            expected = d.asDiagonal() * expected * d.asDiagonal();
+        }
+        const Mat6& after = Internals::covariance(f);
+        CHECK((after - expected).cwiseAbs().maxCoeff() < 1e-15 + 1e-13 * expected.cwiseAbs().maxCoeff());
+        CHECK((after - after.transpose()).cwiseAbs().maxCoeff() == 0.0);
+        // A rotation θ adds κ² |θ|² to the inclination variances only.
+        MekfD g;
+        Internals::covariance(g) = before;
+        Internals::predict(g, R, dt, 1e-4);
+        Mat6 added = Internals::covariance(g) - after;
+        CHECK(added(0, 0) > 0);
+        CHECK(std::abs(added(1, 1) - added(0, 0)) < 1e-3 * added(0, 0));  // the same term, P's rounding apart
+        added(0, 0) = added(1, 1) = 0;
+        if (!capped) CHECK(added.cwiseAbs().maxCoeff() == 0.0);
+    }
+}
+
+TEST_CASE("every kind of scalar update is the Joseph form with its masked or projected gain") {
+    Noise noise(7);
+    struct Case {
+        int index;
+        bool headingOnly, keepBias, outlier, sixD, corrected;
+    };
+    const Case cases[] = {
+        {0, false, false, false, false, false},  // 9D tilt, the step's first correction
+        {1, false, false, false, false, true},   // 9D tilt after another
+        {0, false, true, false, false, true},    // tilt under acceleration: no bias
+        {2, true, false, false, false, true},    // heading
+        {2, true, true, false, false, true},     // heading, disturbed field
+        {1, false, false, true, false, true},    // outlier: no bias
+        {4, false, false, false, false, true},   // bias at rest
+        {0, false, false, false, true, false},   // 6D tilt: no heading, bias without its vertical part
+        {1, false, false, false, true, true},
+        {1, false, true, false, true, true},     // 6D under acceleration
+        {0, false, false, true, true, true},     // 6D outlier
+    };
+    for (int round = 0; round < 20; ++round)
+        for (const Case& c : cases) {
+            MekfD f;
+            const Mat6 before = randomCovariance(noise, 0.04);
+            Vec6 dx0 = Vec6::Zero();
+            if (c.corrected) dx0 = Vec6(noise.vec(1e-3)(0), noise.vec(1e-3)(0), noise.vec(1e-3)(0), noise.vec(1e-4)(0),
+                                        noise.vec(1e-4)(0), noise.vec(1e-4)(0));
+            Internals::covariance(f) = before;
+            Internals::errorState(f) = dx0;
+            Internals::setCorrected(f, c.corrected);
+            const double variance = 1e-4;
+            const double s = before(c.index, c.index) + variance;
+            // An outlier is 4 σ off; otherwise 0.5 σ.
+            const double innovation = dx0(c.index) + (c.outlier ? 4.0 : 0.5) * std::sqrt(s);
+            const Vec3 vertical = noise.vec(1.0).normalized();
+            const bool flagged = Internals::update(f, c.index, innovation, variance, c.headingOnly, c.keepBias, true,
+                                                   c.sixD ? &vertical : nullptr);
+            CHECK(flagged == c.outlier);
+            Mat6 w = Mat6::Identity();  // the gain's rows
+            if (c.headingOnly) w(0, 0) = w(1, 1) = 0;
+            if (c.sixD) w(2, 2) = 0;
+            if (c.keepBias || c.outlier) w.block<3, 3>(3, 3).setZero();
+            else if (c.sixD) w.block<3, 3>(3, 3) = Eigen::Matrix3d::Identity() - vertical * vertical.transpose();
+            Vec6 h = Vec6::Zero();
+            h(c.index) = 1;
+            const Vec6 k = w * before * h / (h.dot(before * h) + variance);
+            const Mat6 a = Mat6::Identity() - k * h.transpose();
+            const Mat6 expected = a * before * a.transpose() + variance * k * k.transpose();
+            const Vec6 expectedDx = dx0 + k * (innovation - dx0(c.index));
+            const Mat6& after = Internals::covariance(f);
+            CHECK((after - expected).cwiseAbs().maxCoeff() < 1e-15);
+            CHECK((after - after.transpose()).cwiseAbs().maxCoeff() == 0.0);
+            CHECK((Internals::errorState(f) - expectedDx).cwiseAbs().maxCoeff() < 1e-15);
+            CHECK(after(c.index, c.index) > 0);
+        }
+}
 
 TEST_CASE("MEKF initialises from AQUA and tracks consistent data exactly") {
     MekfD f;

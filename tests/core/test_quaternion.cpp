@@ -1,5 +1,9 @@
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <cstring>
+#include <limits>
+
 #include "core/quaternion.hpp"
 #include "test_support.hpp"
 
@@ -77,4 +81,57 @@ TEST_CASE("the step helpers: R(q) bit-identical to the textbook form, rotation w
     const Vec4 e = quat::fromRotationVectorUnnormalised<double>(theta);
     CHECK(std::abs(e.norm() - 1.0) < 1e-12);
     CHECK((e - quat::fromRotationVector<double>(theta)).norm() < 1e-12);
+}
+
+TEST_CASE("twice and half are x + x and x * 0.5, bit for bit, over the whole float range") {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 1e-45f, -1e-45f, 1.1754942e-38f, 1.17549435e-38f, 2.3509887e-38f,
+                             -2.3509887e-38f, 3.4028235e38f, 1.7014117e38f, 1.7014118e38f, -3.4028235e38f, inf, -inf};
+    auto bits = [](float v) {
+        uint32_t b;
+        std::memcpy(&b, &v, 4);
+        return b;
+    };
+    for (float x : special) {
+        CHECK(bits(twice(x)) == bits(x + x));
+        CHECK(bits(half(x)) == bits(x * 0.5f));
+    }
+    CHECK(std::isnan(twice(std::numeric_limits<float>::quiet_NaN())));
+    CHECK(std::isnan(half(std::numeric_limits<float>::quiet_NaN())));
+    // Every exponent, with a spread of mantissas and both signs.
+    int checked = 0;
+    for (uint32_t exponent = 0; exponent < 255; ++exponent)
+        for (uint32_t mantissa : {0u, 1u, 0x2aaaaau, 0x400000u, 0x7fffffu})
+            for (uint32_t sign : {0u, 0x80000000u}) {
+                const uint32_t b = sign | (exponent << 23) | mantissa;
+                float x;
+                std::memcpy(&x, &b, 4);
+                CHECK(bits(twice(x)) == bits(x + x));
+                CHECK(bits(half(x)) == bits(x * 0.5f));
+                ++checked;
+            }
+    CHECK(checked == 255 * 10);
+    CHECK(twice(0.75) == 1.5);
+    CHECK(half(0.75) == 0.375);
+}
+
+TEST_CASE("multiplyUnitScalar is multiply with the scalar part 1, bit for bit; normalisedNearUnit's short branch") {
+    Noise noise(77);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 vd = noise.vec(1e-4), qv = noise.vec(1.0);
+        const Eigen::Vector3f v = vd.cast<float>();
+        const Eigen::Vector4f q = Vec4(0.5, qv(0), qv(1), qv(2)).normalized().cast<float>();
+        const Eigen::Vector4f a = quat::multiplyUnitScalar<float>(v, q);
+        const Eigen::Vector4f b = quat::multiply<float>(Eigen::Vector4f(1.0f, v(0), v(1), v(2)), q);
+        for (int k = 0; k < 4; ++k) CHECK(a(k) == b(k));
+        // A product of unit quaternions, a few ε from unit: the first-order branch, unit to rounding.
+        const Eigen::Vector4f n = quat::normalisedNearUnit<float>(a);
+        CHECK(std::abs(n.cast<double>().norm() - 1.0) < 2e-7);
+        CHECK((n.cast<double>() - a.cast<double>().normalized()).norm() < 2e-7);
+    }
+    const Vec4 qd = quat::fromAxisAngle<double>(Vec3(1, 2, 3).normalized(), 0.7);
+    const Vec4 slightly = qd * (1.0 + 1e-15);  // |e| < 256 ε: 1 − e/2
+    CHECK(std::abs(quat::normalisedNearUnit<double>(slightly).norm() - 1.0) < 1e-15);
+    const Eigen::Vector4f unit(0.0f, 0.0f, -1.0f, 0.0f);  // |q|² = 1 exactly: the factor is 1, q is kept
+    CHECK(quat::normalisedNearUnit<float>(unit) == unit);
 }
