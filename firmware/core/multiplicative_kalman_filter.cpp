@@ -22,6 +22,26 @@ template <typename S> constexpr S pi() { return S(3.14159265358979323846); }
 // ≤ 0.2 % in 6D.
 constexpr float kGyroscopeScaleFactorError = 0.0015f;
 
+// Element by element rather than Eigen's small expressions: at -Os those are not all inlined, and
+// each call costs more than a float operation's worth of moves on a core without an FPU; one
+// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small.
+template <typename S> S dot3(const S* a, const S* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// a × b, as a loop over the cyclic (i, j, k).
+template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
+    Vector3T<S> r;
+    for (int i = 0; i < 3; ++i) {
+        const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        r(i) = a(j) * b(k) - a(k) * b(j);
+    }
+    return r;
+}
+
+// Row `i` of R times v (R column-major: the row's elements are 3 apart).
+template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) {
+    return R(i, 0) * v(0) + R(i, 1) * v(1) + R(i, 2) * v(2);
+}
+
 }  // namespace
 
 template <typename S>
@@ -113,9 +133,9 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    const Vector3 theta((gyr(0) - state_.b(0)) * dt, (gyr(1) - state_.b(1)) * dt,
-                        (gyr(2) - state_.b(2)) * dt);  // the step's rotation vector, body frame
-    const S theta2 = theta(0) * theta(0) + theta(1) * theta(1) + theta(2) * theta(2);
+    Vector3 theta;  // the step's rotation vector, body frame
+    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    const S theta2 = dot3(theta.data(), theta.data());
     if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
@@ -297,12 +317,8 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
     const S norm = std::sqrt(norm2);
-    // Specific force, earth frame (x⁻); element by element, as in the rest of this file: Eigen's
-    // small products are not all inlined at -Os, and each call costs more than a float operation's
-    // worth of moves on a core without an FPU.
-    const Vector3 accEarth(R(0, 0) * acc(0) + R(0, 1) * acc(1) + R(0, 2) * acc(2),
-                           R(1, 0) * acc(0) + R(1, 1) * acc(1) + R(1, 2) * acc(2),
-                           R(2, 0) * acc(0) + R(2, 1) * acc(1) + R(2, 2) * acc(2));
+    Vector3 accEarth;  // specific force, earth frame (x⁻)
+    for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -318,7 +334,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         for (int i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
     }
     const Vector3& f = state_.accLowPass;
-    const S inverseLength = S(1) / std::sqrt(f(0) * f(0) + f(1) * f(1) + f(2) * f(2));  // up = f / |f|, measured up, earth frame
+    const S inverseLength = S(1) / std::sqrt(dot3(f.data(), f.data()));  // up = f / |f|, measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
@@ -344,8 +360,7 @@ template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
     // The field's horizontal part in the earth frame, (R m)_x and (R m)_y; its vertical part is
     // not needed here (the dip is taken below from R's last row).
-    const S lx = R(0, 0) * mag(0) + R(0, 1) * mag(1) + R(0, 2) * mag(2);
-    const S ly = R(1, 0) * mag(0) + R(1, 1) * mag(1) + R(1, 2) * mag(2);
+    const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
     const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
     if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
@@ -371,14 +386,15 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    const S dtheta2 = state_.corrected ? dtheta(0) * dtheta(0) + dtheta(1) * dtheta(1) + dtheta(2) * dtheta(2) : S(0);
+    const S dtheta2 = state_.corrected ? dot3(dtheta.data(), dtheta.data()) : S(0);
     if (dtheta2 > S(0)) {
         Vector4 correction;
         if (dtheta2 <= S(2) * std::numeric_limits<S>::epsilon()) {
             // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2)
             // here (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an ulp
             // below 1/2), nearly every step: the product without its four products by 1, the same bits.
-            const Vector3 halfAngle(half(dtheta(0)), half(dtheta(1)), half(dtheta(2)));
+            Vector3 halfAngle;
+            for (int i = 0; i < 3; ++i) halfAngle(i) = half(dtheta(i));
             correction = Vector4(S(1), halfAngle(0), halfAngle(1), halfAngle(2));
             state_.q = quat::multiplyUnitScalar<S>(halfAngle, state_.q);
         } else {
@@ -388,12 +404,17 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         // The low-passed specific force was expressed with the old estimate: turn it alike. For
         // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
         // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
+        // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
         Vector3& f = state_.accLowPass;
         if (dtheta2 < S(1e-8)) {
-            f = Vector3(f(0) + (dtheta(1) * f(2) - dtheta(2) * f(1)), f(1) + (dtheta(2) * f(0) - dtheta(0) * f(2)),
-                        f(2) + (dtheta(0) * f(1) - dtheta(1) * f(0)));
+            const Vector3 t = cross(dtheta, f);
+            for (int i = 0; i < 3; ++i) f(i) += t(i);
         } else {
-            f = quat::rotateByUnit<S>(correction, f);
+            const Vector3 u = correction.template tail<3>();
+            Vector3 t = cross(u, f);
+            for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+            const Vector3 ut = cross(u, t);
+            for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
         }
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).

@@ -146,13 +146,21 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 }
 
 // fromRotationVector without its final normalisation, for a caller that normalises once per step
-// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12, and a longer θ takes the exact
-// sin/cos of fromAxisAngle, so the result is unit to rounding either way.
+// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12; up to 0.1 rad (a fast turn at a low
+// rate: 5 rad/s at 50 Hz) two more terms of each series keep it unit to 1e-15 (the first terms
+// left out: |θ|⁸/10321920 and |θ|⁸/185794560), without the sin, cos, square root and four
+// divisions of the exact form, which a longer θ takes: the result is unit to rounding either way.
 // `angle2` = |θ|², which the caller has already.
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
-    if (angle2 < S(1e-4)) {
-        const S c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
-        const S k = S(0.5) - angle2 * (S(1) / S(48));
+    if (angle2 < S(1e-2)) {
+        S c, k;
+        if (angle2 < S(1e-4)) {
+            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+            k = S(0.5) - angle2 * (S(1) / S(48));
+        } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
+            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
+            k = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
+        }
         return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
     }
     const S angle = std::sqrt(angle2);
@@ -171,7 +179,9 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
     if (e < small && e > -small) {
         const S scale = S(1) - half(e);
         if (scale == S(1)) return q;
-        return Vector4T<S>(q(0) * scale, q(1) * scale, q(2) * scale, q(3) * scale);
+        Vector4T<S> scaled;
+        for (int i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
+        return scaled;
     }
     if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
     return q / std::sqrt(n2);

@@ -135,3 +135,15 @@ TEST_CASE("multiplyUnitScalar is multiply with the scalar part 1, bit for bit; n
     const Eigen::Vector4f unit(0.0f, 0.0f, -1.0f, 0.0f);  // |q|² = 1 exactly: the factor is 1, q is kept
     CHECK(quat::normalisedNearUnit<float>(unit) == unit);
 }
+
+TEST_CASE("fromRotationVectorUnnormalised's series equal the exact rotation up to 0.1 rad, unit to rounding") {
+    for (double angle : {1e-6, 0.003, 0.0099, 0.0101, 0.03, 0.06, 0.0999, 0.1001, 0.5}) {
+        const Vec3 theta = Vec3(0.48, -0.6, 0.64) * angle;  // a unit direction
+        const Vec4 series = quat::fromRotationVectorUnnormalised<double>(theta);
+        const Vec4 exact = quat::fromAxisAngle<double>(Vec3(0.48, -0.6, 0.64), angle);
+        CHECK((series - exact).norm() < (angle < 0.01 ? 1e-13 : 1e-15));  // the short series: to 1e-12 and better
+        const Eigen::Vector4f seriesF = quat::fromRotationVectorUnnormalised<float>(theta.cast<float>());
+        CHECK((seriesF.cast<double>() - exact).norm() < 1.2e-7);
+        CHECK(std::abs(seriesF.cast<double>().norm() - 1.0) < 1.2e-7);
+    }
+}
