@@ -196,19 +196,13 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            // Sums start from their first term: 0 + x is a real addition in software float.
-            S m = H[i][0] * P(3, 3 + j);
-            for (int k = 1; k < 3; ++k) m += H[i][k] * P(3 + k, 3 + j);
+            const S m = dot3(H[i], &P(3, 3 + j));  // (H C)_ij: C's column j is contiguous (column-major)
             HC[i][j] = m;
             N[i][j] = P(i, 3 + j) + m;
         }
     S X[3][3];  // H Nᵀ
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-            S x = H[i][0] * N[j][0];
-            for (int k = 1; k < 3; ++k) x += H[i][k] * N[j][k];
-            X[i][j] = x;
-        }
+        for (int j = 0; j < 3; ++j) X[i][j] = dot3(H[i], N[j]);
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
