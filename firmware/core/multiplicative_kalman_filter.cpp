@@ -25,7 +25,10 @@ constexpr float kGyroscopeScaleFactorError = 0.0015f;
 // Element by element rather than Eigen's small expressions: at -Os those are not all inlined, and
 // each call costs more than a float operation's worth of moves on a core without an FPU; one
 // shared function (or a loop) rather than unrolled copies keeps the AVR's flash small.
-template <typename S> S dot3(const S* a, const S* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix).
+template <typename S> S dot3(const S* a, const S* b, int stride = 1) {
+    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
+}
 
 // a × b, as a loop over the cyclic (i, j, k).
 template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
@@ -38,9 +41,7 @@ template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>&
 }
 
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
-template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) {
-    return R(i, 0) * v(0) + R(i, 1) * v(1) + R(i, 2) * v(2);
-}
+template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
 
 }  // namespace
 
@@ -86,11 +87,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
 template <typename S> bool MultiplicativeKalmanFilterT<S>::setQuaternion(const Vector4& q) {
     const S norm = q.norm();
     if (!std::isfinite(norm) || !(norm > S(0))) return false;
-    state_.q = q / norm;
-    if (!state_.initialized) {
-        initialise(Vector3(S(0), S(0), S(1)), nullptr);  // sets P and b; q is set again below
-        state_.q = q / norm;
-    }
+    const Vector4 unit = q / norm;
+    if (!state_.initialized) initialise(Vector3(S(0), S(0), S(1)), nullptr);  // sets P and b; q is set below
+    state_.q = unit;
     return true;
 }
 
@@ -113,7 +112,10 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.P.setZero();
     const S tilt = S(parameters_.initialTiltSigma), heading = S(parameters_.initialHeadingSigma);
     const S bias = S(parameters_.initialBiasSigma);
-    state_.P.diagonal() << tilt * tilt, tilt * tilt, heading * heading, bias * bias, bias * bias, bias * bias;
+    for (int i = 0; i < 6; ++i) {
+        const S sigma = i < 2 ? tilt : (i == 2 ? heading : bias);
+        state_.P(i, i) = sigma * sigma;
+    }
     state_.initialized = true;
     return true;
 }
@@ -310,7 +312,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
 
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
-    const S norm = std::sqrt(norm2);
+    const S deviation = std::sqrt(norm2) - S(parameters_.gravity);  // |a| − g
     Vector3 accEarth;  // specific force, earth frame (x⁻)
     for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
@@ -335,12 +337,11 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // and it is the same to first order.
     S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
-        const S deviation = norm - S(parameters_.gravity);
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
-    const bool keepBias = std::abs(norm - S(parameters_.gravity)) > S(parameters_.motionBiasAccelerationThreshold);
+    const bool keepBias = std::abs(deviation) > S(parameters_.motionBiasAccelerationThreshold);
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
@@ -380,10 +381,19 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    const S dtheta2 = state_.corrected ? dot3(dtheta.data(), dtheta.data()) : S(0);
-    if (dtheta2 > S(0)) {
+    // Each |δθ_i| below `unitLimit` bounds |δθ|² by 3 unitLimit² ≤ 2ε, and below 2^-15 by 3·2^-30 <
+    // 1e-8: bounds by comparisons, without |δθ|² (three products and two sums) on the common path.
+    const S unitLimit = sizeof(S) == 4 ? S(1.0 / 4096) : S(1.0 / 134217728);  // 2^-12, 2^-27: 3 t² ≤ 2ε
+    bool unitScalar = true, firstOrder = true;
+    for (int i = 0; i < 3; ++i) {
+        const S magnitude = std::abs(dtheta(i));
+        unitScalar = unitScalar && magnitude < unitLimit;
+        firstOrder = firstOrder && magnitude < S(1.0 / 32768);
+    }
+    const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
+    if (state_.corrected) {
         Vector4 correction;
-        if (dtheta2 <= S(2) * std::numeric_limits<S>::epsilon()) {
+        if (unitScalar) {
             // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2)
             // here (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an ulp
             // below 1/2), nearly every step: the product without its four products by 1, the same bits.
@@ -396,11 +406,11 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
             state_.q = quat::multiply<S>(correction, state_.q);
         }
         // The low-passed specific force was expressed with the old estimate: turn it alike. For
-        // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
-        // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
+        // |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
+        // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
         // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
         Vector3& f = state_.accLowPass;
-        if (dtheta2 < S(1e-8)) {
+        if (firstOrder) {
             const Vector3 t = cross(dtheta, f);
             for (int i = 0; i < 3; ++i) f(i) += t(i);
         } else {

@@ -103,7 +103,9 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 // bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S tx = twice(x), ty = twice(y), tz = twice(z);
+    S t[3];
+    for (int i = 0; i < 3; ++i) t[i] = twice(q(i + 1));
+    const S tx = t[0], ty = t[1], tz = t[2];
     const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
     const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
@@ -176,15 +178,18 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
     const S n2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
     const S e = n2 - S(1);
     const S small = S(256) * std::numeric_limits<S>::epsilon();
+    S scale;
     if (e < small && e > -small) {
-        const S scale = S(1) - half(e);
+        scale = S(1) - half(e);
         if (scale == S(1)) return q;
-        Vector4T<S> scaled;
-        for (int i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
-        return scaled;
+    } else if (e < S(1e-5) && e > S(-1e-5)) {
+        scale = S(1) - e * (S(0.5) - S(0.375) * e);
+    } else {
+        scale = S(1) / std::sqrt(n2);
     }
-    if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
-    return q / std::sqrt(n2);
+    Vector4T<S> scaled;
+    for (int i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
+    return scaled;
 }
 
 // R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
