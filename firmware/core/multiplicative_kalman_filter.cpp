@@ -386,9 +386,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const S unitLimit = sizeof(S) == 4 ? S(1.0 / 4096) : S(1.0 / 134217728);  // 2^-12, 2^-27: 3 t² ≤ 2ε
     bool unitScalar = true, firstOrder = true;
     for (int i = 0; i < 3; ++i) {
-        const S magnitude = std::abs(dtheta(i));
-        unitScalar = unitScalar && magnitude < unitLimit;
-        firstOrder = firstOrder && magnitude < S(1.0 / 32768);
+        unitScalar = unitScalar && magnitudeBelow(dtheta(i), unitLimit);
+        firstOrder = firstOrder && magnitudeBelow(dtheta(i), S(1.0 / 32768));
     }
     const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
     if (state_.corrected) {

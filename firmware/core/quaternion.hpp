@@ -49,6 +49,15 @@ inline float half(float x) {
     std::memcpy(&x, &bits, 4);
     return x;
 }
+// |x| < limit for a positive limit: for float an integer comparison of the bits without the sign
+// (the order of non-negative floats is that of their bits; NaN compares above every limit).
+inline bool magnitudeBelow(float x, float limit) {
+    uint32_t bits, limitBits;
+    std::memcpy(&bits, &x, 4);
+    std::memcpy(&limitBits, &limit, 4);
+    return (bits & 0x7fffffffu) < limitBits;
+}
+inline bool magnitudeBelow(double x, double limit) { return std::abs(x) < limit; }
 inline double twice(double x) { return x + x; }
 inline double half(double x) { return x * 0.5; }
 
@@ -103,9 +112,7 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 // bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    S t[3];
-    for (int i = 0; i < 3; ++i) t[i] = twice(q(i + 1));
-    const S tx = t[0], ty = t[1], tz = t[2];
+    const S tx = twice(x), ty = twice(y), tz = twice(z);
     const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
     const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
@@ -177,12 +184,11 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
     const S n2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
     const S e = n2 - S(1);
-    const S small = S(256) * std::numeric_limits<S>::epsilon();
     S scale;
-    if (e < small && e > -small) {
+    if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {
         scale = S(1) - half(e);
         if (scale == S(1)) return q;
-    } else if (e < S(1e-5) && e > S(-1e-5)) {
+    } else if (magnitudeBelow(e, S(1e-5))) {
         scale = S(1) - e * (S(0.5) - S(0.375) * e);
     } else {
         scale = S(1) / std::sqrt(n2);

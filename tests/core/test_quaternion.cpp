@@ -147,3 +147,15 @@ TEST_CASE("fromRotationVectorUnnormalised's series equal the exact rotation up t
         CHECK(std::abs(seriesF.cast<double>().norm() - 1.0) < 1.2e-7);
     }
 }
+
+TEST_CASE("magnitudeBelow is |x| < limit, for float by the bits") {
+    const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+    for (float limit : {2.44140625e-4f, 3.0517578e-5f, 1.0f, 1e-40f})
+        for (float x : {0.0f, -0.0f, 1e-45f, 1e-40f, 3e-5f, -3e-5f, 2.44e-4f, -2.45e-4f, 2.44140625e-4f, -2.44140625e-4f,
+                        0.5f, -1.0f, 1.0f, 3e38f, inf, -inf}) {
+            CHECK(magnitudeBelow(x, limit) == (std::abs(x) < limit));
+            CHECK(magnitudeBelow(double(x), double(limit)) == (std::abs(x) < limit));
+        }
+    CHECK_FALSE(magnitudeBelow(nan, 1.0f));
+    CHECK_FALSE(magnitudeBelow(-nan, 1.0f));
+}
