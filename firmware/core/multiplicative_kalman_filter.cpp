@@ -1,6 +1,7 @@
 #include "core/multiplicative_kalman_filter.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "core/aqua.hpp"
 #include "core/estimator_common.hpp"
@@ -21,6 +22,27 @@ template <typename S> constexpr S pi() { return S(3.14159265358979323846); }
 // ≤ 0.2 % in 6D.
 constexpr float kGyroscopeScaleFactorError = 0.0015f;
 
+// Element by element rather than Eigen's small expressions: at -Os those are not all inlined, and
+// each call costs more than a float operation's worth of moves on a core without an FPU; one
+// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small.
+// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix).
+template <typename S> S dot3(const S* a, const S* b, int stride = 1) {
+    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
+}
+
+// a × b, as a loop over the cyclic (i, j, k).
+template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
+    Vector3T<S> r;
+    for (int i = 0; i < 3; ++i) {
+        const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        r(i) = a(j) * b(k) - a(k) * b(j);
+    }
+    return r;
+}
+
+// Row `i` of R times v (R column-major: the row's elements are 3 apart).
+template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
+
 }  // namespace
 
 template <typename S>
@@ -37,6 +59,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
+    state_.noiseDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
 
@@ -49,6 +72,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
     state_.b.setZero();
     state_.P.setZero();
     state_.dx.setZero();
+    state_.corrected = false;
+    state_.noiseDt = S(-1);
     state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
     state_.accAlpha = S(0);
@@ -62,11 +87,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
 template <typename S> bool MultiplicativeKalmanFilterT<S>::setQuaternion(const Vector4& q) {
     const S norm = q.norm();
     if (!std::isfinite(norm) || !(norm > S(0))) return false;
-    state_.q = q / norm;
-    if (!state_.initialized) {
-        initialise(Vector3(S(0), S(0), S(1)), nullptr);  // sets P and b; q is set again below
-        state_.q = q / norm;
-    }
+    const Vector4 unit = q / norm;
+    if (!state_.initialized) initialise(Vector3(S(0), S(0), S(1)), nullptr);  // sets P and b; q is set below
+    state_.q = unit;
     return true;
 }
 
@@ -85,10 +108,14 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.q = q;
     state_.b.setZero();
     state_.dx.setZero();
+    state_.corrected = false;
     state_.P.setZero();
     const S tilt = S(parameters_.initialTiltSigma), heading = S(parameters_.initialHeadingSigma);
     const S bias = S(parameters_.initialBiasSigma);
-    state_.P.diagonal() << tilt * tilt, tilt * tilt, heading * heading, bias * bias, bias * bias, bias * bias;
+    for (int i = 0; i < 6; ++i) {
+        const S sigma = i < 2 ? tilt : (i == 2 ? heading : bias);
+        state_.P(i, i) = sigma * sigma;
+    }
     state_.initialized = true;
     return true;
 }
@@ -108,8 +135,9 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
     const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    const Vector3 theta = (gyr - state_.b) * dt;  // the step's rotation vector, body frame
-    const S theta2 = theta.squaredNorm();
+    Vector3 theta;  // the step's rotation vector, body frame
+    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    const S theta2 = dot3(theta.data(), theta.data());
     if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
@@ -156,31 +184,31 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
     // without an FPU.
     Matrix6& P = state_.P;
-    const S attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+    if (dt != state_.noiseDt) {  // formed once per Δt (a fixed sample rate: once)
+        state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
+        state_.minusHalfDt = -half(dt);
+        state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
+        state_.noiseDt = dt;
+    }
+    const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
-    const S halfDt = S(0.5) * dt;
+    const S minusHalfDt = state_.minusHalfDt;
     S H[3][3], HC[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) H[i][j] = -halfDt * R(i, j);
+        for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            // Sums start from their first term: 0 + x is a real addition in software float.
-            S m = H[i][0] * P(3, 3 + j);
-            for (int k = 1; k < 3; ++k) m += H[i][k] * P(3 + k, 3 + j);
+            const S m = dot3(H[i], &P(3, 3 + j));  // (H C)_ij: C's column j is contiguous (column-major)
             HC[i][j] = m;
             N[i][j] = P(i, 3 + j) + m;
         }
     S X[3][3];  // H Nᵀ
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-            S x = H[i][0] * N[j][0];
-            for (int k = 1; k < 3; ++k) x += H[i][k] * N[j][k];
-            X[i][j] = x;
-        }
+        for (int j = 0; j < 3; ++j) X[i][j] = dot3(H[i], N[j]);
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
-            S a = P(i, j) + (sum + sum);  // doubled by addition (exact)
+            S a = P(i, j) + twice(sum);  // exact
             if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
@@ -191,7 +219,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
-    const S biasNoise = coefficients_.biasVariancePerSecond * dt;
+    const S biasNoise = state_.biasNoise;
     for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
@@ -210,55 +238,71 @@ template <typename S>
 bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, bool headingOnly, bool keepBias,
                                                   bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
-    // step's corrections, so the corrections already made in this step are subtracted first.
+    // step's corrections, so the corrections already made in this step are subtracted first (none
+    // before the first: δx is zero then, and x − 0 is x).
     Matrix6& P = state_.P;
-    const S nu = innovation - state_.dx(index);
+    Vector6& dx = state_.dx;
+    const bool first = !state_.corrected;
+    const S nu = first ? innovation : innovation - dx(index);
     const S s = P(index, index) + variance;
     const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
-    const S inverse = S(1) / s;  // one division; the gain is c / s = c × (1/s)
+    const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
     S c[6];  // P h, h = e_index (a copy: P is written below)
     for (int i = 0; i < 6; ++i) c[i] = P(index, i);
-    // A field sample may only turn heading: zero inclination rows, and zero bias rows too, since a
-    // bias learned from a disturbed field would tilt the attitude once the body turns (the bias is
-    // observable from the accelerometer and at rest). An outlier's error is not white: it may
-    // nudge the attitude, never the bias, which would keep it. Without heading information
-    // (fixedBiasDirection) the heading stays the gyroscope's.
+    // The gain k = W c / s, W the rows a correction may change. A field sample may only turn
+    // heading: zero inclination rows, and zero bias rows too, since a bias learned from a disturbed
+    // field would tilt the attitude once the body turns (the bias is observable from the
+    // accelerometer and at rest). An outlier's error is not white: it may nudge the attitude, never
+    // the bias, which would keep it. Without heading information (fixedBiasDirection v, 6D) the
+    // heading stays the gyroscope's and the bias gain loses its part along v: W = diag(1, 1, 0,
+    // I − v vᵀ). Otherwise W is a 0/1 mask.
     const bool zeroBias = outlier || keepBias;
-    if (fixedBiasDirection == nullptr || zeroBias) {
-        const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
-        S k[6];
-        for (int i = 0; i < 6; ++i) k[i] = use[i] ? c[i] * inverse : S(0);
-        // The optimal gain with some rows set to zero (a mask m): the Joseph form
-        // (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ = P − k cᵀ − c kᵀ + s k kᵀ reduces, with k = m ∘ c / s, to
-        // P_ij −= c_i c_j / s where m_i or m_j (the optimal P − c cᵀ / s when no row is zeroed).
-        for (int i = 0; i < 6; ++i) {
-            if (use[i]) state_.dx(i) += k[i] * nu;
-            for (int j = i; j < 6; ++j) {
-                if (!use[i] && !use[j]) continue;
-                const S p = P(i, j) - (use[i] ? k[i] * c[j] : c[i] * k[j]);
-                P(i, j) = p;
-                P(j, i) = p;
-            }
-        }
-        return outlier;
-    }
-    // No heading information (6D): k = W c / s with W = diag(1, 1, 0, I − v vᵀ), the bias gain
-    // without its part along the fixed direction v. With e = (I − W) c = (0, 0, c_2, v (v · c_b)),
-    // the Joseph form P − W c cᵀ/s − c cᵀ Wᵀ/s + W c cᵀ Wᵀ/s + r k kᵀ = P − (c cᵀ − e eᵀ) / s,
-    // symmetric, and e is zero on the inclination rows.
-    const Vector3& v = *fixedBiasDirection;
-    const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
-    S cs[6], e[6], es[6];  // c / s; e (from index 2 on) and e / s
-    for (int i = 0; i < 6; ++i) cs[i] = c[i] * inverse;
-    e[2] = c[2];
-    for (int i = 0; i < 3; ++i) e[3 + i] = v(i) * along;
-    for (int i = 2; i < 6; ++i) es[i] = e[i] * inverse;
+    const bool projected = fixedBiasDirection != nullptr && !zeroBias;
+    const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+    S e[6];        // e = (I − W) c, the part of c the gain leaves out
+    bool hasE[6];  // e_i may be non-zero
     for (int i = 0; i < 6; ++i) {
-        state_.dx(i) += (i >= 2 ? cs[i] - es[i] : cs[i]) * nu;  // k = W c / s
+        hasE[i] = !use[i];
+        e[i] = c[i];
+    }
+    if (projected) {
+        const Vector3& v = *fixedBiasDirection;
+        const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+        for (int i = 3; i < 6; ++i) {
+            e[i] = v(i - 3) * along;
+            hasE[i] = true;
+        }
+    }
+    S k[6];
+    for (int i = 0; i < 6; ++i) {
+        if (!use[i]) {
+            k[i] = S(0);
+            continue;
+        }
+        k[i] = (hasE[i] ? c[i] - e[i] : c[i]) * inverse;
+        const S step = k[i] * nu;
+        dx(i) = first ? step : dx(i) + step;
+    }
+    state_.corrected = true;
+    // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
+    // = P − k cᵀ − c kᵀ + s k kᵀ, and with W c = c − e and k = (c − e)/s this is P − k cᵀ − e kᵀ,
+    // symmetric (tests/core/test_multiplicative_kalman_filter.cpp checks it against the matrix
+    // form). Where W = I it is the optimal P − c cᵀ/s. Its row `index` is c_j (1 − c_index/s) =
+    // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
+    // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
+    const S rowScale = variance * inverse;  // r/s
+    for (int i = 0; i < 6; ++i) {
         for (int j = i; j < 6; ++j) {
-            S p = P(i, j) - cs[i] * c[j];
-            if (i >= 2) p += es[i] * e[j];
+            S p;
+            if (i == index || j == index) {
+                p = c[i == index ? j : i] * rowScale;
+            } else {
+                if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+                p = P(i, j);
+                if (use[i]) p -= k[i] * c[j];
+                if (hasE[i] && use[j]) p -= e[i] * k[j];
+            }
             P(i, j) = p;
             P(j, i) = p;
         }
@@ -268,8 +312,9 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
 
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
-    const S norm = std::sqrt(norm2);
-    const Vector3 accEarth = R * acc;  // specific force, earth frame (x⁻)
+    const S deviation = std::sqrt(norm2) - S(parameters_.gravity);  // |a| − g
+    Vector3 accEarth;  // specific force, earth frame (x⁻)
+    for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -281,22 +326,22 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
             state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
             state_.accAlphaDt = dt;
         }
-        state_.accLowPass += state_.accAlpha * (accEarth - state_.accLowPass);
+        const S alpha = state_.accAlpha;
+        for (int i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
     }
     const Vector3& f = state_.accLowPass;
-    const S inverseLength = S(1) / std::sqrt(f.squaredNorm());  // up = f / |f|, measured up, earth frame
+    const S inverseLength = S(1) / std::sqrt(dot3(f.data(), f.data()));  // up = f / |f|, measured up, earth frame
     // Innovation: up × e_z = (u_y, −u_x, 0), the rotation taking `up` onto e_z scaled to sin θ
     // rather than θ. Saturating like this (as AQUA-KF's chordal update does) measurably beats the
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
     // and it is the same to first order.
     S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
     if (coefficients_.inverseDeviationScaleSquared > S(0)) {
-        const S deviation = norm - S(parameters_.gravity);
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
-    const bool keepBias = std::abs(norm - S(parameters_.gravity)) > S(parameters_.motionBiasAccelerationThreshold);
+    const bool keepBias = std::abs(deviation) > S(parameters_.motionBiasAccelerationThreshold);
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
@@ -308,8 +353,10 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 
 template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
-    const Vector3 l = R * mag;  // field in the earth frame
-    const S horizontal2 = l(0) * l(0) + l(1) * l(1);
+    // The field's horizontal part in the earth frame, (R m)_x and (R m)_y; its vertical part is
+    // not needed here (the dip is taken below from R's last row).
+    const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
+    const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
     if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
     bool disturbed = false;
@@ -320,7 +367,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
-    const S sinPsi = l(0) * inverseHorizontal;
+    const S sinPsi = lx * inverseHorizontal;
     const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
     const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
@@ -334,29 +381,55 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     const Vector3 dtheta = state_.dx.template head<3>();
-    const S dtheta2 = dtheta.squaredNorm();
-    if (dtheta2 > S(0)) {
-        const Vector4 correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
-        state_.q = quat::multiply<S>(correction, state_.q);
-        // The low-passed specific force was expressed with the old estimate: turn it alike. For
-        // |δθ| < 1e-4 rad (nearly every step) to first order, f += δθ × f: the second-order term is
-        // below |δθ|²/2 = 5e-9 of |f|, under a float's rounding.
-        Vector3& f = state_.accLowPass;
-        if (dtheta2 < S(1e-8)) {
-            f = Vector3(f(0) + (dtheta(1) * f(2) - dtheta(2) * f(1)), f(1) + (dtheta(2) * f(0) - dtheta(0) * f(2)),
-                        f(2) + (dtheta(0) * f(1) - dtheta(1) * f(0)));
+    // Each |δθ_i| below `unitLimit` bounds |δθ|² by 3 unitLimit² ≤ 2ε, and below 2^-15 by 3·2^-30 <
+    // 1e-8: bounds by comparisons, without |δθ|² (three products and two sums) on the common path.
+    const S unitLimit = sizeof(S) == 4 ? S(1.0 / 4096) : S(1.0 / 134217728);  // 2^-12, 2^-27: 3 t² ≤ 2ε
+    bool unitScalar = true, firstOrder = true;
+    for (int i = 0; i < 3; ++i) {
+        unitScalar = unitScalar && magnitudeBelow(dtheta(i), unitLimit);
+        firstOrder = firstOrder && magnitudeBelow(dtheta(i), S(1.0 / 32768));
+    }
+    const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
+    if (state_.corrected) {
+        Vector4 correction;
+        if (unitScalar) {
+            // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2)
+            // here (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an ulp
+            // below 1/2), nearly every step: the product without its four products by 1, the same bits.
+            Vector3 halfAngle;
+            for (int i = 0; i < 3; ++i) halfAngle(i) = half(dtheta(i));
+            correction = Vector4(S(1), halfAngle(0), halfAngle(1), halfAngle(2));
+            state_.q = quat::multiplyUnitScalar<S>(halfAngle, state_.q);
         } else {
-            f = quat::rotateByUnit<S>(correction, f);
+            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
+            state_.q = quat::multiply<S>(correction, state_.q);
+        }
+        // The low-passed specific force was expressed with the old estimate: turn it alike. For
+        // |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
+        // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
+        // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
+        Vector3& f = state_.accLowPass;
+        if (firstOrder) {
+            const Vector3 t = cross(dtheta, f);
+            for (int i = 0; i < 3; ++i) f(i) += t(i);
+        } else {
+            const Vector3 u = correction.template tail<3>();
+            Vector3 t = cross(u, f);
+            for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+            const Vector3 ut = cross(u, t);
+            for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
         }
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);
+    if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = S(parameters_.maximumGyroscopeBias);
     for (int i = 0; i < 3; ++i) {
         const S b = state_.b(i) + state_.dx(3 + i);
         state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
     }
     state_.dx.setZero();
+    state_.corrected = false;
 }
 
 template class MultiplicativeKalmanFilterT<float>;

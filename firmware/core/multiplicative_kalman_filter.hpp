@@ -106,6 +106,10 @@ public:
     bool atRest() const { return rest_.atRest(); }
 
 private:
+    // tests/core/test_multiplicative_kalman_filter.cpp: the prediction and the scalar update
+    // against their textbook matrix forms.
+    template <typename> friend struct MultiplicativeKalmanFilterInternals;
+
     struct Coefficients {  // derived from the parameters once
         Scalar gyroscopeVariance;
         Scalar biasVariancePerSecond;
@@ -120,6 +124,11 @@ private:
         Vector3 b;
         Matrix6 P;
         Vector6 dx;  // error-state estimate of the current step, injected at its end
+        bool corrected;      // dx is not zero: a correction of this step has been made
+        Scalar noiseDt;      // the Δt the prediction's coefficients below were formed for
+        Scalar attitudeNoise;  // σ_ω² Δt²
+        Scalar minusHalfDt;    // −Δt/2
+        Scalar biasNoise;      // σ_b² Δt
         Vector3 accLowPass;  // low-passed specific force in the earth frame, m/s²
         Scalar accAlphaDt;   // the Δt accAlpha was computed for
         Scalar accAlpha;     // 1 − exp(−Δt/τ_a)

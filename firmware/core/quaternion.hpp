@@ -14,6 +14,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 
 namespace strapdown {
 
@@ -21,6 +24,42 @@ template <typename Scalar> using Vector3T = Eigen::Matrix<Scalar, 3, 1>;
 template <typename Scalar> using Vector4T = Eigen::Matrix<Scalar, 4, 1>;
 template <typename Scalar> using Matrix3T = Eigen::Matrix<Scalar, 3, 3>;
 template <typename Scalar> using Matrix4T = Eigen::Matrix<Scalar, 4, 4>;
+
+// 2x and x/2, exact in binary floating point: for a float whose result is normal, a step of the
+// exponent field instead of a software addition or multiplication (on the cores without an FPU,
+// ~10 integer instructions instead of a ~65-instruction __addsf3 or ~105-instruction __mulsf3);
+// zero, subnormals, infinities and NaN, and results that would leave the normal range, take the
+// arithmetic. The same bits as x + x and x * 0.5 (tests/core/test_quaternion.cpp).
+// By type, not template: avr-gcc's double is binary32 too, and double on the host has an FPU.
+inline float twice(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, 4);
+    const uint32_t exponent = bits & 0x7f800000ul;
+    if (exponent == 0 || exponent >= 0x7f000000ul) return x + x;
+    bits += 0x00800000ul;
+    std::memcpy(&x, &bits, 4);
+    return x;
+}
+inline float half(float x) {
+    uint32_t bits;
+    std::memcpy(&bits, &x, 4);
+    const uint32_t exponent = bits & 0x7f800000ul;
+    if (exponent <= 0x00800000ul || exponent == 0x7f800000ul) return x * 0.5f;
+    bits -= 0x00800000ul;
+    std::memcpy(&x, &bits, 4);
+    return x;
+}
+// |x| < limit for a positive limit: for float an integer comparison of the bits without the sign
+// (the order of non-negative floats is that of their bits; NaN compares above every limit).
+inline bool magnitudeBelow(float x, float limit) {
+    uint32_t bits, limitBits;
+    std::memcpy(&bits, &x, 4);
+    std::memcpy(&limitBits, &limit, 4);
+    return (bits & 0x7fffffffu) < limitBits;
+}
+inline bool magnitudeBelow(double x, double limit) { return std::abs(x) < limit; }
+inline double twice(double x) { return x + x; }
+inline double half(double x) { return x * 0.5; }
 
 namespace quat {
 
@@ -36,6 +75,16 @@ template <typename S> inline Vector4T<S> multiply(const Vector4T<S>& p, const Ve
                        p(0) * q(1) + p(1) * q(0) + p(2) * q(3) - p(3) * q(2),
                        p(0) * q(2) - p(1) * q(3) + p(2) * q(0) + p(3) * q(1),
                        p(0) * q(3) + p(1) * q(2) - p(2) * q(1) + p(3) * q(0));
+}
+
+// (1, v) ⊗ q: the Hamilton product with a quaternion whose scalar part is exactly 1, the same
+// operations as multiply() less the four products by 1 (12 multiplications instead of 16), so
+// the same bits.
+template <typename S> inline Vector4T<S> multiplyUnitScalar(const Vector3T<S>& v, const Vector4T<S>& q) {
+    return Vector4T<S>(q(0) - v(0) * q(1) - v(1) * q(2) - v(2) * q(3),
+                       q(1) + v(0) * q(0) + v(1) * q(3) - v(2) * q(2),
+                       q(2) - v(0) * q(3) + v(1) * q(0) + v(2) * q(1),
+                       q(3) + v(0) * q(2) - v(1) * q(1) + v(2) * q(0));
 }
 
 // [p]_L such that p ⊗ q = [p]_L q.
@@ -63,7 +112,7 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 // bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S tx = x + x, ty = y + y, tz = z + z;
+    const S tx = twice(x), ty = twice(y), tz = twice(z);
     const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
     const S wx = w * tx, wy = w * ty, wz = w * tz;
     Matrix3T<S> r;
@@ -106,13 +155,21 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 }
 
 // fromRotationVector without its final normalisation, for a caller that normalises once per step
-// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12, and a longer θ takes the exact
-// sin/cos of fromAxisAngle, so the result is unit to rounding either way.
+// (the MEKF): for |θ| < 0.01 rad the series is unit to 1e-12; up to 0.1 rad (a fast turn at a low
+// rate: 5 rad/s at 50 Hz) two more terms of each series keep it unit to 1e-15 (the first terms
+// left out: |θ|⁸/10321920 and |θ|⁸/185794560), without the sin, cos, square root and four
+// divisions of the exact form, which a longer θ takes: the result is unit to rounding either way.
 // `angle2` = |θ|², which the caller has already.
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
-    if (angle2 < S(1e-4)) {
-        const S c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
-        const S k = S(0.5) - angle2 * (S(1) / S(48));
+    if (angle2 < S(1e-2)) {
+        S c, k;
+        if (angle2 < S(1e-4)) {
+            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+            k = S(0.5) - angle2 * (S(1) / S(48));
+        } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
+            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
+            k = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
+        }
         return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
     }
     const S angle = std::sqrt(angle2);
@@ -122,20 +179,32 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 // q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
 // square root or a division: (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − …, |e| < 1e-5 leaves < 4e-16;
 // anything farther from unit takes the square root.
+// For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
+// quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    const S n2 = q.squaredNorm();
+    const S n2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
     const S e = n2 - S(1);
-    if (e < S(1e-5) && e > S(-1e-5)) return q * (S(1) - e * (S(0.5) - S(0.375) * e));
-    return q / std::sqrt(n2);
+    S scale;
+    if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {
+        scale = S(1) - half(e);
+        if (scale == S(1)) return q;
+    } else if (magnitudeBelow(e, S(1e-5))) {
+        scale = S(1) - e * (S(0.5) - S(0.375) * e);
+    } else {
+        scale = S(1) / std::sqrt(n2);
+    }
+    Vector4T<S> scaled;
+    for (int i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
+    return scaled;
 }
 
 // R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
 template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, const Vector3T<S>& v) {
     const S w = q(0), x = q(1), y = q(2), z = q(3);
     S tx = y * v(2) - z * v(1), ty = z * v(0) - x * v(2), tz = x * v(1) - y * v(0);
-    tx += tx;  // doubled by addition: exact, and cheaper than a multiplication in software float
-    ty += ty;
-    tz += tz;
+    tx = twice(tx);  // exact, and cheaper than a multiplication in software float
+    ty = twice(ty);
+    tz = twice(tz);
     return Vector3T<S>(v(0) + w * tx + (y * tz - z * ty), v(1) + w * ty + (z * tx - x * tz),
                        v(2) + w * tz + (x * ty - y * tx));
 }
