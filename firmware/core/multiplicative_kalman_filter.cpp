@@ -53,6 +53,7 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
     parameters_ = p;
+    limits_.set(p);
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
     coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
     coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
@@ -125,15 +126,15 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     uint16_t flags = 0;
     bool accOk = false;
     S acc2 = S(0), mag2 = S(0);  // |a|², |m|², computed once by the screening
-    const Vector3* usableMag = screenFieldSamples(parameters_, acc, mag, accOk, flags, acc2, mag2);
+    const Vector3* usableMag = screenFieldSamples(limits_, acc, mag, accOk, flags, acc2, mag2);
     if (!state_.initialized) {
         if (accOk && initialise(acc, usableMag)) flags |= kFlagInitialized | kFlagInitializedNow;
         state_.flags = flags;
         return flags;
     }
 
-    const bool dtOk = timeStepValid<S>(dt, parameters_.maximumTimeStep);
-    const bool motionOk = screenMotionSamples(parameters_, gyr, dt, flags);
+    const bool motionOk = screenMotionSamples(limits_, gyr, dt, flags);
+    const bool dtOk = (flags & kFlagTimeStepRejected) == 0;  // screenMotionSamples' timeStepValid
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
     Vector3 theta;  // the step's rotation vector, body frame
     for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;

@@ -41,6 +41,7 @@
 #include "core/magnetic_disturbance.hpp"
 #include "core/quaternion.hpp"
 #include "core/rest_bias_estimator.hpp"
+#include "core/sample_checks.hpp"
 
 namespace strapdown {
 
@@ -149,6 +150,7 @@ private:
     bool stateFinite() const;
 
     MultiplicativeKalmanFilterParameters parameters_;
+    SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)
     Coefficients coefficients_;
     State state_;
     RestBiasEstimatorT<Scalar> rest_;
