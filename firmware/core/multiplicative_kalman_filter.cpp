@@ -169,12 +169,16 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
     // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
-    bool ok = true;
-    for (int i = 0; i < 4; ++i) ok = ok && isFiniteValue(state_.q(i));
-    for (int i = 0; i < 3; ++i) ok = ok && isFiniteValue(state_.b(i));
-    for (int i = 0; i < 6; ++i)
-        for (int j = i; j < 6; ++j) ok = ok && isFiniteValue(state_.P(i, j));
-    return ok;
+    // All 36 of P through one pointer rather than its upper triangle by (i, j): on the AVR the
+    // index arithmetic of the triangle cost more than the 15 extra bit tests.
+    for (int i = 0; i < 4; ++i)
+        if (!isFiniteValue(state_.q(i))) return false;
+    for (int i = 0; i < 3; ++i)
+        if (!isFiniteValue(state_.b(i))) return false;
+    const S* p = state_.P.data();
+    for (int i = 0; i < 36; ++i)
+        if (!isFiniteValue(p[i])) return false;
+    return true;
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {
@@ -199,13 +203,17 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            const S m = dot3(H[i], &P(3, 3 + j));  // (H C)_ij: C's column j is contiguous (column-major)
+            // (H C)_ij: C's column j is contiguous (column-major). Written out rather than dot3():
+            // a call per element costs the AVR about 150 cycles beyond its three products.
+            const S* h = H[i];
+            const S* column = &P(3, 3 + j);
+            const S m = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
             HC[i][j] = m;
             N[i][j] = P(i, 3 + j) + m;
         }
     S X[3][3];  // H Nᵀ
     for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) X[i][j] = dot3(H[i], N[j]);
+        for (int j = 0; j < 3; ++j) X[i][j] = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
             S sum = X[i][j] + X[j][i];
@@ -249,8 +257,10 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
     const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
-    S c[6];  // P h, h = e_index (a copy: P is written below)
-    for (int i = 0; i < 6; ++i) c[i] = P(index, i);
+    // c = P h, h = e_index: P's column `index`, contiguous (column-major), read in place rather
+    // than copied (the AVR's frame then stays within its 63-byte displacements): the Joseph form
+    // below writes that row and column last.
+    const S* c = &P(0, index);
     // The gain k = W c / s, W the rows a correction may change. A field sample may only turn
     // heading: zero inclination rows, and zero bias rows too, since a bias learned from a disturbed
     // field would tilt the attitude once the body turns (the bias is observable from the
@@ -261,19 +271,16 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool zeroBias = outlier || keepBias;
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
     const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
-    S e[6];        // e = (I − W) c, the part of c the gain leaves out
+    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
+    // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
+    // sixth-element array (the AVR's frame stays within its 63-byte displacements).
     bool hasE[6];  // e_i may be non-zero
-    for (int i = 0; i < 6; ++i) {
-        hasE[i] = !use[i];
-        e[i] = c[i];
-    }
+    for (int i = 0; i < 6; ++i) hasE[i] = !use[i] || (projected && i >= 3);
+    S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
-        for (int i = 3; i < 6; ++i) {
-            e[i] = v(i - 3) * along;
-            hasE[i] = true;
-        }
+        for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
     S k[6];
     for (int i = 0; i < 6; ++i) {
@@ -281,7 +288,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
             k[i] = S(0);
             continue;
         }
-        k[i] = (hasE[i] ? c[i] - e[i] : c[i]) * inverse;
+        k[i] = (hasE[i] ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
         const S step = k[i] * nu;
         dx(i) = first ? step : dx(i) + step;
     }
@@ -294,19 +301,22 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
     for (int i = 0; i < 6; ++i) {
+        if (i == index) continue;
+        const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
         for (int j = i; j < 6; ++j) {
-            S p;
-            if (i == index || j == index) {
-                p = c[i == index ? j : i] * rowScale;
-            } else {
-                if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
-                p = P(i, j);
-                if (use[i]) p -= k[i] * c[j];
-                if (hasE[i] && use[j]) p -= e[i] * k[j];
-            }
+            if (j == index) continue;
+            if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+            S p = P(i, j);
+            if (use[i]) p -= k[i] * c[j];
+            if (hasE[i] && use[j]) p -= ei * k[j];
             P(i, j) = p;
             P(j, i) = p;
         }
+    }
+    for (int j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
+        const S p = c[j] * rowScale;
+        P(index, j) = p;
+        P(j, index) = p;
     }
     return outlier;
 }
