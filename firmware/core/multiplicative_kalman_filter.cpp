@@ -169,15 +169,16 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
     // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
-    // All 36 of P through one pointer rather than its upper triangle by (i, j): on the AVR the
-    // index arithmetic of the triangle cost more than the 15 extra bit tests.
+    // P's upper triangle column by column through one pointer (column-major: rows 0…j of column
+    // j, then 5 − j to skip to the next): no (i, j) index products on the AVR.
     for (int i = 0; i < 4; ++i)
         if (!isFiniteValue(state_.q(i))) return false;
     for (int i = 0; i < 3; ++i)
         if (!isFiniteValue(state_.b(i))) return false;
     const S* p = state_.P.data();
-    for (int i = 0; i < 36; ++i)
-        if (!isFiniteValue(p[i])) return false;
+    for (int j = 0; j < 6; p += 5 - j, ++j)
+        for (int i = 0; i <= j; ++i, ++p)
+            if (!isFiniteValue(*p)) return false;
     return true;
 }
 
@@ -198,7 +199,11 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    S H[3][3], HC[3][3], N[3][3];
+    // Each (H C)_ij, N_ij and M_ij as soon as it can be formed, M written to P at once (B_ij is
+    // not read again, C and A are not written here), and H Nᵀ's two terms of each upper element
+    // at its use: two 3×3 arrays (HC, X) fewer, and the AVR's frame within its 63-byte
+    // displacements (two more instructions per access beyond them).
+    S H[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
@@ -207,26 +212,22 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             // a call per element costs the AVR about 150 cycles beyond its three products.
             const S* h = H[i];
             const S* column = &P(3, 3 + j);
-            const S m = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
-            HC[i][j] = m;
-            N[i][j] = P(i, 3 + j) + m;
+            const S hc = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
+            const S n = P(i, 3 + j) + hc;
+            N[i][j] = n;
+            const S m = n + hc;  // M = N + H C
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
         }
-    S X[3][3];  // H Nᵀ
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) X[i][j] = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            S sum = X[i][j] + X[j][i];
+            const S xij = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];  // (H Nᵀ)_ij
+            const S xji = i == j ? xij : H[j][0] * N[i][0] + H[j][1] * N[i][1] + H[j][2] * N[i][2];
+            S sum = xij + xji;
             S a = P(i, j) + twice(sum);  // exact
             if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
-        }
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-            const S m = N[i][j] + HC[i][j];
-            P(i, 3 + j) = m;
-            P(3 + j, i) = m;
         }
     const S biasNoise = state_.biasNoise;
     for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
