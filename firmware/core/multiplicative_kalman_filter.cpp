@@ -190,7 +190,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
     // without an FPU.
     Matrix6& P = state_.P;
-    if (dt != state_.noiseDt) {  // formed once per Δt (a fixed sample rate: once)
+    if (!sameBits(dt, state_.noiseDt)) {  // formed once per Δt (a fixed sample rate: once); dt > 0 here
         state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
         state_.minusHalfDt = -half(dt);
         state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
@@ -234,7 +234,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
-    if (P(2, 2) > cap) {
+    if (!magnitudeBelow(P(2, 2), cap) && P(2, 2) > cap) {  // the bit test first: the comparison only near the cap
         const S scale = std::sqrt(cap / P(2, 2));
         for (int i = 0; i < 6; ++i) {
             P(2, i) *= scale;
@@ -334,7 +334,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         state_.accLowPass = accEarth;
         state_.accLowPassValid = true;
     } else {
-        if (dt != state_.accAlphaDt) {
+        if (!sameBits(dt, state_.accAlphaDt)) {  // dt > 0 here
             state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
             state_.accAlphaDt = dt;
         }
@@ -353,7 +353,11 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
-    const bool keepBias = std::abs(deviation) > S(parameters_.motionBiasAccelerationThreshold);
+    const S biasThreshold = S(parameters_.motionBiasAccelerationThreshold);
+    // Bit tests first (magnitudeBelow needs a positive threshold; the parameter may be ≤ 0): the
+    // soft-float comparison only when |deviation| is not below it.
+    const bool keepBias = !(positiveValue(biasThreshold) && magnitudeBelow(deviation, biasThreshold)) &&
+                          std::abs(deviation) > biasThreshold;
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
@@ -436,9 +440,12 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     state_.q = quat::normalisedNearUnit<S>(state_.q);
     if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = S(parameters_.maximumGyroscopeBias);
+    const bool positiveLimit = positiveValue(limit);  // magnitudeBelow needs it (the parameter is free)
     for (int i = 0; i < 3; ++i) {
         const S b = state_.b(i) + state_.dx(3 + i);
-        state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
+        // inside the limit (nearly always): a bit test instead of two soft-float comparisons
+        const bool inside = positiveLimit && magnitudeBelow(b, limit);
+        state_.b(i) = inside ? b : (b > limit ? limit : (b < -limit ? -limit : b));
     }
     state_.dx.setZero();
     state_.corrected = false;

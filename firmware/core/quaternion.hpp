@@ -58,6 +58,10 @@ inline bool magnitudeBelow(float x, float limit) {
     return (bits & 0x7fffffffu) < limitBits;
 }
 inline bool magnitudeBelow(double x, double limit) { return std::abs(x) < limit; }
+// a == b for values neither NaN nor zero (where the bits and the comparison differ: NaN ≠ NaN,
+// +0 = −0): an integer comparison instead of a soft-float one (__cmpsf2, ~60 AVR cycles).
+inline bool sameBits(float a, float b) { return std::memcmp(&a, &b, 4) == 0; }
+inline bool sameBits(double a, double b) { return a == b; }
 inline double twice(double x) { return x + x; }
 inline double half(double x) { return x * 0.5; }
 
@@ -161,9 +165,10 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 // divisions of the exact form, which a longer θ takes: the result is unit to rounding either way.
 // `angle2` = |θ|², which the caller has already.
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
-    if (angle2 < S(1e-2)) {
+    // angle2 ≥ 0 (or NaN): |angle2| < limit is angle2 < limit, a bit test rather than a soft-float comparison
+    if (magnitudeBelow(angle2, S(1e-2))) {
         S c, k;
-        if (angle2 < S(1e-4)) {
+        if (magnitudeBelow(angle2, S(1e-4))) {
             c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
             k = S(0.5) - angle2 * (S(1) / S(48));
         } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
@@ -187,7 +192,7 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
     S scale;
     if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {
         scale = S(1) - half(e);
-        if (scale == S(1)) return q;
+        if (sameBits(scale, S(1))) return q;  // scale == 1 (neither is NaN or zero here), on the bits
     } else if (magnitudeBelow(e, S(1e-5))) {
         scale = S(1) - e * (S(0.5) - S(0.375) * e);
     } else {

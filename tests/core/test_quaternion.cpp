@@ -159,3 +159,13 @@ TEST_CASE("magnitudeBelow is |x| < limit, for float by the bits") {
     CHECK_FALSE(magnitudeBelow(nan, 1.0f));
     CHECK_FALSE(magnitudeBelow(-nan, 1.0f));
 }
+
+TEST_CASE("sameBits is a == b for values neither NaN nor zero, for float by the bits") {
+    const float inf = std::numeric_limits<float>::infinity();
+    const float values[] = {1e-45f, -1e-45f, 1e-40f, 0.5f, 1.0f, -1.0f, 0.99999994f, 1.0000001f, 0.01f, 3e38f, inf, -inf};
+    for (float a : values)
+        for (float b : values) {
+            CHECK(sameBits(a, b) == (a == b));
+            CHECK(sameBits(double(a), double(b)) == (a == b));
+        }
+}
