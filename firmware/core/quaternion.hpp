@@ -60,7 +60,12 @@ inline bool magnitudeBelow(float x, float limit) {
 inline bool magnitudeBelow(double x, double limit) { return std::abs(x) < limit; }
 // a == b for values neither NaN nor zero (where the bits and the comparison differ: NaN ≠ NaN,
 // +0 = −0): an integer comparison instead of a soft-float one (__cmpsf2, ~60 AVR cycles).
-inline bool sameBits(float a, float b) { return std::memcmp(&a, &b, 4) == 0; }
+inline bool sameBits(float a, float b) {
+    uint32_t aBits, bBits;  // memcpy into integers rather than memcmp: avr-gcc calls memcmp
+    std::memcpy(&aBits, &a, 4);
+    std::memcpy(&bBits, &b, 4);
+    return aBits == bBits;
+}
 inline bool sameBits(double a, double b) { return a == b; }
 inline double twice(double x) { return x + x; }
 inline double half(double x) { return x * 0.5; }
