@@ -169,12 +169,17 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
     // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
-    bool ok = true;
-    for (int i = 0; i < 4; ++i) ok = ok && isFiniteValue(state_.q(i));
-    for (int i = 0; i < 3; ++i) ok = ok && isFiniteValue(state_.b(i));
-    for (int i = 0; i < 6; ++i)
-        for (int j = i; j < 6; ++j) ok = ok && isFiniteValue(state_.P(i, j));
-    return ok;
+    // P's upper triangle column by column through one pointer (column-major: rows 0…j of column
+    // j, then 5 − j to skip to the next): no (i, j) index products on the AVR.
+    for (int i = 0; i < 4; ++i)
+        if (!isFiniteValue(state_.q(i))) return false;
+    for (int i = 0; i < 3; ++i)
+        if (!isFiniteValue(state_.b(i))) return false;
+    const S* p = state_.P.data();
+    for (int j = 0; j < 6; p += 5 - j, ++j)
+        for (int i = 0; i <= j; ++i, ++p)
+            if (!isFiniteValue(*p)) return false;
+    return true;
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {
@@ -185,7 +190,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // fixed-size loops cost less than Eigen's unrolled block products, on the host as on a core
     // without an FPU.
     Matrix6& P = state_.P;
-    if (dt != state_.noiseDt) {  // formed once per Δt (a fixed sample rate: once)
+    if (!sameBits(dt, state_.noiseDt)) {  // formed once per Δt (a fixed sample rate: once); dt > 0 here
         state_.attitudeNoise = coefficients_.gyroscopeVariance * dt * dt;  // σ_ω² Δt²
         state_.minusHalfDt = -half(dt);
         state_.biasNoise = coefficients_.biasVariancePerSecond * dt;
@@ -194,38 +199,42 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    S H[3][3], HC[3][3], N[3][3];
+    // Each (H C)_ij, N_ij and M_ij as soon as it can be formed, M written to P at once (B_ij is
+    // not read again, C and A are not written here), and H Nᵀ's two terms of each upper element
+    // at its use: two 3×3 arrays (HC, X) fewer, and the AVR's frame within its 63-byte
+    // displacements (two more instructions per access beyond them).
+    S H[3][3], N[3][3];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            const S m = dot3(H[i], &P(3, 3 + j));  // (H C)_ij: C's column j is contiguous (column-major)
-            HC[i][j] = m;
-            N[i][j] = P(i, 3 + j) + m;
+            // (H C)_ij: C's column j is contiguous (column-major). Written out rather than dot3():
+            // a call per element costs the AVR about 150 cycles beyond its three products.
+            const S* h = H[i];
+            const S* column = &P(3, 3 + j);
+            const S hc = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
+            const S n = P(i, 3 + j) + hc;
+            N[i][j] = n;
+            const S m = n + hc;  // M = N + H C
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
         }
-    S X[3][3];  // H Nᵀ
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) X[i][j] = dot3(H[i], N[j]);
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            S sum = X[i][j] + X[j][i];
+            const S xij = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];  // (H Nᵀ)_ij
+            const S xji = i == j ? xij : H[j][0] * N[i][0] + H[j][1] * N[i][1] + H[j][2] * N[i][2];
+            S sum = xij + xji;
             S a = P(i, j) + twice(sum);  // exact
             if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
             P(i, j) = a;
             P(j, i) = a;
-        }
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-            const S m = N[i][j] + HC[i][j];
-            P(i, 3 + j) = m;
-            P(3 + j, i) = m;
         }
     const S biasNoise = state_.biasNoise;
     for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
-    if (P(2, 2) > cap) {
+    if (!magnitudeBelow(P(2, 2), cap) && P(2, 2) > cap) {  // the bit test first: the comparison only near the cap
         const S scale = std::sqrt(cap / P(2, 2));
         for (int i = 0; i < 6; ++i) {
             P(2, i) *= scale;
@@ -249,8 +258,10 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
     if (!(s > S(0))) return outlier;
     const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
-    S c[6];  // P h, h = e_index (a copy: P is written below)
-    for (int i = 0; i < 6; ++i) c[i] = P(index, i);
+    // c = P h, h = e_index: P's column `index`, contiguous (column-major), read in place rather
+    // than copied (the AVR's frame then stays within its 63-byte displacements): the Joseph form
+    // below writes that row and column last.
+    const S* c = &P(0, index);
     // The gain k = W c / s, W the rows a correction may change. A field sample may only turn
     // heading: zero inclination rows, and zero bias rows too, since a bias learned from a disturbed
     // field would tilt the attitude once the body turns (the bias is observable from the
@@ -261,19 +272,16 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool zeroBias = outlier || keepBias;
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
     const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
-    S e[6];        // e = (I − W) c, the part of c the gain leaves out
+    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
+    // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
+    // sixth-element array (the AVR's frame stays within its 63-byte displacements).
     bool hasE[6];  // e_i may be non-zero
-    for (int i = 0; i < 6; ++i) {
-        hasE[i] = !use[i];
-        e[i] = c[i];
-    }
+    for (int i = 0; i < 6; ++i) hasE[i] = !use[i] || (projected && i >= 3);
+    S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
-        for (int i = 3; i < 6; ++i) {
-            e[i] = v(i - 3) * along;
-            hasE[i] = true;
-        }
+        for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
     S k[6];
     for (int i = 0; i < 6; ++i) {
@@ -281,7 +289,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
             k[i] = S(0);
             continue;
         }
-        k[i] = (hasE[i] ? c[i] - e[i] : c[i]) * inverse;
+        k[i] = (hasE[i] ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
         const S step = k[i] * nu;
         dx(i) = first ? step : dx(i) + step;
     }
@@ -294,19 +302,22 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
     for (int i = 0; i < 6; ++i) {
+        if (i == index) continue;
+        const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
         for (int j = i; j < 6; ++j) {
-            S p;
-            if (i == index || j == index) {
-                p = c[i == index ? j : i] * rowScale;
-            } else {
-                if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
-                p = P(i, j);
-                if (use[i]) p -= k[i] * c[j];
-                if (hasE[i] && use[j]) p -= e[i] * k[j];
-            }
+            if (j == index) continue;
+            if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+            S p = P(i, j);
+            if (use[i]) p -= k[i] * c[j];
+            if (hasE[i] && use[j]) p -= ei * k[j];
             P(i, j) = p;
             P(j, i) = p;
         }
+    }
+    for (int j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
+        const S p = c[j] * rowScale;
+        P(index, j) = p;
+        P(j, index) = p;
     }
     return outlier;
 }
@@ -323,7 +334,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
         state_.accLowPass = accEarth;
         state_.accLowPassValid = true;
     } else {
-        if (dt != state_.accAlphaDt) {
+        if (!sameBits(dt, state_.accAlphaDt)) {  // dt > 0 here
             state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
             state_.accAlphaDt = dt;
         }
@@ -342,7 +353,11 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
-    const bool keepBias = std::abs(deviation) > S(parameters_.motionBiasAccelerationThreshold);
+    const S biasThreshold = S(parameters_.motionBiasAccelerationThreshold);
+    // Bit tests first (magnitudeBelow needs a positive threshold; the parameter may be ≤ 0): the
+    // soft-float comparison only when |deviation| is not below it.
+    const bool keepBias = !(positiveValue(biasThreshold) && magnitudeBelow(deviation, biasThreshold)) &&
+                          std::abs(deviation) > biasThreshold;
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody = R.row(2).transpose();
@@ -425,9 +440,12 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     state_.q = quat::normalisedNearUnit<S>(state_.q);
     if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = S(parameters_.maximumGyroscopeBias);
+    const bool positiveLimit = positiveValue(limit);  // magnitudeBelow needs it (the parameter is free)
     for (int i = 0; i < 3; ++i) {
         const S b = state_.b(i) + state_.dx(3 + i);
-        state_.b(i) = b > limit ? limit : (b < -limit ? -limit : b);
+        // inside the limit (nearly always): a bit test instead of two soft-float comparisons
+        const bool inside = positiveLimit && magnitudeBelow(b, limit);
+        state_.b(i) = inside ? b : (b > limit ? limit : (b < -limit ? -limit : b));
     }
     state_.dx.setZero();
     state_.corrected = false;
