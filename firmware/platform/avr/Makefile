@@ -58,7 +58,10 @@ RAM_SIZE   := 2048
 STACK_RESERVE ?= 554
 else
 ESTIMATORS ?= all
-RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
+# A transmit ring that holds a sample's default frames (ATTITUDE_QUATERNION, ATTITUDE, HIGHRES_IMU:
+# 159 bytes), so that the loop hands them over and computes while the line sends them instead of
+# waiting for the line in write(): with 64 bytes it waited ~11,000 cycles per sample (simavr, 100 Hz).
+RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=256
 RATE_HZ    ?= 25
 FLASH_BUDGET := 253952
 RAM_SIZE   := 8192
@@ -88,7 +91,7 @@ SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 # bench-avr's bench programs), so the core is not exempted.
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
-            -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
+            -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) -include firmware/platform/avr/mavlink_crc.h $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
             -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -I$(MAVLINK)
 CXXFLAGS := -mmcu=$(MCU) -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
             -ffunction-sections -fdata-sections -fconserve-stack -mcall-prologues -mrelax -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
@@ -150,7 +153,7 @@ $(RECEIVE_CRCS): $(MAVLINK_H) firmware/platform/avr/receive_crcs.py
 	@mkdir -p $(dir $@)
 	$(PYTHON) firmware/platform/avr/receive_crcs.py $(MAVLINK)/strapdown/strapdown.h $@
 
-$(OUT)/obj/%.o: %.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/Makefile
+$(OUT)/obj/%.o: %.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/mavlink_crc.h firmware/platform/avr/Makefile
 	@mkdir -p $(dir $@)
 	@$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
 	@if grep -E "^firmware/[^ ]+:[0-9]+:[0-9]+: warning" $@.log; then rm -f $@; exit 1; fi

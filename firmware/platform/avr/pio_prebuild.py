@@ -22,4 +22,6 @@ crcs = os.path.join(OUT, "mavlink_receive_crcs.h")
 subprocess.check_call([PYTHON, os.path.join(ROOT, "firmware", "platform", "avr", "receive_crcs.py"),
                        os.path.join(mavlink, "strapdown", "strapdown.h"), crcs])
 
-env.Append(CPPPATH=[eigen, mavlink], CCFLAGS=["-include", crcs])  # noqa: F821
+# and avr-libc's CRC for MAVLink's (mavlink_crc.h), as the Makefile build has it
+crc = os.path.join(ROOT, "firmware", "platform", "avr", "mavlink_crc.h")
+env.Append(CPPPATH=[eigen, mavlink], CCFLAGS=["-include", crcs, "-include", crc])  # noqa: F821

@@ -533,6 +533,11 @@ int main(int argc, char **argv) {
     uint32_t deepest_pc = 0;
     /* and the deepest SP seen at each instruction (by its byte address), to attribute depth to functions */
     static uint16_t sp_at_pc[0x40000 / 2];
+    /* STRAPDOWN_SIM_PROFILE=PATH: the CPU cycles spent at each instruction (by its byte address),
+       written at exit as "0xADDR CYCLES" lines, to attribute the application's time to functions
+       against avr-nm (an interrupt's entry is counted at the instruction it interrupted). */
+    const char *profile = getenv("STRAPDOWN_SIM_PROFILE");
+    static uint64_t cycles_at_pc[0x40000 / 2];
     while (!g_stop && avr->cycle < limit) {
         for (int i = 0; i < 2000 && state != cpu_Done && state != cpu_Crashed; ++i) {
             /* The instruction about to run: avr-gcc moves SP by `cli; out SPH; out SREG; out SPL`
@@ -541,7 +546,9 @@ int main(int argc, char **argv) {
                off where the stack never is. Such a half-written SP is not a reading. */
             const uint32_t at = avr->pc;
             const uint16_t op = at + 1 < avr->flashend + 1 ? (uint16_t)(avr->flash[at] | avr->flash[at + 1] << 8) : 0;
+            const avr_cycle_count_t before = avr->cycle;
             state = avr_run(avr);
+            if (profile && at < 0x40000) cycles_at_pc[at / 2] += avr->cycle - before;
             if ((op & 0xF800) == 0xB800) {  /* OUT A, Rr: A = bits 10-9 and 3-0 */
                 const unsigned port = ((op >> 5) & 0x30) | (op & 0x0F);
                 if (port == 0x3E) sp_half_written = 1;
@@ -580,6 +587,14 @@ int main(int argc, char **argv) {
             fprintf(f, "ramend 0x%x\n", (unsigned)avr->ramend);
             for (uint32_t w = 0; w < 0x40000 / 2; ++w)
                 if (sp_at_pc[w]) fprintf(f, "at 0x%x 0x%x\n", (unsigned)(w * 2), (unsigned)sp_at_pc[w]);
+            fclose(f);
+        }
+    }
+    if (profile) {
+        FILE *f = fopen(profile, "w");
+        if (f) {
+            for (uint32_t w = 0; w < 0x40000 / 2; ++w)
+                if (cycles_at_pc[w]) fprintf(f, "0x%x %llu\n", (unsigned)(w * 2), (unsigned long long)cycles_at_pc[w]);
             fclose(f);
         }
     }

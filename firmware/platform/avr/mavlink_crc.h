@@ -1,0 +1,15 @@
+// MAVLink's checksum on the AVR: its crc_accumulate (checksum.h, CRC-16/MCRF4XX: reflected
+// polynomial 0x8408, initial value 0xFFFF) is bit for bit avr-libc's _crc_ccitt_update
+// (util/crc16.h: "Polynomial: x^16 + x^12 + x^5 + 1 (0x8408), Initial value: 0xffff", the same
+// three xors of the byte shifted by 4, 3 and 8), which avr-libc writes in a dozen instructions. The
+// C form costs the Mega ~65 cycles a byte, and every byte sent or received goes through it (10,400
+// cycles per sample with the default streams at 100 Hz, measured in simavr). Included before
+// MAVLink's headers (-include, Makefile and pio_prebuild.py): checksum.h keeps ours when
+// HAVE_CRC_ACCUMULATE is defined.
+#pragma once
+
+#include <stdint.h>
+#include <util/crc16.h>
+
+#define HAVE_CRC_ACCUMULATE
+static inline void crc_accumulate(uint8_t data, uint16_t* crcAccum) { *crcAccum = _crc_ccitt_update(*crcAccum, data); }
