@@ -21,9 +21,15 @@ FrameSigner g_signer = nullptr;
 void setFrameSigner(FrameSigner signer) { g_signer = signer; }
 
 // Out of line: three frames take it, and inlined in each (link-time optimisation) it was three copies.
+// Long division by 1000 in 16-bit digits, each a 32-bit division (no 64-bit one: __udivdi3 is the
+// largest of libgcc's on the AVR). The leading zero digits are skipped (their quotient and remainder
+// are 0): below 2^32 µs (71 minutes of uptime) two divisions, not four (on the Mega a 32-bit
+// division is ~575 cycles; ATTITUDE_QUATERNION's and ATTITUDE's took 4,600 per sample).
 [[gnu::noinline]] uint32_t millisecondsOf(uint64_t us) {
     uint32_t quotient = 0, remainder = 0;
-    for (int shift = 48; shift >= 0; shift -= 16) {
+    int shift = 48;
+    while (shift > 0 && uint16_t(us >> shift) == 0) shift -= 16;
+    for (; shift >= 0; shift -= 16) {
         const uint32_t part = remainder << 16 | uint16_t(us >> shift);  // remainder < 1000: no overflow
         quotient = quotient << 16 | part / 1000u;                       // the digits above 32 bits fall off
         remainder = part % 1000u;
