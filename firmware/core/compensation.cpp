@@ -1,6 +1,7 @@
 #include "core/compensation.hpp"
 
 #include <cmath>
+#include <cstring>
 
 namespace strapdown {
 namespace {
@@ -9,12 +10,49 @@ void setDiagonal(float m[9], float d) {
     for (int i = 0; i < 9; ++i) m[i] = (i % 4 == 0) ? d : 0.0f;
 }
 
-template <typename Scalar> Matrix3T<Scalar> matrixFrom(const float m[9]) {
-    return Eigen::Map<const Eigen::Matrix<float, 3, 3, Eigen::RowMajor>>(m).template cast<Scalar>();
+// The calibration's entries that are exactly 0 or 1 (an uncalibrated board's identity and diagonal
+// models, makeAccelerometerCalibration & co.; a diagonal M_FS, f_gyro; a zero bias): told by their
+// bits, since a float comparison is a library call on the AVR.
+bool isZero(float value) {
+    uint32_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    return (bits & 0x7FFFFFFFu) == 0;  // +0 or −0
 }
 
-template <typename Scalar> Vector3T<Scalar> vectorFrom(const float v[3]) {
-    return Eigen::Map<const Eigen::Matrix<float, 3, 1>>(v).template cast<Scalar>();
+bool isOne(float value) {
+    uint32_t bits;
+    std::memcpy(&bits, &value, sizeof bits);
+    return bits == 0x3F800000u;
+}
+
+// m v, m row-major: each row m_i0 v_0 + (m_i1 v_1 + m_i2 v_2), the order in which Eigen sums a
+// 3×3 product's row (its unrolled reduction halves the row), with the products by an exact 0
+// (and their sums) left out and those by an exact 1 taken as they are: x·0 = 0, x + 0 = x and
+// x·1 = x in floating point, so the result is the full product's (but for the sign of a zero,
+// which no comparison sees). With floats in software (AVR, rv32) this is the lever: an
+// uncalibrated board's eq. 1 is 3 multiplications instead of 18 and 12 additions, eqs. 2 and 4 3
+// instead of 9 and 6 each (~6,000 cycles a sample on the Mega).
+template <typename Scalar> Vector3T<Scalar> product(const float m[9], const Vector3T<Scalar>& v) {
+    Vector3T<Scalar> out;
+    for (int row = 0; row < 3; ++row) {
+        Scalar term[3];
+        bool zero[3];
+        for (int col = 0; col < 3; ++col) {
+            const float entry = m[3 * row + col];
+            zero[col] = isZero(entry);
+            term[col] = zero[col] ? Scalar(0) : isOne(entry) ? v(col) : Scalar(entry) * v(col);
+        }
+        const Scalar tail = zero[1] ? term[2] : zero[2] ? term[1] : term[1] + term[2];
+        out(row) = zero[0] ? tail : (zero[1] && zero[2]) ? term[0] : term[0] + tail;
+    }
+    return out;
+}
+
+// raw − b, a zero bias's subtraction left out (x − 0 = x).
+template <typename Scalar> Vector3T<Scalar> minusBias(const Vector3T<Scalar>& raw, const float b[3]) {
+    Vector3T<Scalar> out;
+    for (int i = 0; i < 3; ++i) out(i) = isZero(b[i]) ? raw(i) : raw(i) - Scalar(b[i]);
+    return out;
 }
 
 }  // namespace
@@ -41,19 +79,19 @@ GyroscopeCalibration makeGyroscopeCalibration(float sensitivity) {
 template <typename Scalar>
 Vector3T<Scalar> compensateAccelerometer(const AccelerometerCalibration& c, const Vector3T<Scalar>& raw) {
     // Eq. 1.
-    return matrixFrom<Scalar>(c.misalignment) * (matrixFrom<Scalar>(c.scale) * (raw - vectorFrom<Scalar>(c.bias)));
+    return product<Scalar>(c.misalignment, product<Scalar>(c.scale, minusBias<Scalar>(raw, c.bias)));
 }
 
 template <typename Scalar>
 Vector3T<Scalar> compensateMagnetometer(const MagnetometerCalibration& c, const Vector3T<Scalar>& raw) {
     // Eq. 2.
-    return matrixFrom<Scalar>(c.softIronInverse) * (raw - vectorFrom<Scalar>(c.bias));
+    return product<Scalar>(c.softIronInverse, minusBias<Scalar>(raw, c.bias));
 }
 
 template <typename Scalar>
 Vector3T<Scalar> compensateGyroscope(const GyroscopeCalibration& c, const Vector3T<Scalar>& raw) {
     // Eq. 4.
-    return matrixFrom<Scalar>(c.scale) * (raw - vectorFrom<Scalar>(c.bias));
+    return product<Scalar>(c.scale, minusBias<Scalar>(raw, c.bias));
 }
 
 template Vector3T<float> compensateAccelerometer<float>(const AccelerometerCalibration&, const Vector3T<float>&);

@@ -85,3 +85,69 @@ TEST_CASE("the calibration record is plain data the firmware can copy byte for b
     CHECK(std::is_standard_layout<SensorCalibration>::value);
     CHECK(sizeof(SensorCalibration) == sizeof(float) * (9 + 9 + 3 + 9 + 3 + 9 + 3));
 }
+
+// compensation.cpp leaves out the products by exact zeros and ones (and the sums and subtractions of
+// zeros): the same values as the textbook products M_d (M_FS (a_m − b)), S⁻¹ (m_m − b) and
+// f (ω_m − b) in Eigen, for full matrices and for matrices with zeros and ones anywhere.
+TEST_CASE("eqs. 1, 2, 4: the products with exact zeros and ones left out equal the full products") {
+    using Matrix3f = Eigen::Matrix<float, 3, 3, Eigen::RowMajor>;
+    uint32_t state = 14;
+    const auto uniform = [&state]() {  // a small LCG: the same cases on every platform
+        state = state * 1664525u + 1013904223u;
+        return static_cast<float>(state >> 8) / 16777216.0f * 2.0f - 1.0f;
+    };
+    const auto entry = [&]() {  // a third zeros, a sixth ones, the rest anything
+        const float pick = uniform();
+        return pick < -0.33f ? 0.0f : pick < 0.0f ? 1.0f : uniform() * 1.5f;
+    };
+    for (int trial = 0; trial < 2000; ++trial) {
+        AccelerometerCalibration a{};
+        MagnetometerCalibration m{};
+        GyroscopeCalibration g{};
+        const bool full = trial % 4 == 0;
+        for (int i = 0; i < 9; ++i) {
+            a.misalignment[i] = full ? uniform() : entry();
+            a.scale[i] = full ? uniform() : entry();
+            m.softIronInverse[i] = full ? uniform() : entry();
+            g.scale[i] = full ? uniform() : entry();
+        }
+        for (int i = 0; i < 3; ++i) {
+            a.bias[i] = trial % 3 == 0 ? 0.0f : 500.0f * uniform();
+            m.bias[i] = trial % 3 == 1 ? 0.0f : 500.0f * uniform();
+            g.bias[i] = trial % 3 == 2 ? 0.0f : 500.0f * uniform();
+        }
+        const Vector3T<float> raw(std::round(20000.0f * uniform()), std::round(20000.0f * uniform()),
+                                  std::round(20000.0f * uniform()));
+        const auto M = [](const float* v) { return Eigen::Map<const Matrix3f>(v); };
+        const auto b = [](const float* v) { return Eigen::Map<const Eigen::Vector3f>(v); };
+        const Eigen::Vector3f accTextbook = M(a.misalignment) * (M(a.scale) * (raw - b(a.bias)));
+        const Eigen::Vector3f magTextbook = M(m.softIronInverse) * (raw - b(m.bias));
+        const Eigen::Vector3f gyrTextbook = M(g.scale) * (raw - b(g.bias));
+        const Vector3T<float> acc = compensateAccelerometer<float>(a, raw);
+        const Vector3T<float> mag = compensateMagnetometer<float>(m, raw);
+        const Vector3T<float> gyr = compensateGyroscope<float>(g, raw);
+        // float rounding only: the sums may be associated differently from Eigen's (its order
+        // differs between builds), each a few units in the last place of the terms' magnitude
+        const float accScale = 1.0f + (M(a.misalignment).cwiseAbs() * (M(a.scale).cwiseAbs() * (raw - b(a.bias)).cwiseAbs())).maxCoeff();
+        const float magScale = 1.0f + (M(m.softIronInverse).cwiseAbs() * (raw - b(m.bias)).cwiseAbs()).maxCoeff();
+        const float gyrScale = 1.0f + (M(g.scale).cwiseAbs() * (raw - b(g.bias)).cwiseAbs()).maxCoeff();
+        REQUIRE((acc - accTextbook).cwiseAbs().maxCoeff() <= 4e-7f * accScale);
+        REQUIRE((mag - magTextbook).cwiseAbs().maxCoeff() <= 4e-7f * magScale);
+        REQUIRE((gyr - gyrTextbook).cwiseAbs().maxCoeff() <= 4e-7f * gyrScale);
+    }
+}
+
+TEST_CASE("eqs. 1, 2, 4 of an uncalibrated board (identity and diagonal models, zero bias): exactly the counts times the sensitivity") {
+    const float accSensitivity = 9.80665f / 16384.0f, gyrSensitivity = 0.000133f, magSensitivity = 0.15f;
+    const AccelerometerCalibration a = makeAccelerometerCalibration(accSensitivity);
+    const MagnetometerCalibration m = makeMagnetometerCalibration(magSensitivity);
+    const GyroscopeCalibration g = makeGyroscopeCalibration(gyrSensitivity);
+    const Vector3T<float> raw(-16384.0f, 123.0f, 32767.0f);
+    const Vector3T<float> acc = compensateAccelerometer<float>(a, raw), mag = compensateMagnetometer<float>(m, raw),
+                          gyr = compensateGyroscope<float>(g, raw);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(acc(i) == raw(i) * accSensitivity);
+        CHECK(mag(i) == raw(i) * magSensitivity);
+        CHECK(gyr(i) == raw(i) * gyrSensitivity);
+    }
+}
