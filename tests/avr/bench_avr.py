@@ -16,7 +16,8 @@ that chip's own ELF in simavr:
   firmware while the host listed the parameters, had a set refused and saved (`strapdown params`).
 - max_update_rate_hz: 16 MHz / cycles_per_update, the estimator alone.
 - app_max_rate_hz (the chip's default estimator): the rate the whole application keeps, the
-  attitudes it publishes per second with the sensor at 100 Hz.
+  attitudes it publishes per second with the sensor at 200 Hz (above what the application keeps,
+  so that the figure is the application's, not the sensor's; the Mega's default is 100 Hz).
 
 A build over its chip's budgets is not run: its line says why (`board_firmware`), with the sizes of
 the measured link and null for what could not be measured.
@@ -103,10 +104,10 @@ def deepest_stack(elf, mcu, carried):
 
 
 def app_max_rate(mcu):
-    """The rate the whole application keeps: the board firmware with the sensor at 100 Hz, far
-    above what the estimator allows, counting the attitudes it publishes per second."""
-    out = f"build/avr/{mcu}-rate100"
-    if make("board", mcu, RATE_HZ=100, OUT=out):
+    """The rate the whole application keeps: the board firmware with the sensor at 200 Hz, above
+    what the application keeps, counting the attitudes it publishes per second."""
+    out = f"build/avr/{mcu}-rate200"
+    if make("board", mcu, RATE_HZ=200, OUT=out):
         return None
     data, _ = run_stdout(REPO / out / "strapdown-board.elf", 11.0, mcu)
     stamps = [m.time_boot_ms for m in decode(data) if m.get_type() == "ATTITUDE_QUATERNION" and m.time_boot_ms > 1000]

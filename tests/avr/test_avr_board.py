@@ -133,8 +133,9 @@ def test_boot_streams_and_estimator_rate(board, run):
     assert any(t.startswith("gyro bias measured") for t in texts), texts  # still for the first 2.5 s
     assert counts["HEARTBEAT"] >= 11
     # One attitude per sample the firmware read, at the board's rate for ~11.8 s after the boot (the
-    # last one served may still be in the estimator when the run ends).
-    assert counts["ATTITUDE_QUATERNION"] == counts["HIGHRES_IMU"]
+    # last one served may still be in the estimator when the run ends, or its frames still in the
+    # transmit ring: the run may end between its ATTITUDE_QUATERNION and its HIGHRES_IMU).
+    assert 0 <= counts["ATTITUDE_QUATERNION"] - counts["HIGHRES_IMU"] <= 1
     assert len(raw) - 1 <= counts["HIGHRES_IMU"] <= len(raw)
     assert len(raw) >= 0.9 * board.rate_hz * 11.5
     status = [m for m in messages if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"]
@@ -176,7 +177,8 @@ def test_attitude_equals_the_native_float_estimator_on_the_same_samples(board, r
     frames = _core.encode_attitude_frames(np.array(stamps, dtype=np.uint64), np.zeros((len(stamps), 3)),
                                           np.array(offline), np.zeros((len(stamps), 3)))
     expected = [m for m in decode(frames) if m.get_type() == "ATTITUDE_QUATERNION"]
-    assert len(expected) == len(att) > 0.9 * board.rate_hz * 11
+    # the last sample's HIGHRES_IMU may still be in the transmit ring when the run ends (see above)
+    assert 0 <= len(att) - len(expected) <= 1 and len(expected) > 0.9 * board.rate_hz * 11
     errors = []
     for m, e in zip(att, expected):
         assert m.time_boot_ms == e.time_boot_ms

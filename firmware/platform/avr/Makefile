@@ -62,7 +62,9 @@ ESTIMATORS ?= all
 # 159 bytes), so that the loop hands them over and computes while the line sends them instead of
 # waiting for the line in write(): with 64 bytes it waited ~11,000 cycles per sample (simavr, 100 Hz).
 RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=256
-RATE_HZ    ?= 25
+# 100 Hz (issue 14): the application keeps more with AQUA-KF, the Mega's default (make bench-avr's
+# app_max_rate_hz, the sensor at 200 Hz).
+RATE_HZ    ?= 100
 FLASH_BUDGET := 253952
 RAM_SIZE   := 8192
 STACK_RESERVE ?= 1789
