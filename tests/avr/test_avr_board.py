@@ -135,8 +135,9 @@ def test_boot_streams_and_estimator_rate(board, run):
     # One attitude per sample the firmware read, at the board's rate for ~11.8 s after the boot (the
     # last one served may still be in the estimator when the run ends, or its frames still in the
     # transmit ring: the run may end between its ATTITUDE_QUATERNION and its HIGHRES_IMU).
+    # (and then the sample read after it is the one still in the estimator: two short at most)
     assert 0 <= counts["ATTITUDE_QUATERNION"] - counts["HIGHRES_IMU"] <= 1
-    assert len(raw) - 1 <= counts["HIGHRES_IMU"] <= len(raw)
+    assert len(raw) - 2 <= counts["HIGHRES_IMU"] <= len(raw)
     assert len(raw) >= 0.9 * board.rate_hz * 11.5
     status = [m for m in messages if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"]
     assert status and all(s.estimator == board.estimator for s in status)

@@ -48,13 +48,45 @@ ISR(USART_RX_vect_NAME) {
     g_rxHead = next;
 }
 
-ISR(USART_UDRE_vect_NAME) {
-    if (g_txTail == g_txHead) {
-        UCSR0B &= uint8_t(~_BV(UDRIE0));  // empty: stop the data-register-empty interrupt
-        return;
-    }
-    UDR0 = g_tx[g_txTail];
-    g_txTail = Index((g_txTail + 1) & (STRAPDOWN_UART_TX_SIZE - 1));
+// One interrupt per byte sent (every frame's byte: ~16,000 a second with the Mega's default streams
+// at 100 Hz), so it is written with the four registers it uses: the compiler's version saved eight
+// (r0, r1, RAMPZ among them) and took ~73 cycles a byte, this one ~50 (~3,600 cycles a sample less).
+//   if (tail == head) UCSR0B &= ~(1 << UDRIE0);   // empty: stop the data-register-empty interrupt
+//   else { UDR0 = g_tx[tail]; g_txTail = (tail + 1) & (size - 1); }
+ISR(USART_UDRE_vect_NAME, ISR_NAKED) {
+    asm volatile(
+        "push r24\n\t"
+        "in r24, __SREG__\n\t"
+        "push r24\n\t"
+        "push r30\n\t"
+        "push r31\n\t"
+        "lds r30, %[tail]\n\t"
+        "lds r24, %[head]\n\t"
+        "cp r30, r24\n\t"
+        "brne 1f\n\t"
+        "lds r24, %[ucsrb]\n\t"
+        "andi r24, %[noUdrie]\n\t"
+        "sts %[ucsrb], r24\n\t"
+        "rjmp 2f\n"
+        "1:\n\t"
+        "ldi r31, 0\n\t"
+        "subi r30, lo8(-(%[ring]))\n\t"
+        "sbci r31, hi8(-(%[ring]))\n\t"
+        "ld r24, Z\n\t"
+        "sts %[udr], r24\n\t"
+        "lds r24, %[tail]\n\t"
+        "inc r24\n\t"
+        "andi r24, %[mask]\n\t"
+        "sts %[tail], r24\n"
+        "2:\n\t"
+        "pop r31\n\t"
+        "pop r30\n\t"
+        "pop r24\n\t"
+        "out __SREG__, r24\n\t"
+        "pop r24\n\t"
+        "reti\n\t" ::[tail] "i"(&g_txTail),
+        [head] "i"(&g_txHead), [ring] "i"(g_tx), [ucsrb] "i"(&UCSR0B), [udr] "i"(&UDR0),
+        [noUdrie] "i"(0xFF & ~_BV(UDRIE0)), [mask] "i"(STRAPDOWN_UART_TX_SIZE - 1));
 }
 
 namespace strapdown {
