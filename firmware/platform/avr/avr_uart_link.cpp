@@ -115,19 +115,29 @@ uint32_t AvrUartLink::begin(uint32_t baud, uint32_t fallbackBaud) {
 // a burst larger than the ring (a parameter list sends 8 PARAM_VALUE, 296 bytes, per loop pass)
 // costs the loop its transmission time instead of frames. If the ring does not move for about two
 // byte times (the transmitter stopped), the rest is refused and the caller counts it.
+// The bytes go in by runs as long as the ring's free room, which is read once per run (the ISR
+// only ever adds room), and the head is published once per run: ~10 cycles a byte less than
+// re-reading both volatile indices for every byte.
 size_t AvrUartLink::write(const uint8_t* data, size_t length) {
+    constexpr Index kMask = STRAPDOWN_UART_TX_SIZE - 1;
     size_t n = 0;
     while (n < length) {
-        const Index head = g_txHead;
-        const Index next = Index((head + 1) & (STRAPDOWN_UART_TX_SIZE - 1));
-        if (next == g_txTail) {
+        Index head = g_txHead;
+        Index room = Index((g_txTail - head - 1) & kMask);
+        if (room == 0) {
             UCSR0B |= _BV(UDRIE0);
             uint16_t polls = g_pollsPerByte;
-            while (next == g_txTail && polls) --polls;
-            if (next == g_txTail) break;  // stalled: refused
+            while (Index((g_txTail - head - 1) & kMask) == 0 && polls) --polls;
+            if (Index((g_txTail - head - 1) & kMask) == 0) break;  // stalled: refused
+            continue;
         }
-        g_tx[head] = data[n++];
-        g_txHead = next;
+        const size_t run = length - n < room ? length - n : room;
+        for (size_t i = 0; i < run; ++i) {
+            g_tx[head] = data[n + i];
+            head = Index((head + 1) & kMask);
+        }
+        n += run;
+        g_txHead = head;
     }
     if (n) UCSR0B |= _BV(UDRIE0);
     return n;
