@@ -12,4 +12,31 @@
 #include <util/crc16.h>
 
 #define HAVE_CRC_ACCUMULATE
-static inline void crc_accumulate(uint8_t data, uint16_t* crcAccum) { *crcAccum = _crc_ccitt_update(*crcAccum, data); }
+// Inlined where it is used (the link-time optimiser otherwise makes one out-of-line copy: a call
+// and a return per byte).
+__attribute__((always_inline)) static inline void crc_accumulate(uint8_t data, uint16_t* crcAccum) {
+    uint16_t crc = *crcAccum;
+    // avr-libc's _crc_ccitt_update (util/crc16.h), its instructions as they are
+    __asm__ __volatile__(
+        "eor    %A0,%1"          "\n\t"
+        "mov    __tmp_reg__,%A0" "\n\t"
+        "swap   %A0"             "\n\t"
+        "andi   %A0,0xf0"        "\n\t"
+        "eor    %A0,__tmp_reg__" "\n\t"
+        "mov    __tmp_reg__,%B0" "\n\t"
+        "mov    %B0,%A0"         "\n\t"
+        "swap   %A0"             "\n\t"
+        "andi   %A0,0x0f"        "\n\t"
+        "eor    __tmp_reg__,%A0" "\n\t"
+        "lsr    %A0"             "\n\t"
+        "eor    %B0,%A0"         "\n\t"
+        "eor    %A0,%B0"         "\n\t"
+        "lsl    %A0"             "\n\t"
+        "lsl    %A0"             "\n\t"
+        "lsl    %A0"             "\n\t"
+        "eor    %A0,__tmp_reg__"
+        : "=d" (crc)
+        : "r" (data), "0" (crc)
+        : "r0");
+    *crcAccum = crc;
+}
