@@ -12,7 +12,7 @@
 //                P⁺ = (I − K) P⁻                      (eq. 9)
 //
 // How it is computed (the same filter, each step tested against the formulas above; the cost per
-// update fell from 216,000 to 65,900 instructions on RV32IMC (9D), 429,000 to 99,970 cycles on
+// update fell from 216,000 to 60,600 instructions on RV32IMC (9D), 429,000 to 89,700 cycles on
 // the ATmega2560 (6D), measured with tests/bench/rv32_bench.py and tests/avr/bench_avr.py; where
 // they go: tests/bench/rv32_profile.py):
 //   * R_k without Jacobians. AQUA's z fixes two things: R(z) â = up and R(z) f in the north-up
