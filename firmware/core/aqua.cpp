@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>  // cross product
 #include <cmath>
+#include <limits>
 
 namespace strapdown {
 namespace {
@@ -162,7 +163,10 @@ void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFac
 
 template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) {
     AquaSolutionT<S> solution;
-    aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr);
+    // A direction that is not one (zero or not finite) has no attitude: NaN, as the unit formula gives.
+    if (aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr) != AquaStatus::Ok) {
+        return Vector4T<S>::Constant(std::numeric_limits<S>::quiet_NaN());
+    }
     return normalised<S>(solution.q);
 }
 
