@@ -164,7 +164,7 @@ void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFac
 template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) {
     AquaSolutionT<S> solution;
     // A direction that is not one (zero or not finite) has no attitude: NaN, as the unit formula gives.
-    if (aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr) != AquaStatus::Ok) {
+    if (aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid) {
         return Vector4T<S>::Constant(std::numeric_limits<S>::quiet_NaN());
     }
     return normalised<S>(solution.q);
