@@ -46,43 +46,10 @@ const Vector3T<S>* screenFieldSamples(const SampleLimitsT<S>& limits, const Vect
     return screenFieldSamples<S>(limits, acc, mag, accOk, flags, acc2, mag2);
 }
 
-// The same from the estimator's parameters, squaring the limits on each call.
-template <typename Parameters, typename S>
-const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
-                                      bool& accOk, uint16_t& flags, S& acc2, S& mag2) {
-    accOk = normWithin<S>(acc, p.minimumAcceleration, p.maximumAcceleration, acc2);
-    if (!accOk) flags |= kFlagAccelerometerRejected;
-    if (mag == nullptr) {
-        flags |= kFlagMagnetometerAbsent;
-        return nullptr;
-    }
-    if (!normWithin<S>(*mag, p.minimumMagneticField, p.maximumMagneticField, mag2)) {
-        flags |= kFlagMagnetometerRejected;
-        return nullptr;
-    }
-    return mag;
-}
-
-template <typename Parameters, typename S>
-const Vector3T<S>* screenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
-                                      bool& accOk, uint16_t& flags) {
-    S acc2, mag2;
-    return screenFieldSamples<Parameters, S>(p, acc, mag, accOk, flags, acc2, mag2);
-}
-
 // Screens the gyroscope and the time step of one step; returns whether a prediction may run.
 template <typename S> bool screenMotionSamples(const SampleLimitsT<S>& limits, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
     const bool dtOk = timeStepValid<S>(dt, limits.maximumTimeStep);
     const bool gyrOk = squaredNormAtMost<S>(gyr, limits.maximumAngularRate2);
-    if (!dtOk) flags |= kFlagTimeStepRejected;
-    if (!gyrOk) flags |= kFlagGyroscopeRejected;
-    return dtOk && gyrOk;
-}
-
-template <typename Parameters, typename S>
-bool screenMotionSamples(const Parameters& p, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
-    const bool dtOk = timeStepValid<S>(dt, p.maximumTimeStep);
-    const bool gyrOk = squaredNormAtMost<S>(gyr, S(p.maximumAngularRate) * S(p.maximumAngularRate));
     if (!dtOk) flags |= kFlagTimeStepRejected;
     if (!gyrOk) flags |= kFlagGyroscopeRejected;
     return dtOk && gyrOk;

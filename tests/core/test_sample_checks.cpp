@@ -9,6 +9,38 @@
 #include "core/sample_checks.hpp"
 #include "test_support.hpp"
 
+namespace {
+using namespace strapdown;
+
+// The screening as it was before SampleLimitsT, from the parameters, squaring the limits on each
+// call: the reference the filters' screening must equal.
+template <typename Parameters, typename S>
+const Vector3T<S>* referenceScreenFieldSamples(const Parameters& p, const Vector3T<S>& acc, const Vector3T<S>* mag,
+                                               bool& accOk, uint16_t& flags, S& acc2, S& mag2) {
+    accOk = normWithin<S>(acc, p.minimumAcceleration, p.maximumAcceleration, acc2);
+    if (!accOk) flags |= kFlagAccelerometerRejected;
+    if (mag == nullptr) {
+        flags |= kFlagMagnetometerAbsent;
+        return nullptr;
+    }
+    if (!normWithin<S>(*mag, p.minimumMagneticField, p.maximumMagneticField, mag2)) {
+        flags |= kFlagMagnetometerRejected;
+        return nullptr;
+    }
+    return mag;
+}
+
+template <typename Parameters, typename S>
+bool referenceScreenMotionSamples(const Parameters& p, const Vector3T<S>& gyr, S dt, uint16_t& flags) {
+    const bool dtOk = timeStepValid<S>(dt, p.maximumTimeStep);
+    const bool gyrOk = squaredNormAtMost<S>(gyr, S(p.maximumAngularRate) * S(p.maximumAngularRate));
+    if (!dtOk) flags |= kFlagTimeStepRejected;
+    if (!gyrOk) flags |= kFlagGyroscopeRejected;
+    return dtOk && gyrOk;
+}
+}  // namespace
+
+
 using namespace strapdown;
 using namespace strapdown_test;
 
@@ -113,13 +145,13 @@ TEST_CASE("screening with the limits squared once decides as screening from the 
         bool accOkA = false, accOkB = false;
         uint16_t flagsA = 0, flagsB = 0;
         float acc2A = -1, mag2A = -1, acc2B = -1, mag2B = -1;
-        const Vector3T<float>* usedA = screenFieldSamples(p, acc, magPointer, accOkA, flagsA, acc2A, mag2A);
+        const Vector3T<float>* usedA = referenceScreenFieldSamples(p, acc, magPointer, accOkA, flagsA, acc2A, mag2A);
         const Vector3T<float>* usedB = screenFieldSamples(limits, acc, magPointer, accOkB, flagsB, acc2B, mag2B);
         REQUIRE(usedA == usedB);
         REQUIRE(accOkA == accOkB);
         if (accOkA) REQUIRE(acc2A == acc2B);
         if (usedA != nullptr) REQUIRE(mag2A == mag2B);
-        REQUIRE(screenMotionSamples(p, gyr, dt, flagsA) == screenMotionSamples(limits, gyr, dt, flagsB));
+        REQUIRE(referenceScreenMotionSamples(p, gyr, dt, flagsA) == screenMotionSamples(limits, gyr, dt, flagsB));
         REQUIRE(flagsA == flagsB);
         // And the textbook test itself: finite, minimum ≤ |v| ≤ maximum, in double.
         const bool finite = std::isfinite(acc(0)) && std::isfinite(acc(1)) && std::isfinite(acc(2));
