@@ -41,37 +41,37 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     // |a| > 0 by its bits: a NaN (from a caller's |a|² < 0) fails the finite test as well.
     if (!positiveValue(accNorm) || !isFiniteValue(accNorm)) return AquaStatus::AccelerometerInvalid;
     // Eq. 25 times |a| s (s = √(2(1 ± â_z)) its denominator), so neither a nor q_acc is normalised;
-    // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r), each branch
-    // written out without its zero component of r. Its two scalars by identities of the branch
-    // (|a|² = a_x² + a_y² + a_z²), two multiplications and up to three additions fewer than w² ± rᵀr:
-    //   a_z ≥ 0: |q_acc'|² = 2 |a| (|a| + a_z) = |a| · 2w,   w² − rᵀr = 2 a_z (|a| + a_z) = a_z · 2w;
-    //   a_z < 0: |q_acc'|² = 2 |a| (|a| − a_z) = |a| · 2x,   w² − rᵀr = 2w² − |q_acc'|².
+    // then eq. 26, l' = (w² − rᵀr) m + 2 (rᵀm) r + 2 w (r × m) for q_acc' = (w, r). One branch
+    // is written out: for a_z < 0, eq. 25's other branch (a_y, |a| − a_z, 0, a_x) is the first one
+    // of the sample turned by 180° about x, a' = (a_x, −a_y, −a_z), times e_x = (0, 1, 0, 0):
+    // q_acc'(a) = q_acc'(a') ⊗ e_x, and then l' = R(q_acc'(a')) m' with m' = (m_x, −m_y, −m_z)
+    // (e_x ⊗ m ⊗ e_x* turns m alike), q' = q_mag' ⊗ q_acc'(a') ⊗ e_x. The sign flips are exact;
+    // the branch taken as before (a' has a'_z > 0, its first branch far from its singularity), so
+    // the same attitude to rounding with half the code (tests/core/test_aqua.cpp: against the two
+    // branches written out). Of the first branch's scalars, by identities
+    // (|a|² = a_x² + a_y² + a_z²): |q_acc'|² = 2 |a| (|a| + a_z) = |a| · 2w and
+    // w² − rᵀr = 2 a_z (|a| + a_z) = a_z · 2w, two multiplications and three additions fewer.
     // The field read only when it is finite (it is used then only); zero otherwise.
-    const S ax = acc(0), ay = acc(1), az = acc(2);
+    const bool upperBranch = notNegativeValue(acc(2));  // a_z ≥ 0 (a_z is finite here)
+    const S ax = acc(0), ay = upperBranch ? acc(1) : -acc(1), az = upperBranch ? acc(2) : -acc(2);
     const bool magFinite = mag != nullptr && allFinite3(*mag);
-    const S m0 = magFinite ? (*mag)(0) : S(0), m1 = magFinite ? (*mag)(1) : S(0), m2 = magFinite ? (*mag)(2) : S(0);
-    const S magNorm2 = magFinite ? mag->squaredNorm() : S(0);
-    const bool magOk = positiveValue(magNorm2) && isFiniteValue(magNorm2);
-    S w, x, y, z, lx, ly, lz, accScale;
-    const bool upperBranch = notNegativeValue(az);  // a_z ≥ 0 (a_z is finite here)
-    if (upperBranch) {
-        w = accNorm + az, x = ay, y = -ax, z = S(0);  // r = (x, y, 0)
-        const S w2 = w + w;
-        accScale = accNorm * w2;
-        const S k = az * w2, d2 = S(2) * (x * m0 + y * m1), wm = w2 * m2;
-        lx = k * m0 + d2 * x + wm * y;
-        ly = k * m1 + d2 * y - wm * x;
-        lz = k * m2 + w2 * (x * m1 - y * m0);
-    } else {
-        w = ay, x = accNorm - az, y = S(0), z = ax;  // r = (x, 0, z)
-        const S w2 = w + w;
-        accScale = accNorm * (x + x);
-        const S k = w2 * w - accScale, d2 = S(2) * (x * m0 + z * m2), wm = w2 * m1;
-        lx = k * m0 + d2 * x - wm * z;
-        ly = k * m1 + w2 * (z * m0 - x * m2);
-        lz = k * m2 + d2 * z + wm * x;
+    S m0 = S(0), m1 = S(0), m2 = S(0);
+    if (magFinite) {
+        m0 = (*mag)(0);
+        m1 = upperBranch ? (*mag)(1) : -(*mag)(1);
+        m2 = upperBranch ? (*mag)(2) : -(*mag)(2);
     }
-    out.q = Vector4T<S>(w, x, y, z);
+    const S magNorm2 = m0 * m0 + m1 * m1 + m2 * m2;
+    const bool magOk = positiveValue(magNorm2) && isFiniteValue(magNorm2);
+    const S w = accNorm + az, x = ay, y = -ax;  // q_acc'(a') = (w, x, y, 0)
+    const S w2 = w + w;
+    const S accScale = accNorm * w2;
+    const S k = az * w2, d2 = S(2) * (x * m0 + y * m1), wm = w2 * m2;
+    const S lx = k * m0 + d2 * x + wm * y;
+    const S ly = k * m1 + d2 * y - wm * x;
+    const S lz = k * m2 + w2 * (x * m1 - y * m0);
+    // (w, x, y, 0) ⊗ e_x = (−x, w, 0, −y) for the other branch: (a_y, |a| − a_z, 0, a_x).
+    out.q = upperBranch ? Vector4T<S>(w, x, y, S(0)) : Vector4T<S>(-x, w, S(0), -y);
     out.accelerometerScale = accScale;
     out.levelledFieldVertical = S(0);
     out.levelledFieldHorizontal = S(0);
@@ -84,12 +84,9 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     const S horizontal = std::sqrt(horizontal2);
     S h0, h3;  // q_mag' = (h0, 0, 0, h3), eq. 35 times its denominator
     headingFactor<S>(lx, ly, horizontal, h0, h3);
-    // Eq. 36, q' = q_mag' ⊗ q_acc', written out without the zero components.
-    if (upperBranch) {  // z = 0
-        out.q = Vector4T<S>(h0 * w, h0 * x - h3 * y, h0 * y + h3 * x, h3 * w);
-    } else {           // y = 0
-        out.q = Vector4T<S>(h0 * w - h3 * z, h0 * x, h3 * x, h0 * z + h3 * w);
-    }
+    // Eq. 36, q' = q_mag' ⊗ q_acc'(a') (⊗ e_x), written out without the zero components.
+    const S u0 = h0 * w, u1 = h0 * x - h3 * y, u2 = h0 * y + h3 * x, u3 = h3 * w;
+    out.q = upperBranch ? Vector4T<S>(u0, u1, u2, u3) : Vector4T<S>(-u1, u0, u3, -u2);
     out.levelledFieldVertical = lz;
     out.levelledFieldHorizontal = horizontal;
     if (factors != nullptr) {

@@ -407,19 +407,17 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     }
     const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
     if (state_.corrected) {
+        // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2) when
+        // unitScalar (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an
+        // ulp below 1/2), nearly every step: quat::multiply then skips its products by 1.
         Vector4 correction;
         if (unitScalar) {
-            // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2)
-            // here (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an ulp
-            // below 1/2), nearly every step: the product without its four products by 1, the same bits.
-            Vector3 halfAngle;
-            for (int i = 0; i < 3; ++i) halfAngle(i) = half(dtheta(i));
-            correction = Vector4(S(1), halfAngle(0), halfAngle(1), halfAngle(2));
-            state_.q = quat::multiplyUnitScalar<S>(halfAngle, state_.q);
+            correction(0) = S(1);
+            for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta(i));
         } else {
             correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
-            state_.q = quat::multiply<S>(correction, state_.q);
         }
+        state_.q = quat::multiply<S>(correction, state_.q);
         // The low-passed specific force was expressed with the old estimate: turn it alike. For
         // |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
         // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.

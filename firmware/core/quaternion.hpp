@@ -78,22 +78,38 @@ template <typename S> inline Vector4T<S> conjugate(const Vector4T<S>& q) {
     return Vector4T<S>(q(0), -q(1), -q(2), -q(3));
 }
 
-// Hamilton product p ⊗ q.
+// Hamilton product p ⊗ q. Component i is the sum of the 16 products' four p_j q_(i xor j)
+// (q's index in the term of p_j is i XOR j), with the signs of kHamiltonNegative, summed in the
+// order j = 0…3 of the textbook form
+//   (p0 q0 − p1 q1 − p2 q2 − p3 q3,  p0 q1 + p1 q0 + p2 q3 − p3 q2,
+//    p0 q2 − p1 q3 + p2 q0 + p3 q1,  p0 q3 + p1 q2 − p2 q1 + p3 q0),
+// so the same operations and the same bits (a − t is a + (−t) in IEEE 754), as one loop: on the
+// cores without an FPU a float operation's call site is ~24 bytes, and the loop has 2 of them where
+// the written-out form has 28 (AVR: 694 -> ~150 bytes, ~25 cycles a term more). A scalar part of
+// exactly 1 (the MEKF's first-order correction (1, δθ/2)) is not multiplied: 1 · x is x, the same
+// bits as the product, four multiplications fewer (tests/core/test_quaternion.cpp).
+constexpr uint16_t kHamiltonNegative = 0x428E;  // bit 4 i + j: the term p_j q_(i xor j) of component i is subtracted
 template <typename S> inline Vector4T<S> multiply(const Vector4T<S>& p, const Vector4T<S>& q) {
-    return Vector4T<S>(p(0) * q(0) - p(1) * q(1) - p(2) * q(2) - p(3) * q(3),
-                       p(0) * q(1) + p(1) * q(0) + p(2) * q(3) - p(3) * q(2),
-                       p(0) * q(2) - p(1) * q(3) + p(2) * q(0) + p(3) * q(1),
-                       p(0) * q(3) + p(1) * q(2) - p(2) * q(1) + p(3) * q(0));
+    Vector4T<S> r;
+    const bool unitScalar = sameBits(p(0), S(1));
+    unsigned negative = kHamiltonNegative;  // shifted a term at a time: AVR shifts by a variable count in a loop
+    for (uint8_t i = 0; i < 4; ++i) {
+        S sum = unitScalar ? q(i) : p(0) * q(i);
+        for (uint8_t j = 1; j < 4; ++j) {
+            negative >>= 1;
+            const S term = p(j) * q(i ^ j);
+            sum += negative & 1u ? -term : term;
+        }
+        negative >>= 1;
+        r(i) = sum;
+    }
+    return r;
 }
 
-// (1, v) ⊗ q: the Hamilton product with a quaternion whose scalar part is exactly 1, the same
-// operations as multiply() less the four products by 1 (12 multiplications instead of 16), so
-// the same bits.
+// (1, v) ⊗ q: the Hamilton product with a quaternion whose scalar part is exactly 1 (multiply()
+// then skips its four products by 1: the same bits).
 template <typename S> inline Vector4T<S> multiplyUnitScalar(const Vector3T<S>& v, const Vector4T<S>& q) {
-    return Vector4T<S>(q(0) - v(0) * q(1) - v(1) * q(2) - v(2) * q(3),
-                       q(1) + v(0) * q(0) + v(1) * q(3) - v(2) * q(2),
-                       q(2) - v(0) * q(3) + v(1) * q(0) + v(2) * q(1),
-                       q(3) + v(0) * q(2) - v(1) * q(1) + v(2) * q(0));
+    return multiply<S>(Vector4T<S>(S(1), v(0), v(1), v(2)), q);
 }
 
 // [p]_L such that p ⊗ q = [p]_L q.

@@ -22,6 +22,26 @@ TEST_CASE("quaternion product is Hamilton's: i j = k, and rotate() agrees with q
     CHECK((rotated.tail<3>() - quat::rotate<double>(q, v)).norm() < 1e-12);
 }
 
+// The Hamilton product as the textbook writes it, the reference of quat::multiply's loop form.
+static Eigen::Vector4f textbookProduct(const Eigen::Vector4f& p, const Eigen::Vector4f& q) {
+    return Eigen::Vector4f(p(0) * q(0) - p(1) * q(1) - p(2) * q(2) - p(3) * q(3),
+                           p(0) * q(1) + p(1) * q(0) + p(2) * q(3) - p(3) * q(2),
+                           p(0) * q(2) - p(1) * q(3) + p(2) * q(0) + p(3) * q(1),
+                           p(0) * q(3) + p(1) * q(2) - p(2) * q(1) + p(3) * q(0));
+}
+
+TEST_CASE("quat::multiply's loop (q index i xor j, sign table) is the written-out product, bit for bit") {
+    Noise noise(5);
+    for (int n = 0; n < 2000; ++n) {
+        const Vec3 a = noise.vec(1.0), b = noise.vec(1.0);
+        Eigen::Vector4f p = Vec4(noise.vec(1.0)(0), a(0), a(1), a(2)).cast<float>();
+        const Eigen::Vector4f q = Vec4(noise.vec(1.0)(1), b(0), b(1), b(2)).cast<float>();
+        if (n % 2) p(0) = 1.0f;  // the unit-scalar path: 1 · x is x
+        const Eigen::Vector4f loop = quat::multiply<float>(p, q), written = textbookProduct(p, q);
+        for (int k = 0; k < 4; ++k) CHECK(std::memcmp(&loop(k), &written(k), sizeof(float)) == 0);
+    }
+}
+
 TEST_CASE("a quarter turn about z takes body x (east) to north") {
     const Vec4 q = quat::fromAxisAngle<double>(Vec3::UnitZ(), kPi / 2);
     CHECK((quat::rotate<double>(q, Vec3::UnitX()) - Vec3::UnitY()).norm() < 1e-12);
