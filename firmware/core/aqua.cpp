@@ -97,7 +97,14 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     return AquaStatus::Ok;
 }
 
-template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) { return q / std::sqrt(q.squaredNorm()); }
+// q / |q|, |q|² in the order of Eigen's unrolled sum ((q0² + q1²) + (q2² + q3²)): the same bits as
+// q / sqrt(q.squaredNorm()), without its out-of-line expression templates.
+template <typename S> Vector4T<S> normalised(const Vector4T<S>& q) {
+    const S norm = std::sqrt((q(0) * q(0) + q(1) * q(1)) + (q(2) * q(2) + q(3) * q(3)));
+    Vector4T<S> unit;
+    for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
+    return unit;
+}
 
 // The Jacobians, apart from the attitude: only aqua9D's and aqua6D's Jacobian overloads (the
 // tests, the host) call them, so a build that only takes attitudes (the MEKF's initialisation)
@@ -161,7 +168,7 @@ void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFac
 template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) {
     AquaSolutionT<S> solution;
     // A direction that is not one (zero or not finite) has no attitude: NaN, as the unit formula gives.
-    if (aquaSolve<S>(a, a.squaredNorm(), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid) {
+    if (aquaSolve<S>(a, squaredNorm3(a), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid) {
         return Vector4T<S>::Constant(std::numeric_limits<S>::quiet_NaN());
     }
     return normalised<S>(solution.q);
@@ -224,7 +231,7 @@ template <typename S> Matrix42T<S> headingQuaternionJacobian(S lx, S ly) {
 
 template <typename S>
 AquaStatus aquaUnnormalised(const Vector3T<S>& acc, const Vector3T<S>& mag, AquaSolutionT<S>& out) {
-    return aquaSolve<S>(acc, acc.squaredNorm(), &mag, out, nullptr);
+    return aquaSolve<S>(acc, squaredNorm3(acc), &mag, out, nullptr);
 }
 
 template <typename S>
@@ -234,7 +241,7 @@ AquaStatus aquaUnnormalised(const Vector3T<S>& acc, S accNorm2, const Vector3T<S
 
 template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) {
     AquaSolutionT<S> solution;
-    if (aquaSolve<S>(acc, acc.squaredNorm(), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
+    if (aquaSolve<S>(acc, squaredNorm3(acc), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
     q = normalised<S>(solution.q);
     return AquaStatus::Ok;
@@ -243,7 +250,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) 
 template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, Matrix43T<S>* dqdAcc) {
     AquaSolutionT<S> solution;
     AquaFactorsT<S> factors;
-    if (aquaSolve<S>(acc, acc.squaredNorm(), nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
+    if (aquaSolve<S>(acc, squaredNorm3(acc), nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
     q = normalised<S>(solution.q);
     if (dqdAcc) aquaJacobians<S>(acc, nullptr, factors, dqdAcc, nullptr);
@@ -253,7 +260,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, 
 template <typename S> AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q) {
     // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
     AquaSolutionT<S> solution;
-    const AquaStatus status = aquaSolve<S>(acc, acc.squaredNorm(), &mag, solution, nullptr);
+    const AquaStatus status = aquaSolve<S>(acc, squaredNorm3(acc), &mag, solution, nullptr);
     if (status != AquaStatus::AccelerometerInvalid) q = normalised<S>(solution.q);
     return status;
 }
@@ -263,7 +270,7 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
                   Matrix43T<S>* dqdMag) {
     AquaSolutionT<S> solution;
     AquaFactorsT<S> factors;
-    const AquaStatus status = aquaSolve<S>(acc, acc.squaredNorm(), &mag, solution, &factors);
+    const AquaStatus status = aquaSolve<S>(acc, squaredNorm3(acc), &mag, solution, &factors);
     if (status == AquaStatus::AccelerometerInvalid) return status;
     q = normalised<S>(solution.q);
     if (dqdAcc != nullptr || dqdMag != nullptr)
@@ -274,7 +281,7 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
 template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
     // 9D when the field gives a heading, else the accelerometer factor alone (aquaSolve returns it).
     AquaSolutionT<S> solution;
-    if (aquaSolve<S>(acc, acc.squaredNorm(), mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
+    if (aquaSolve<S>(acc, squaredNorm3(acc), mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
     q = normalised<S>(solution.q);
     return true;
 }

@@ -360,7 +360,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
                           std::abs(deviation) > biasThreshold;
     // Without heading information the heading and the bias along the vertical are unobservable;
     // small correlations would still let tilt noise walk them. Keep both fixed.
-    const Vector3 verticalInBody = R.row(2).transpose();
+    const Vector3 verticalInBody(R(2, 0), R(2, 1), R(2, 2));
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
     const bool gx = scalarUpdate(0, f(1) * inverseLength, variance, false, keepBias, true, fixed);
     const bool gy = scalarUpdate(1, -f(0) * inverseLength, variance, false, keepBias, true, fixed);
@@ -379,7 +379,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
     // R's last row is the estimate's up in the body frame, a unit vector.
-    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R.row(2).transpose()), mag, std::sqrt(mag2), dt, disturbed);
+    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R(2, 0), R(2, 1), R(2, 2)), mag, std::sqrt(mag2), dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|

@@ -70,6 +70,12 @@ inline bool sameBits(double a, double b) { return a == b; }
 inline double twice(double x) { return x + x; }
 inline double half(double x) { return x * 0.5; }
 
+// |v|² of three values in the order of Eigen's unrolled sum, v0² + (v1² + v2²) (its reduction
+// halves the range): the same bits as Vector3::squaredNorm(), without the out-of-line expression
+// templates that come with it at -Os (AVR: ~450 bytes).
+template <typename S> inline S squaredNorm3(const S* v) { return v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]); }
+template <typename S> inline S squaredNorm3(const Vector3T<S>& v) { return squaredNorm3(v.data()); }
+
 namespace quat {
 
 template <typename S> inline Vector4T<S> identity() { return Vector4T<S>(S(1), S(0), S(0), S(0)); }
@@ -167,7 +173,7 @@ template <typename S> inline Vector4T<S> fromAxisAngle(const Vector3T<S>& axis, 
 
 // exp of the pure quaternion (0, θ/2): the rotation by the rotation vector θ [rad].
 template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& theta) {
-    const S angle2 = theta.squaredNorm();
+    const S angle2 = squaredNorm3(theta);
     if (angle2 < S(1e-4)) {
         // |θ| < 0.01 rad (every estimator step): cos and sin(|θ|/2)/|θ| by their series, exact
         // to 1e-12, then normalised; no trigonometric call and no square root of a tiny number.
@@ -236,7 +242,7 @@ template <typename S> inline Vector3T<S> rotateByUnit(const Vector4T<S>& q, cons
 }
 
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta) {
-    return fromRotationVectorUnnormalised<S>(theta, theta.squaredNorm());
+    return fromRotationVectorUnnormalised<S>(theta, squaredNorm3(theta));
 }
 
 // Rotation angle of q in [0, π] [rad].

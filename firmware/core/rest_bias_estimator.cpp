@@ -57,11 +57,16 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
     // that a moving sensor is told apart after one squared norm rather than four: the result of the
     // conjunction does not depend on its order.
     const S thG2 = gyroscopeThreshold2_;
-    bool still = gyrLowPass_.squaredNorm() < thG2;
+    bool still = squaredNorm3(gyrLowPass_) < thG2;
     if (still) {
-        const S accLowPassNorm2 = accLowPass_.squaredNorm();
+        const S accLowPassNorm2 = squaredNorm3(accLowPass_);
+        S gyrDeviation[3], accDeviation[3];  // ω − ω_lp, a − a_lp
+        for (int i = 0; i < 3; ++i) {
+            gyrDeviation[i] = gyr(i) - gyrLowPass_(i);
+            accDeviation[i] = acc(i) - accLowPass_(i);
+        }
         still = accLowPassNorm2 > accelerometerLowPassMin2_ && accLowPassNorm2 < accelerometerLowPassMax2_ &&
-                (gyr - gyrLowPass_).squaredNorm() < thG2 && (acc - accLowPass_).squaredNorm() < accelerometerThreshold2_;
+                squaredNorm3(gyrDeviation) < thG2 && squaredNorm3(accDeviation) < accelerometerThreshold2_;
     }
     if (!still) {
         if (biasPending_) takeMean();  // the mean of the rest that ends is kept

@@ -63,7 +63,7 @@ template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
 // is finite (for a caller that needs it too).
 template <typename S> inline bool squaredNormWithin(const Vector3T<S>& v, S minimum2, S maximum2, S& norm2) {
     if (!allFinite3(v)) return false;
-    const S n2 = v.squaredNorm();
+    const S n2 = squaredNorm3(v);
     norm2 = n2;
     return n2 >= minimum2 && n2 <= maximum2;
 }
@@ -71,7 +71,7 @@ template <typename S> inline bool squaredNormWithin(const Vector3T<S>& v, S mini
 // Finite, and |v|² ≤ maximum² for the limit already squared: no lower bound to test, a sum of
 // squares of finite values is never below 0 (nor NaN).
 template <typename S> inline bool squaredNormAtMost(const Vector3T<S>& v, S maximum2) {
-    return allFinite3(v) && v.squaredNorm() <= maximum2;
+    return allFinite3(v) && squaredNorm3(v) <= maximum2;
 }
 
 // Finite, and minimum ≤ |v| ≤ maximum (the limits squared here: callers that screen every step
