@@ -140,22 +140,26 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 
 // R(q): the rotation matrix with v_E = R(q) v_B for a unit q = q_EB. Doubling is exact in binary
 // floating point, so the doubled components taken first (t = 2x, …, by additions) give the same
-// bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27.
+// bits as the textbook 2 (x y − w z), … with 9 multiplications instead of 27. One loop over the
+// cyclic (i, j, k): R_ii = 1 − (t_j v_j + t_k v_k), R_ij = t_i v_j − w t_k, R_ji = t_i v_j + w t_k
+// (v = (x, y, z); t_i v_j = 2 v_i v_j exactly either way round), the same operations as the nine
+// entries written out with a third of their call sites (tests/core/test_quaternion.cpp: the
+// textbook form, bit for bit).
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
-    const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S tx = twice(x), ty = twice(y), tz = twice(z);
-    const S xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
-    const S wx = w * tx, wy = w * ty, wz = w * tz;
+    const S w = q(0);
+    S t[3], squares[3];
+    for (int i = 0; i < 3; ++i) {
+        t[i] = twice(q(1 + i));
+        squares[i] = t[i] * q(1 + i);
+    }
     Matrix3T<S> r;
-    r(0, 0) = S(1) - (yy + zz);
-    r(0, 1) = xy - wz;
-    r(0, 2) = xz + wy;
-    r(1, 0) = xy + wz;
-    r(1, 1) = S(1) - (xx + zz);
-    r(1, 2) = yz - wx;
-    r(2, 0) = xz - wy;
-    r(2, 1) = yz + wx;
-    r(2, 2) = S(1) - (xx + yy);
+    for (int i = 0; i < 3; ++i) {
+        const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+        r(i, i) = S(1) - (squares[j] + squares[k]);
+        const S product = t[i] * q(1 + j), turn = w * t[k];
+        r(i, j) = product - turn;
+        r(j, i) = product + turn;
+    }
     return r;
 }
 

@@ -42,6 +42,25 @@ TEST_CASE("quat::multiply's loop (q index i xor j, sign table) is the written-ou
     }
 }
 
+TEST_CASE("toRotationMatrix's loop over the cyclic (i, j, k) is its nine entries written out, bit for bit") {
+    Noise noise(9);
+    for (int n = 0; n < 2000; ++n) {
+        const Vec3 v = noise.vec(1.0);
+        const Eigen::Vector4f q = Vec4(noise.vec(1.0)(0), v(0), v(1), v(2)).normalized().cast<float>();
+        const float w = q(0), x = q(1), y = q(2), z = q(3);
+        const float tx = x + x, ty = y + y, tz = z + z;  // the written-out form, doubled components first
+        const float xx = tx * x, yy = ty * y, zz = tz * z, xy = tx * y, xz = tx * z, yz = ty * z;
+        const float wx = w * tx, wy = w * ty, wz = w * tz;
+        Eigen::Matrix3f written;
+        written << 1 - (yy + zz), xy - wz, xz + wy,
+                   xy + wz, 1 - (xx + zz), yz - wx,
+                   xz - wy, yz + wx, 1 - (xx + yy);
+        const Eigen::Matrix3f loop = quat::toRotationMatrix<float>(q);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) CHECK(std::memcmp(&loop(i, j), &written(i, j), sizeof(float)) == 0);
+    }
+}
+
 TEST_CASE("a quarter turn about z takes body x (east) to north") {
     const Vec4 q = quat::fromAxisAngle<double>(Vec3::UnitZ(), kPi / 2);
     CHECK((quat::rotate<double>(q, Vec3::UnitX()) - Vec3::UnitY()).norm() < 1e-12);
