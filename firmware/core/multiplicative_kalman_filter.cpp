@@ -45,6 +45,8 @@ template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>&
 
 }  // namespace
 
+MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() = default;
+
 template <typename S>
 MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const MultiplicativeKalmanFilterParameters& parameters) {
     setParameters(parameters);

@@ -45,8 +45,11 @@
 
 namespace strapdown {
 
-// Settings, plain data so the firmware can store them and the host can set them one by one.
+// Settings, plain data (trivially copyable) so the firmware can store them and the host can set
+// them one by one. The defaults are set by one constructor, out of line in the core: inlined, its
+// 25 constants cost each caller ~440 bytes of AVR code.
 struct MultiplicativeKalmanFilterParameters {
+    MultiplicativeKalmanFilterParameters();
     float gyroscopeNoise = 0.007f;            // σ_ω, rad/s: white noise (and unmodelled drift) of one sample
     float biasRandomWalk = 1e-6f;             // σ_b, rad/s/√s: how fast the bias may wander
     float initialBiasSigma = 0.01f;           // rad/s: bias uncertainty at start (0.6 °/s)
