@@ -97,10 +97,10 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     return AquaStatus::Ok;
 }
 
-// q / |q|, |q|² in the order of Eigen's unrolled sum ((q0² + q1²) + (q2² + q3²)): the same bits as
-// q / sqrt(q.squaredNorm()), without its out-of-line expression templates.
+// q / |q|, element by element: Eigen's q / sqrt(q.squaredNorm()) comes with out-of-line expression
+// templates at -Os (AVR: ~250 bytes).
 template <typename S> Vector4T<S> normalised(const Vector4T<S>& q) {
-    const S norm = std::sqrt((q(0) * q(0) + q(1) * q(1)) + (q(2) * q(2) + q(3) * q(3)));
+    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
     Vector4T<S> unit;
     for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
     return unit;

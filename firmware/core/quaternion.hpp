@@ -70,10 +70,10 @@ inline bool sameBits(double a, double b) { return a == b; }
 inline double twice(double x) { return x + x; }
 inline double half(double x) { return x * 0.5; }
 
-// |v|² of three values in the order of Eigen's unrolled sum, v0² + (v1² + v2²) (its reduction
-// halves the range): the same bits as Vector3::squaredNorm(), without the out-of-line expression
-// templates that come with it at -Os (AVR: ~450 bytes).
-template <typename S> inline S squaredNorm3(const S* v) { return v[0] * v[0] + (v[1] * v[1] + v[2] * v[2]); }
+// |v|² of three values, summed left to right (as the MEKF's dot products): one fixed order on every
+// build (Eigen's squaredNorm() sums in an order that depends on its vectorisation), without the
+// out-of-line expression templates that come with Eigen's at -Os (AVR: ~450 bytes).
+template <typename S> inline S squaredNorm3(const S* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
 template <typename S> inline S squaredNorm3(const Vector3T<S>& v) { return squaredNorm3(v.data()); }
 
 namespace quat {

@@ -270,7 +270,7 @@ TEST_CASE("the attitude-only AQUA is the attitude of the Jacobian path, bit for 
         CHECK(q6 == full6);
         AquaSolutionT<double> s, given;
         REQUIRE(aquaUnnormalised<double>(acc, mag, s) == status);
-        REQUIRE(aquaUnnormalised<double>(acc, acc.squaredNorm(), mag, given) == status);
+        REQUIRE(aquaUnnormalised<double>(acc, squaredNorm3(acc), mag, given) == status);  // the |a|² the core forms
         CHECK(s.q == given.q);
         CHECK(s.accelerometerScale == given.accelerometerScale);
         CHECK(s.levelledFieldVertical == given.levelledFieldVertical);
