@@ -47,8 +47,8 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     // q_acc'(a) = q_acc'(a') ⊗ e_x, and then l' = R(q_acc'(a')) m' with m' = (m_x, −m_y, −m_z)
     // (e_x ⊗ m ⊗ e_x* turns m alike), q' = q_mag' ⊗ q_acc'(a') ⊗ e_x. The sign flips are exact;
     // the branch taken as before (a' has a'_z > 0, its first branch far from its singularity), so
-    // the same attitude to rounding with half the code (tests/core/test_aqua.cpp: against the two
-    // branches written out). Of the first branch's scalars, by identities
+    // the same attitude to rounding with less code (tests/core/test_aqua.cpp: against the paper's
+    // unit forms on both branches). Of the first branch's scalars, by identities
     // (|a|² = a_x² + a_y² + a_z²): |q_acc'|² = 2 |a| (|a| + a_z) = |a| · 2w and
     // w² − rᵀr = 2 a_z (|a| + a_z) = a_z · 2w, two multiplications and three additions fewer.
     // The field read only when it is finite (it is used then only); zero otherwise.

@@ -91,7 +91,7 @@ template <typename S> inline Vector4T<S> conjugate(const Vector4T<S>& q) {
 //    p0 q2 − p1 q3 + p2 q0 + p3 q1,  p0 q3 + p1 q2 − p2 q1 + p3 q0),
 // so the same operations and the same bits (a − t is a + (−t) in IEEE 754), as one loop: on the
 // cores without an FPU a float operation's call site is ~24 bytes, and the loop has 2 of them where
-// the written-out form has 28 (AVR: 694 -> ~150 bytes, ~25 cycles a term more). A scalar part of
+// the written-out form has 28 (AVR: 694 -> 252 bytes, ~250 cycles more a product). A scalar part of
 // exactly 1 (the MEKF's first-order correction (1, δθ/2)) is not multiplied: 1 · x is x, the same
 // bits as the product, four multiplications fewer (tests/core/test_quaternion.cpp).
 constexpr uint16_t kHamiltonNegative = 0x428E;  // bit 4 i + j: the term p_j q_(i xor j) of component i is subtracted
