@@ -9,10 +9,14 @@ set(STRAPDOWN_ESTIMATORS "all" CACHE STRING "firmware/app/estimators/<choice>: a
 set(STRAPDOWN_RADIO "wireless" CACHE STRING "firmware/app/radio/<choice>: wireless or wired")
 # And the calibrations kept true in use (firmware/app/in_use/<choice>/in_use_calibration.hpp): not on the AVR.
 set(STRAPDOWN_IN_USE "full" CACHE STRING "firmware/app/in_use/<choice>: full or none")
+# And what the application answers beyond the set every board keeps (firmware/app/extras/<choice>/
+# device_extras.hpp): all of it but on the ATmega328P, whose build (minimal) tests/app builds natively too.
+set(STRAPDOWN_EXTRAS "full" CACHE STRING "firmware/app/extras/<choice>: full or minimal")
 target_include_directories(strapdown_app PUBLIC "${PROJECT_SOURCE_DIR}/firmware"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/estimators/${STRAPDOWN_ESTIMATORS}"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/radio/${STRAPDOWN_RADIO}"
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/in_use/${STRAPDOWN_IN_USE}"
+                                                "${PROJECT_SOURCE_DIR}/firmware/app/extras/${STRAPDOWN_EXTRAS}"
                                                 # message signing (none: the ATmega328P)
                                                 "${PROJECT_SOURCE_DIR}/firmware/app/signing/mavlink"
                                                 # constant tables and texts: in ordinary memory (flash: the AVR)

@@ -8,6 +8,7 @@
 #include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
 #include "app/status_text.hpp"
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "protocol/mavlink.hpp"
 
 namespace strapdown {
@@ -221,6 +222,7 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
                                     frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamScaledImu: {
+            if (!DeviceExtras::kScaledImu) break;
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
             length = frames_.scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
@@ -307,8 +309,12 @@ void DeviceApplication::sendReply() {
     reply_ = DeviceAction::None;
     switch (reply) {
         case DeviceAction::SendVersion: sendVersion(); break;
-        case DeviceAction::SendProtocolVersion: sendProtocolVersion(); break;
-        case DeviceAction::SendMessageInterval: sendMessageInterval(replyMessageId_); break;
+        case DeviceAction::SendProtocolVersion:
+            if (DeviceExtras::kProtocolVersion) sendProtocolVersion();
+            break;
+        case DeviceAction::SendMessageInterval:
+            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_);
+            break;
         default: break;
     }
 }
@@ -434,12 +440,13 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
             break;
         }
         case MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL:
-            handleFileTransfer(message);
+            if (DeviceExtras::kFileTransferNak) handleFileTransfer(message);
             break;
         case MAVLINK_MSG_ID_SETUP_SIGNING:
             handleSetupSigning(message);
             break;
         case MAVLINK_MSG_ID_TIMESYNC: {
+            if (!DeviceExtras::kTimesync) break;
             mavlink_timesync_t sync;
             decode(message, sync);
             if (sync.tc1 == 0) {  // a request: answer with our clock, echoing theirs

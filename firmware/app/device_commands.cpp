@@ -1,5 +1,6 @@
 #include "app/device_commands.hpp"
 
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "protocol/mavlink.hpp"
 
 namespace strapdown {
@@ -22,11 +23,14 @@ DeviceCommand deviceCommand(uint16_t command, float param1) {
             return refuse(MAV_RESULT_UNSUPPORTED);  // accelerometer and magnetometer: fitted on the host
         case MAV_CMD_REQUEST_MESSAGE:
             if (param1 == float(MAVLINK_MSG_ID_AUTOPILOT_VERSION)) return perform(DeviceAction::SendVersion);
-            if (param1 == float(MAVLINK_MSG_ID_PROTOCOL_VERSION)) return perform(DeviceAction::SendProtocolVersion);
+            if (DeviceExtras::kProtocolVersion && param1 == float(MAVLINK_MSG_ID_PROTOCOL_VERSION))
+                return perform(DeviceAction::SendProtocolVersion);
             return perform(DeviceAction::SendStream);  // UNSUPPORTED if the board has no such stream
         case MAV_CMD_REQUEST_PROTOCOL_VERSION:
+            if (!DeviceExtras::kProtocolVersion) return refuse(MAV_RESULT_UNSUPPORTED);
             return perform(DeviceAction::SendProtocolVersion);
         case MAV_CMD_GET_MESSAGE_INTERVAL:
+            if (!DeviceExtras::kMessageIntervalReply) return refuse(MAV_RESULT_UNSUPPORTED);
             return perform(DeviceAction::SendMessageInterval);
         case MAV_CMD_STRAPDOWN_RESET_ESTIMATOR:
             return perform(DeviceAction::ResetEstimator);

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
+
 namespace strapdown {
 
 StreamSchedule::StreamSchedule() {
@@ -39,6 +41,8 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
 // A switch of the table's lines, not a search of kStreams: the table (with its parameter names)
 // then needs no copy in the program's data, which on the AVR is RAM.
 int StreamSchedule::find(uint32_t messageId) {
+    // A stream the build does not publish (device_extras.hpp) is no stream: asked for, it is refused.
+    if (!DeviceExtras::kScaledImu && messageId == MAVLINK_MSG_ID_SCALED_IMU) return -1;
 #define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
     case message: return int(id);
     switch (messageId) {

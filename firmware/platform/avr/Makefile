@@ -78,6 +78,10 @@ SIGNING ?= $(if $(filter atmega328p,$(MCU)),none,mavlink)
 # macro; frames are signed by app/message_signing.cpp only, which such a build never calls).
 SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 
+# What the application answers beyond the set every board keeps (firmware/app/extras/<choice>):
+# the ATmega328P leaves out what only stock ground stations' extras use (minimal/left_out.txt).
+EXTRAS ?= $(if $(filter atmega328p,$(MCU)),minimal,full)
+
 # The shim of the few std headers Eigen and the core include (avr-libc has no C++ library) and
 # Eigen itself come in with -I, not -isystem: avr-gcc wraps system headers in extern "C".
 # Eigen with a 16-bit int: its static assertions on type sizes are about code the firmware never
@@ -94,7 +98,7 @@ SIGNING_DEFS := $(if $(filter none,$(SIGNING)),-DMAVLINK_NO_SIGNATURE_CHECK)
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
             -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) -include firmware/platform/avr/mavlink_crc.h $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
-            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -I$(MAVLINK)
+            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -Ifirmware/app/extras/$(EXTRAS) -I$(MAVLINK)
 CXXFLAGS := -mmcu=$(MCU) -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
             -ffunction-sections -fdata-sections -fconserve-stack -mcall-prologues -mrelax -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
 LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections
