@@ -5,6 +5,7 @@ USB-serial chips)."""
 from __future__ import annotations
 
 import configparser
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, List, Optional
@@ -64,6 +65,22 @@ def platformio_ini() -> Path:
     return root / "platformio.ini"
 
 
+def included_items(root: Path, relative: str) -> str:
+    """The items of a firmware-side list (one a line, `#` comments): a fact the firmware's build
+    owns, written once there and read here (e.g. what the Uno build leaves out:
+    firmware/app/extras/minimal/left_out.txt), joined with "; "."""
+    try:
+        lines = (root / relative).read_text(encoding="utf-8").splitlines()
+    except OSError as exc:
+        raise StrapdownError(f"platformio.ini includes {relative}, which cannot be read: {exc.strerror}") from None
+    return "; ".join(line.strip() for line in lines if line.strip() and not line.lstrip().startswith("#"))
+
+
+def expand_includes(text: str, root: Path) -> str:
+    """custom_after_flash with each {include:FILE} (relative to platformio.ini) replaced by its items."""
+    return re.sub(r"\{include:([^{}]+)\}", lambda m: included_items(root, m.group(1).strip()), text)
+
+
 def environments(path: Optional[Path] = None) -> List[Environment]:
     path = path or platformio_ini()
     parser = configparser.ConfigParser(interpolation=None, inline_comment_prefixes=(";",))
@@ -87,7 +104,7 @@ def environments(path: Optional[Path] = None) -> List[Environment]:
         speed = option(section, "monitor_speed")
         found.append(Environment(section[4:], option(section, "board") or "?", option(section, "platform") or "?",
                                  option(section, "custom_description") or "", int(speed) if speed else None,
-                                 option(section, "custom_after_flash") or ""))
+                                 expand_includes(option(section, "custom_after_flash") or "", Path(path).parent)))
     return found
 
 

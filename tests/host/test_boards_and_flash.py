@@ -144,4 +144,29 @@ def test_after_flashing_an_uno_or_nano_it_says_what_to_wire_run_and_what_is_left
     assert "VCC to 5V" in text and "3.3V" in text
     assert f"strapdown gui --serial {tty}:1000000" in text
     assert "leaves out" in text and "signing" in text and "AQUA-KF" in text
-    assert "{port}" not in text
+    assert "{port}" not in text and "{include:" not in text
+    for item in left_out_items():
+        assert item in text
+
+
+def left_out_items():
+    """What the Uno/Nano build leaves out, as the firmware's list has it (one item a line)."""
+    lines = (REPO / "firmware/app/extras/minimal/left_out.txt").read_text(encoding="utf-8").splitlines()
+    return [line.strip() for line in lines if line.strip() and not line.startswith("#")]
+
+
+def test_what_the_uno_leaves_out_is_written_once_and_named_in_the_readme():
+    """The firmware's list (firmware/app/extras/minimal/left_out.txt) is what `strapdown flash` prints
+    for both ATmega328P boards (platformio.ini includes it), and the README's Arduino section names
+    each item (its words before " (")."""
+    items = left_out_items()
+    assert len(items) >= 7 and any(i.startswith("AQUA-KF") for i in items) and any("TIMESYNC" in i for i in items)
+    after = {e.name: e.after_flash for e in environments()}
+    for env in ("uno", "nanoatmega328"):
+        assert "; ".join(items) in after[env]
+    assert "left_out.txt" not in after["megaatmega2560"] and "leaves out" not in after["megaatmega2560"]
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    arduino = readme[readme.index("## Arduino AVR"):]
+    arduino = arduino[:arduino.index("\n## ", 1)]
+    for item in items:
+        assert item.split(" (")[0] in arduino, item
