@@ -110,19 +110,20 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     return interval;
 }
 
+namespace {
+// A sensor's counts as floats: out of line, one copy of the three conversions for every sensor.
+[[gnu::noinline]] Vector3T<float> countsOf(const int16_t counts[3]) {
+    return Vector3T<float>(float(counts[0]), float(counts[1]), float(counts[2]));
+}
+}  // namespace
+
 // The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
 // frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its
 // quaternion and bias straight into lastOutput_, not into locals.
 void DeviceApplication::processSample(const RawImuSample& raw) {
-    {
-        const Vector3T<float> rawAcc(raw.accelerometer[0], raw.accelerometer[1], raw.accelerometer[2]);
-        lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
-    }
+    lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, countsOf(raw.accelerometer));
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
-    {
-        const Vector3T<float> rawMag(raw.magnetometer[0], raw.magnetometer[1], raw.magnetometer[2]);
-        lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
-    }
+    lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
     const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
 

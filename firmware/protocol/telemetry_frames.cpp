@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <new>
 
 namespace strapdown {
 
@@ -78,6 +79,25 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     static_assert(sizeof(p) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload"); \
     return pack(buffer, capacity, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, &(p), sizeof(p))
 
+namespace {
+// The payload of a frame, built zeroed where the frame holds it (at kFrameHeaderLength; mavgen's
+// structs are packed, of alignment 1), so that pack() finds it in place: no copy of the struct on
+// the stack beside the frame, and no copying it in (on the AVR a stack frame over 63 bytes costs
+// each access two more instructions: a local payload cost HIGHRES_IMU ~300 bytes of code).
+// Null if `capacity` cannot hold the frame.
+template <typename Payload>
+Payload* payloadIn(uint8_t* buffer, size_t capacity) {
+    static_assert(alignof(Payload) == 1, "mavgen's payload structs are packed");
+    if (capacity < frameLength(sizeof(Payload))) return nullptr;
+    return new (buffer + kFrameHeaderLength) Payload{};
+}
+}  // namespace
+
+// The payload `p` (a pointer from payloadIn) of MAVLink message NAME, as its frame.
+#define SD_PACK_IN_PLACE(NAME, p) \
+    if ((p) == nullptr) return 0; \
+    SD_PACK(NAME, *(p))
+
 [[gnu::noinline]] size_t TelemetryFrames::pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra,
                                                const void* payload, size_t length) const {
     return packFrame(buffer, capacity, systemId_, componentId_, channel_, messageId, crcExtra, payload, length);
@@ -86,54 +106,58 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
     // A vehicle's autopilot (INVALID is what non-vehicles, ground stations among them, declare):
     // MAVProxy, MAVSDK and QGroundControl take the board as their vehicle from this field.
-    mavlink_heartbeat_t p{};
-    p.type = MAV_TYPE_GENERIC;
-    p.autopilot = MAV_AUTOPILOT_GENERIC;
-    p.system_status = systemStatus;
-    p.mavlink_version = MAVLINK_VERSION;
-    SD_PACK(HEARTBEAT, p);
+    mavlink_heartbeat_t* const p = payloadIn<mavlink_heartbeat_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->type = MAV_TYPE_GENERIC;
+    p->autopilot = MAV_AUTOPILOT_GENERIC;
+    p->system_status = systemStatus;
+    p->mavlink_version = MAVLINK_VERSION;
+    SD_PACK(HEARTBEAT, *p);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_quaternion_t p{};  // repr_offset_q: none (zeros)
-    p.time_boot_ms = millisecondsOf(s.timeUsec);
-    p.q1 = q(0);
-    p.q2 = q(1);
-    p.q3 = q(2);
-    p.q4 = q(3);
-    p.rollspeed = w(0);
-    p.pitchspeed = w(1);
-    p.yawspeed = w(2);
-    SD_PACK(ATTITUDE_QUATERNION, p);
+    mavlink_attitude_quaternion_t* const p = payloadIn<mavlink_attitude_quaternion_t>(buffer, capacity);
+    if (p == nullptr) return 0;  // repr_offset_q: none (zeros)
+    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    p->q1 = q(0);
+    p->q2 = q(1);
+    p->q3 = q(2);
+    p->q4 = q(3);
+    p->rollspeed = w(0);
+    p->pitchspeed = w(1);
+    p->yawspeed = w(2);
+    SD_PACK(ATTITUDE_QUATERNION, *p);
 }
 
 size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_t p{};
-    p.time_boot_ms = millisecondsOf(s.timeUsec);
-    p.roll = euler(0);
-    p.pitch = euler(1);
-    p.yaw = euler(2);
-    p.rollspeed = w(0);
-    p.pitchspeed = w(1);
-    p.yawspeed = w(2);
-    SD_PACK(ATTITUDE, p);
+    mavlink_attitude_t* const p = payloadIn<mavlink_attitude_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    p->roll = euler(0);
+    p->pitch = euler(1);
+    p->yaw = euler(2);
+    p->rollspeed = w(0);
+    p->pitchspeed = w(1);
+    p->yawspeed = w(2);
+    SD_PACK(ATTITUDE, *p);
 }
 
 size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
-    mavlink_strapdown_estimator_status_t p{};
-    p.time_usec = s.timeUsec;
-    p.gyro_bias[0] = b(0);
-    p.gyro_bias[1] = b(1);
-    p.gyro_bias[2] = b(2);
-    p.execution_time = s.executionTimeUs;
-    p.flags = s.flags;
-    p.estimator = s.estimator;
-    SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, p);
+    mavlink_strapdown_estimator_status_t* const p = payloadIn<mavlink_strapdown_estimator_status_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->time_usec = s.timeUsec;
+    p->gyro_bias[0] = b(0);
+    p->gyro_bias[1] = b(1);
+    p->gyro_bias[2] = b(2);
+    p->execution_time = s.executionTimeUs;
+    p->flags = s.flags;
+    p->estimator = s.estimator;
+    SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, *p);
 }
 
 namespace {
@@ -150,42 +174,45 @@ int16_t centidegrees(bool hasTemperature, float celsius) {
 size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
                                    const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity,
                                    bool hasTemperature, float temperature) const {
-    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
-    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01).
-    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
-    float fields[9];
-    for (int sensor = 0; sensor < 3; ++sensor)
-        for (int axis = 0; axis < 3; ++axis) {
-            const float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
-            fields[3 * sensor + axis] = sensor == 2 ? v * 0.01f : v;
-        }
-    mavlink_highres_imu_t p{};
+    mavlink_highres_imu_t* const p = payloadIn<mavlink_highres_imu_t>(buffer, capacity);
+    if (p == nullptr) return 0;
     static_assert(offsetof(mavlink_highres_imu_t, zmag) - offsetof(mavlink_highres_imu_t, xacc) == 8 * sizeof(float),
                   "HIGHRES_IMU's nine fields follow one another");
-    p.time_usec = timeUsec;
-    std::memcpy(&p.xacc, fields, sizeof fields);
-    p.temperature = hasTemperature ? temperature : 0.0f;
+    p->time_usec = timeUsec;
+    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
+    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01),
+    // written where the frame holds them.
+    uint8_t* field = reinterpret_cast<uint8_t*>(p) + offsetof(mavlink_highres_imu_t, xacc);
+    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
+    for (int sensor = 0; sensor < 3; ++sensor)
+        for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
+            float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
+            if (sensor == 2) v *= 0.01f;
+            std::memcpy(field, &v, sizeof v);
+        }
+    p->temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.
-    p.fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
-    SD_PACK(HIGHRES_IMU, p);
+    p->fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
+    SD_PACK(HIGHRES_IMU, *p);
 }
 
 size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                                uint8_t* buffer, size_t capacity, bool hasTemperature, float temperature) const {
-    mavlink_raw_imu_t p{};
-    p.time_usec = timeUsec;
-    p.xacc = acc[0];
-    p.yacc = acc[1];
-    p.zacc = acc[2];
-    p.xgyro = gyr[0];
-    p.ygyro = gyr[1];
-    p.zgyro = gyr[2];
-    p.xmag = mag[0];
-    p.ymag = mag[1];
-    p.zmag = mag[2];
-    p.temperature = centidegrees(hasTemperature, temperature);
-    SD_PACK(RAW_IMU, p);
+    mavlink_raw_imu_t* const p = payloadIn<mavlink_raw_imu_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->time_usec = timeUsec;
+    p->xacc = acc[0];
+    p->yacc = acc[1];
+    p->zacc = acc[2];
+    p->xgyro = gyr[0];
+    p->ygyro = gyr[1];
+    p->zgyro = gyr[2];
+    p->xmag = mag[0];
+    p->ymag = mag[1];
+    p->zmag = mag[2];
+    p->temperature = centidegrees(hasTemperature, temperature);
+    SD_PACK(RAW_IMU, *p);
 }
 
 size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
@@ -205,13 +232,14 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const
         for (int axis = 0; axis < 3; ++axis)
             scaled[3 * sensor + axis] = clamp16(float(counts[sensor][axis]) * sensitivity[sensor] * unit);
     }
-    mavlink_scaled_imu_t p{};
+    mavlink_scaled_imu_t* const p = payloadIn<mavlink_scaled_imu_t>(buffer, capacity);
+    if (p == nullptr) return 0;
     static_assert(offsetof(mavlink_scaled_imu_t, zmag) - offsetof(mavlink_scaled_imu_t, xacc) == 8 * sizeof(int16_t),
                   "SCALED_IMU's nine fields follow one another");
-    p.time_boot_ms = millisecondsOf(timeUsec);
-    std::memcpy(&p.xacc, scaled, sizeof scaled);
-    p.temperature = centidegrees(hasTemperature, temperature);
-    SD_PACK(SCALED_IMU, p);
+    p->time_boot_ms = millisecondsOf(timeUsec);
+    std::memcpy(&p->xacc, scaled, sizeof scaled);
+    p->temperature = centidegrees(hasTemperature, temperature);
+    SD_PACK(SCALED_IMU, *p);
 }
 
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
@@ -220,44 +248,48 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
     if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
     const auto saturated = [](uint32_t v) { return static_cast<uint16_t>(v > 65535 ? 65535 : v); };
-    mavlink_sys_status_t p{};
-    p.onboard_control_sensors_present = present;
-    p.onboard_control_sensors_enabled = present;
-    p.onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
-    p.load = loadPerMille;
-    p.current_battery = -1;
-    p.battery_remaining = -1;
-    p.drop_rate_comm = static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10);
-    p.errors_comm = saturated(rejectedFrames);
-    p.errors_count1 = saturated(linkBytesRefused);
-    p.errors_count2 = saturated(linkPacketsLost);
-    SD_PACK(SYS_STATUS, p);
+    mavlink_sys_status_t* const p = payloadIn<mavlink_sys_status_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->onboard_control_sensors_present = present;
+    p->onboard_control_sensors_enabled = present;
+    p->onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
+    p->load = loadPerMille;
+    p->current_battery = -1;
+    p->battery_remaining = -1;
+    p->drop_rate_comm = static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10);
+    p->errors_comm = saturated(rejectedFrames);
+    p->errors_count1 = saturated(linkBytesRefused);
+    p->errors_count2 = saturated(linkPacketsLost);
+    SD_PACK(SYS_STATUS, *p);
 }
 
 size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
                                    uint8_t* buffer, size_t capacity) const {
-    mavlink_command_ack_t p{};
-    p.command = command;
-    p.result = result;
-    p.target_system = targetSystem;
-    p.target_component = targetComponent;
-    SD_PACK(COMMAND_ACK, p);
+    mavlink_command_ack_t* const p = payloadIn<mavlink_command_ack_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->command = command;
+    p->result = result;
+    p->target_system = targetSystem;
+    p->target_component = targetComponent;
+    SD_PACK(COMMAND_ACK, *p);
 }
 
 size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const {
     // MAVLink 2 only (200); no hash of the definitions is claimed (zeros: "not known").
-    mavlink_protocol_version_t p{};
-    p.version = 200;
-    p.min_version = 200;
-    p.max_version = 200;
-    SD_PACK(PROTOCOL_VERSION, p);
+    mavlink_protocol_version_t* const p = payloadIn<mavlink_protocol_version_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->version = 200;
+    p->min_version = 200;
+    p->max_version = 200;
+    SD_PACK(PROTOCOL_VERSION, *p);
 }
 
 size_t TelemetryFrames::messageInterval(uint16_t messageId, int32_t intervalUs, uint8_t* buffer, size_t capacity) const {
-    mavlink_message_interval_t p{};
-    p.message_id = messageId;
-    p.interval_us = intervalUs;
-    SD_PACK(MESSAGE_INTERVAL, p);
+    mavlink_message_interval_t* const p = payloadIn<mavlink_message_interval_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->message_id = messageId;
+    p->interval_us = intervalUs;
+    SD_PACK(MESSAGE_INTERVAL, *p);
 }
 
 size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComponent, const uint8_t request[12],
@@ -284,10 +316,11 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
 }
 
 size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
-    mavlink_timesync_t p{};
-    p.tc1 = tc1;
-    p.ts1 = ts1;
-    SD_PACK(TIMESYNC, p);
+    mavlink_timesync_t* const p = payloadIn<mavlink_timesync_t>(buffer, capacity);
+    if (p == nullptr) return 0;
+    p->tc1 = tc1;
+    p->ts1 = ts1;
+    SD_PACK(TIMESYNC, *p);
 }
 
 #undef SD_PACK
