@@ -22,17 +22,18 @@ FrameSigner g_signer = nullptr;
 void setFrameSigner(FrameSigner signer) { g_signer = signer; }
 
 // Out of line: three frames take it, and inlined in each (link-time optimisation) it was three copies.
-// Long division by 1000 in 16-bit digits, each a 32-bit division (no 64-bit one: __udivdi3 is the
-// largest of libgcc's on the AVR). The leading zero digits are skipped (their quotient and remainder
-// are 0): below 2^32 µs (71 minutes of uptime) two divisions, not four (on the Mega a 32-bit
-// division is ~575 cycles; ATTITUDE_QUATERNION's and ATTITUDE's took 4,600 per sample).
+// In 32-bit arithmetic: a 64-bit division is the largest of libgcc's routines on the AVR, and 64-bit
+// shifts cost it 256 bytes here. With us = high·2^32 + low and high = 1000·a + b (b < 1000),
+// ⌊us/1000⌋ = a·2^32 + ⌊(b·2^32 + low)/1000⌋, whose first term vanishes modulo 2^32 and whose second
+// is below 2^32: the long division by 1000 of b and the two 16-bit digits of low, each step a 32-bit
+// division (the remainder < 1000: no overflow). Below 2^32 µs (71 minutes of uptime) one division.
 [[gnu::noinline]] uint32_t millisecondsOf(uint64_t us) {
-    uint32_t quotient = 0, remainder = 0;
-    int shift = 48;
-    while (shift > 0 && uint16_t(us >> shift) == 0) shift -= 16;
-    for (; shift >= 0; shift -= 16) {
-        const uint32_t part = remainder << 16 | uint16_t(us >> shift);  // remainder < 1000: no overflow
-        quotient = quotient << 16 | part / 1000u;                       // the digits above 32 bits fall off
+    const uint32_t high = uint32_t(us >> 32), low = uint32_t(us);
+    if (high == 0) return low / 1000u;
+    uint32_t remainder = high % 1000u, quotient = 0;
+    for (int shift = 16; shift >= 0; shift -= 16) {
+        const uint32_t part = remainder << 16 | uint16_t(low >> shift);
+        quotient = quotient << 16 | part / 1000u;
         remainder = part % 1000u;
     }
     return quotient;
@@ -80,23 +81,39 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     return pack(buffer, capacity, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, &(p), sizeof(p))
 
 namespace {
-// The payload of a frame, built zeroed where the frame holds it (at kFrameHeaderLength; mavgen's
-// structs are packed, of alignment 1), so that pack() finds it in place: no copy of the struct on
-// the stack beside the frame, and no copying it in (on the AVR a stack frame over 63 bytes costs
-// each access two more instructions: a local payload cost HIGHRES_IMU ~300 bytes of code).
-// Null if `capacity` cannot hold the frame.
+// The payload of a frame, zeroed. Where the payload struct has alignment 1 (the AVR, which aligns
+// nothing) it is built where the frame holds it (at kFrameHeaderLength), so that pack() finds it in
+// place: no copy of the struct on the stack beside the frame, and no copying it in (on the AVR a
+// stack frame over 63 bytes costs each access two more instructions). Elsewhere (mavgen's structs
+// are aligned, the frame's payload is not) a local, which pack() copies into the frame.
+template <typename Payload, bool InPlace = alignof(Payload) == 1>
+class FramePayload {
+public:
+    explicit FramePayload(uint8_t* buffer) : payload_(new (buffer + kFrameHeaderLength) Payload{}) {}
+    Payload* operator->() { return payload_; }
+    Payload& operator*() { return *payload_; }
+
+private:
+    Payload* payload_;
+};
+
 template <typename Payload>
-Payload* payloadIn(uint8_t* buffer, size_t capacity) {
-    static_assert(alignof(Payload) == 1, "mavgen's payload structs are packed");
-    if (capacity < frameLength(sizeof(Payload))) return nullptr;
-    return new (buffer + kFrameHeaderLength) Payload{};
-}
+class FramePayload<Payload, false> {
+public:
+    explicit FramePayload(uint8_t*) {}
+    Payload* operator->() { return &payload_; }
+    Payload& operator*() { return payload_; }
+
+private:
+    Payload payload_{};
+};
 }  // namespace
 
-// The payload `p` (a pointer from payloadIn) of MAVLink message NAME, as its frame.
-#define SD_PACK_IN_PLACE(NAME, p) \
-    if ((p) == nullptr) return 0; \
-    SD_PACK(NAME, *(p))
+// Declares `p`, the FramePayload of mavgen's struct TYPE in `buffer`; returns 0 if `capacity`
+// cannot hold its frame (checked before anything is written).
+#define SD_PAYLOAD(TYPE, p)                              \
+    if (capacity < frameLength(sizeof(TYPE))) return 0; \
+    FramePayload<TYPE> p(buffer)
 
 [[gnu::noinline]] size_t TelemetryFrames::pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra,
                                                const void* payload, size_t length) const {
@@ -106,8 +123,7 @@ Payload* payloadIn(uint8_t* buffer, size_t capacity) {
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
     // A vehicle's autopilot (INVALID is what non-vehicles, ground stations among them, declare):
     // MAVProxy, MAVSDK and QGroundControl take the board as their vehicle from this field.
-    mavlink_heartbeat_t* const p = payloadIn<mavlink_heartbeat_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_heartbeat_t, p);
     p->type = MAV_TYPE_GENERIC;
     p->autopilot = MAV_AUTOPILOT_GENERIC;
     p->system_status = systemStatus;
@@ -118,8 +134,7 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
 size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_quaternion_t* const p = payloadIn<mavlink_attitude_quaternion_t>(buffer, capacity);
-    if (p == nullptr) return 0;  // repr_offset_q: none (zeros)
+    SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
     p->time_boot_ms = millisecondsOf(s.timeUsec);
     p->q1 = q(0);
     p->q2 = q(1);
@@ -134,8 +149,7 @@ size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buf
 size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_t* const p = payloadIn<mavlink_attitude_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_attitude_t, p);
     p->time_boot_ms = millisecondsOf(s.timeUsec);
     p->roll = euler(0);
     p->pitch = euler(1);
@@ -148,8 +162,7 @@ size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_
 
 size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
-    mavlink_strapdown_estimator_status_t* const p = payloadIn<mavlink_strapdown_estimator_status_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_strapdown_estimator_status_t, p);
     p->time_usec = s.timeUsec;
     p->gyro_bias[0] = b(0);
     p->gyro_bias[1] = b(1);
@@ -174,15 +187,14 @@ int16_t centidegrees(bool hasTemperature, float celsius) {
 size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
                                    const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity,
                                    bool hasTemperature, float temperature) const {
-    mavlink_highres_imu_t* const p = payloadIn<mavlink_highres_imu_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_highres_imu_t, p);
     static_assert(offsetof(mavlink_highres_imu_t, zmag) - offsetof(mavlink_highres_imu_t, xacc) == 8 * sizeof(float),
                   "HIGHRES_IMU's nine fields follow one another");
     p->time_usec = timeUsec;
     // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
     // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01),
     // written where the frame holds them.
-    uint8_t* field = reinterpret_cast<uint8_t*>(p) + offsetof(mavlink_highres_imu_t, xacc);
+    uint8_t* field = reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_highres_imu_t, xacc);
     const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
     for (int sensor = 0; sensor < 3; ++sensor)
         for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
@@ -199,8 +211,7 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
 
 size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                                uint8_t* buffer, size_t capacity, bool hasTemperature, float temperature) const {
-    mavlink_raw_imu_t* const p = payloadIn<mavlink_raw_imu_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_raw_imu_t, p);
     p->time_usec = timeUsec;
     p->xacc = acc[0];
     p->yacc = acc[1];
@@ -232,8 +243,7 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const
         for (int axis = 0; axis < 3; ++axis)
             scaled[3 * sensor + axis] = clamp16(float(counts[sensor][axis]) * sensitivity[sensor] * unit);
     }
-    mavlink_scaled_imu_t* const p = payloadIn<mavlink_scaled_imu_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_scaled_imu_t, p);
     static_assert(offsetof(mavlink_scaled_imu_t, zmag) - offsetof(mavlink_scaled_imu_t, xacc) == 8 * sizeof(int16_t),
                   "SCALED_IMU's nine fields follow one another");
     p->time_boot_ms = millisecondsOf(timeUsec);
@@ -248,8 +258,7 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
     if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
     const auto saturated = [](uint32_t v) { return static_cast<uint16_t>(v > 65535 ? 65535 : v); };
-    mavlink_sys_status_t* const p = payloadIn<mavlink_sys_status_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_sys_status_t, p);
     p->onboard_control_sensors_present = present;
     p->onboard_control_sensors_enabled = present;
     p->onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
@@ -265,8 +274,7 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
 
 size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
                                    uint8_t* buffer, size_t capacity) const {
-    mavlink_command_ack_t* const p = payloadIn<mavlink_command_ack_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_command_ack_t, p);
     p->command = command;
     p->result = result;
     p->target_system = targetSystem;
@@ -276,8 +284,7 @@ size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t tar
 
 size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const {
     // MAVLink 2 only (200); no hash of the definitions is claimed (zeros: "not known").
-    mavlink_protocol_version_t* const p = payloadIn<mavlink_protocol_version_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_protocol_version_t, p);
     p->version = 200;
     p->min_version = 200;
     p->max_version = 200;
@@ -285,8 +292,7 @@ size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const 
 }
 
 size_t TelemetryFrames::messageInterval(uint16_t messageId, int32_t intervalUs, uint8_t* buffer, size_t capacity) const {
-    mavlink_message_interval_t* const p = payloadIn<mavlink_message_interval_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_message_interval_t, p);
     p->message_id = messageId;
     p->interval_us = intervalUs;
     SD_PACK(MESSAGE_INTERVAL, *p);
@@ -316,8 +322,7 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
 }
 
 size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
-    mavlink_timesync_t* const p = payloadIn<mavlink_timesync_t>(buffer, capacity);
-    if (p == nullptr) return 0;
+    SD_PAYLOAD(mavlink_timesync_t, p);
     p->tc1 = tc1;
     p->ts1 = ts1;
     SD_PACK(TIMESYNC, *p);

@@ -27,9 +27,8 @@ constexpr size_t kTelemetryFrameLength = frameLength(kLargestTelemetryPayload);
 // small for it. `payload` may already be in place, at `buffer` + kFrameHeaderLength.
 size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t componentId, uint8_t channel,
                  uint32_t messageId, uint8_t crcExtra, const void* payload, size_t length);
-// time_boot_ms of a time in µs: ⌊us / 1000⌋ modulo 2^32, exact for every uint64 (long division
-// in 16-bit digits, each step a 32-bit division: a 64-bit one is a libgcc routine of 160 bytes on
-// the AVR, which otherwise needs none).
+// time_boot_ms of a time in µs: ⌊us / 1000⌋ modulo 2^32, exact for every uint64, in 32-bit
+// arithmetic (a 64-bit division is a libgcc routine of 160 bytes on the AVR, which otherwise needs none).
 uint32_t millisecondsOf(uint64_t us);
 // Appends the signature (13 bytes) to the `length` bytes of a frame of `channel` whose signing is
 // on. Set by who turns signing on (app/message_signing.cpp), so that a build without signing

@@ -9,7 +9,7 @@
 
 using namespace strapdown;
 
-TEST_CASE("time_boot_ms by 16-bit long division equals the 64-bit division, modulo 2^32, for any time") {
+TEST_CASE("time_boot_ms in 32-bit arithmetic equals the 64-bit division, modulo 2^32, for any time") {
     const uint64_t edges[] = {0,
                               999,
                               1000,

@@ -20,8 +20,6 @@ struct DeviceExtras {
     static constexpr bool kFileTransferNak = true;
     // The SCALED_IMU stream (SR_SCALED_IMU): the raw counts at the nominal scale.
     static constexpr bool kScaledImu = true;
-    // STATUSTEXTs with numbers in them (a refused value and its range, the gyro bias measured).
-    static constexpr bool kNumbersInText = true;
 };
 
 }  // namespace strapdown

@@ -21,7 +21,6 @@ struct DeviceExtras {
     static constexpr bool kFileTransferNak = false;
     // No such stream (SR_SCALED_IMU stays, without effect): calibration uses RAW_IMU.
     static constexpr bool kScaledImu = false;
-    static constexpr bool kNumbersInText = true;
 };
 
 }  // namespace strapdown
