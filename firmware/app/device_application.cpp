@@ -422,21 +422,22 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
         return;
     }
     switch (message.messageId) {
-        case MAVLINK_MSG_ID_COMMAND_LONG: {
-            mavlink_command_long_t command;
-            decode(message, command);
-            if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
-                           message.componentId);
-            sendReply();
-            break;
-        }
-        case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses x, y, z (positions)
-            mavlink_command_int_t command;
-            decode(message, command);
-            if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
-                           message.componentId);
+        case MAVLINK_MSG_ID_COMMAND_LONG:
+        case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses COMMAND_INT's x, y, z (positions)
+            uint16_t command;
+            float param1, param2;
+            uint8_t target;
+            if (message.messageId == MAVLINK_MSG_ID_COMMAND_LONG) {
+                mavlink_command_long_t request;
+                decode(message, request);
+                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
+            } else {
+                mavlink_command_int_t request;
+                decode(message, request);
+                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
+            }
+            if (!outbox_.addressedToUs(target)) return;
+            sendCommandAck(command, handleCommand(command, param1, param2), message.systemId, message.componentId);
             sendReply();
             break;
         }

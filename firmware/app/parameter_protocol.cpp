@@ -9,6 +9,14 @@
 #include "estimator_bank.hpp"  // the estimators of this build: firmware/app/estimators/<choice>/, on the include path
 
 namespace strapdown {
+namespace {
+// Whether the build has radio settings (firmware/app/radio/<choice>), LNK_RADIO among them, known to
+// the compiler: a build without (the AVR) leaves the check of LNK_RADIO's value out.
+#define STRAPDOWN_RADIO_PARAMETER_ONE(...) 1
+constexpr int kRadioParameterOnes[] = {STRAPDOWN_RADIO_PARAMETERS(STRAPDOWN_RADIO_PARAMETER_ONE) 0};
+#undef STRAPDOWN_RADIO_PARAMETER_ONE
+constexpr bool kHasRadioParameters = sizeof kRadioParameterOnes > sizeof(int);
+}  // namespace
 
 bool ParameterProtocol::handles(uint32_t messageId) {
     switch (messageId) {
@@ -93,7 +101,7 @@ int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSe
     const ParameterSet result = decodeWireValue(set.param_value, set.param_type, requested)
                                     ? setParameter(settings, size_t(index), requested, 0)
                                     : ParameterSet::WrongType;
-    if (result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
+    if (kHasRadioParameters && result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
         settings.radio = previousRadio;  // valid, but not a radio this chip has (DeviceConfig::radioLinks)
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)

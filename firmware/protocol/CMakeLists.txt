@@ -30,7 +30,7 @@ target_include_directories(strapdown_mavlink SYSTEM INTERFACE "${MAVLINK_GENERAT
 add_dependencies(strapdown_mavlink strapdown_mavlink_generated)
 
 # The protocol edge of the firmware: conventions converted, messages packed.
-add_library(strapdown_protocol STATIC telemetry_frames.cpp mavlink_state.cpp)
+add_library(strapdown_protocol STATIC telemetry_frames.cpp mavlink_state.cpp received_frame.cpp)
 target_include_directories(strapdown_protocol PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
 target_link_libraries(strapdown_protocol PUBLIC strapdown_core strapdown_mavlink)
 set_target_properties(strapdown_protocol PROPERTIES POSITION_INDEPENDENT_CODE ON)

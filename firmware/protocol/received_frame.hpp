@@ -18,11 +18,12 @@ struct ReceivedFrame {
 };
 
 // The payload into mavgen's struct of the message (its wire layout), the bytes not sent as zeros:
-// what mavgen's mavlink_msg_*_decode do, from a ReceivedFrame.
+// what mavgen's mavlink_msg_*_decode do, from a ReceivedFrame. The copying is out of line
+// (decodePayload, received_frame.cpp), one copy for every message type.
+void decodePayload(const ReceivedFrame& frame, void* out, size_t size);
 template <typename Payload>
 void decode(const ReceivedFrame& frame, Payload& out) {
-    std::memset(&out, 0, sizeof out);
-    std::memcpy(&out, frame.payload, frame.length < sizeof out ? frame.length : sizeof out);
+    decodePayload(frame, &out, sizeof out);
 }
 
 }  // namespace strapdown
