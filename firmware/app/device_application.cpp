@@ -421,7 +421,9 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
         if (changed >= 0) applySettings(previousEstimator, streamOfParameter(size_t(changed)));
         return;
     }
-    switch (message.messageId) {
+    // Every message handled here has an id below 2^16: 16-bit comparisons (on the AVR, half the code).
+    if (message.messageId > 0xFFFFu) return;
+    switch (uint16_t(message.messageId)) {
         case MAVLINK_MSG_ID_COMMAND_LONG:
         case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses COMMAND_INT's x, y, z (positions)
             uint16_t command;

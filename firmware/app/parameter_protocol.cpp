@@ -19,7 +19,8 @@ constexpr bool kHasRadioParameters = sizeof kRadioParameterOnes > sizeof(int);
 }  // namespace
 
 bool ParameterProtocol::handles(uint32_t messageId) {
-    switch (messageId) {
+    if (messageId > 0xFFFFu) return false;  // the parameter protocols' ids are below 2^16: 16-bit comparisons
+    switch (uint16_t(messageId)) {
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST:
         case MAVLINK_MSG_ID_PARAM_REQUEST_READ:
         case MAVLINK_MSG_ID_PARAM_SET:
@@ -33,7 +34,7 @@ bool ParameterProtocol::handles(uint32_t messageId) {
 }
 
 int ParameterProtocol::handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
-    switch (message.messageId) {
+    switch (uint16_t(message.messageId)) {  // one of handles()'s: below 2^16
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST: {
             mavlink_param_request_list_t request;
             decode(message, request);

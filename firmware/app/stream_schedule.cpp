@@ -45,12 +45,21 @@ int StreamSchedule::find(uint32_t messageId) {
     if (!DeviceExtras::kScaledImu && messageId == MAVLINK_MSG_ID_SCALED_IMU) return -1;
 #define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
     case message: return int(id);
-    switch (messageId) {
+    // Every stream's message id is below 2^16 (static_assert below): 16-bit comparisons.
+    if (messageId > 0xFFFFu) return -1;
+    switch (uint16_t(messageId)) {
         STRAPDOWN_STREAMS(STRAPDOWN_STREAM_CASE)
         default: return -1;
     }
 #undef STRAPDOWN_STREAM_CASE
 }
+
+constexpr bool streamIdsBelow65536() {
+    for (const StreamInfo& stream : kStreams)
+        if (stream.messageId > 0xFFFFu) return false;
+    return true;
+}
+static_assert(streamIdsBelow65536(), "StreamSchedule::find compares 16-bit message ids");
 
 bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     const int i = find(messageId);
