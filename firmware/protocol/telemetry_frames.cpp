@@ -136,13 +136,14 @@ size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buf
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
     p->time_boot_ms = millisecondsOf(s.timeUsec);
-    p->q1 = q(0);
-    p->q2 = q(1);
-    p->q3 = q(2);
-    p->q4 = q(3);
-    p->rollspeed = w(0);
-    p->pitchspeed = w(1);
-    p->yawspeed = w(2);
+    // q1..q4 and the three rates follow one another in mavgen's layout: copied as two blocks.
+    static_assert(offsetof(mavlink_attitude_quaternion_t, q4) - offsetof(mavlink_attitude_quaternion_t, q1) == 3 * sizeof(float) &&
+                      offsetof(mavlink_attitude_quaternion_t, yawspeed) - offsetof(mavlink_attitude_quaternion_t, rollspeed) ==
+                          2 * sizeof(float),
+                  "ATTITUDE_QUATERNION's quaternion and rates are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, q1), q.data(), 4 * sizeof(float));
+    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, rollspeed), w.data(), 3 * sizeof(float));
     SD_PACK(ATTITUDE_QUATERNION, *p);
 }
 
@@ -151,12 +152,13 @@ size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     SD_PAYLOAD(mavlink_attitude_t, p);
     p->time_boot_ms = millisecondsOf(s.timeUsec);
-    p->roll = euler(0);
-    p->pitch = euler(1);
-    p->yaw = euler(2);
-    p->rollspeed = w(0);
-    p->pitchspeed = w(1);
-    p->yawspeed = w(2);
+    // roll, pitch, yaw and the three rates follow one another in mavgen's layout: copied as two blocks.
+    static_assert(offsetof(mavlink_attitude_t, yaw) - offsetof(mavlink_attitude_t, roll) == 2 * sizeof(float) &&
+                      offsetof(mavlink_attitude_t, yawspeed) - offsetof(mavlink_attitude_t, rollspeed) == 2 * sizeof(float),
+                  "ATTITUDE's angles and rates are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_attitude_t, roll), euler.data(), 3 * sizeof(float));
+    std::memcpy(payload + offsetof(mavlink_attitude_t, rollspeed), w.data(), 3 * sizeof(float));
     SD_PACK(ATTITUDE, *p);
 }
 
@@ -164,9 +166,8 @@ size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
     SD_PAYLOAD(mavlink_strapdown_estimator_status_t, p);
     p->time_usec = s.timeUsec;
-    p->gyro_bias[0] = b(0);
-    p->gyro_bias[1] = b(1);
-    p->gyro_bias[2] = b(2);
+    std::memcpy(reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_strapdown_estimator_status_t, gyro_bias), b.data(),
+                sizeof p->gyro_bias);
     p->execution_time = s.executionTimeUs;
     p->flags = s.flags;
     p->estimator = s.estimator;
@@ -213,15 +214,15 @@ size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const in
                                uint8_t* buffer, size_t capacity, bool hasTemperature, float temperature) const {
     SD_PAYLOAD(mavlink_raw_imu_t, p);
     p->time_usec = timeUsec;
-    p->xacc = acc[0];
-    p->yacc = acc[1];
-    p->zacc = acc[2];
-    p->xgyro = gyr[0];
-    p->ygyro = gyr[1];
-    p->zgyro = gyr[2];
-    p->xmag = mag[0];
-    p->ymag = mag[1];
-    p->zmag = mag[2];
+    // x, y, z of each sensor follow one another in mavgen's layout: copied as three blocks.
+    static_assert(offsetof(mavlink_raw_imu_t, zacc) - offsetof(mavlink_raw_imu_t, xacc) == 2 * sizeof(int16_t) &&
+                      offsetof(mavlink_raw_imu_t, zgyro) - offsetof(mavlink_raw_imu_t, xgyro) == 2 * sizeof(int16_t) &&
+                      offsetof(mavlink_raw_imu_t, zmag) - offsetof(mavlink_raw_imu_t, xmag) == 2 * sizeof(int16_t),
+                  "RAW_IMU's axes are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xacc), acc, 3 * sizeof(int16_t));
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xgyro), gyr, 3 * sizeof(int16_t));
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xmag), mag, 3 * sizeof(int16_t));
     p->temperature = centidegrees(hasTemperature, temperature);
     SD_PACK(RAW_IMU, *p);
 }
