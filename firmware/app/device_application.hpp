@@ -5,7 +5,10 @@
 // parameter protocol (PARAM_REQUEST_LIST/READ, PARAM_SET validated, PARAM_VALUE) for every setting,
 // MAV_CMD_PREFLIGHT_STORAGE / MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN to keep them and restart, and what
 // ground stations ask when a vehicle appears (REQUEST_MESSAGE, PROTOCOL_VERSION, COMMAND_INT, MAVLink
-// FTP refused with its NAK): MAVProxy, MAVSDK and QGroundControl take the board as it comes.
+// FTP refused with its NAK): MAVProxy, MAVSDK and QGroundControl take the board as it comes. What
+// a build answers beyond the set every board keeps (TIMESYNC, PROTOCOL_VERSION, MESSAGE_INTERVAL,
+// the FTP NAK, SCALED_IMU) is its firmware/app/extras/<full|minimal>/device_extras.hpp: the
+// ATmega328P's leaves them out (minimal/left_out.txt).
 // It composes the parts that do each: the parameter protocols (parameter_protocol.hpp), message
 // signing (message_signing.hpp), the gyroscope calibration (gyro_calibration.hpp), the stream
 // schedule (stream_schedule.hpp), the commands (device_commands.hpp) and the outbox every frame
