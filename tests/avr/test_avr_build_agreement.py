@@ -104,6 +104,12 @@ def test_the_same_flags(env):
     assert sorted(ours(mcu, **variables)) == sorted(theirs)
     assert "-DSTRAPDOWN_UART_RX_SIZE=64" in theirs
     assert f"-Ifirmware/app/estimators/{makefile('ESTIMATORS', mcu, **variables)[0]}" in theirs
+    # What the application answers beyond the common set (firmware/app/extras/<choice>): the
+    # ATmega328P's minimal one, whose left_out.txt `strapdown flash` prints; the Mega all of it.
+    extras = makefile("EXTRAS", mcu)
+    assert extras == (["minimal"] if mcu == "atmega328p" else ["full"])
+    assert f"-Ifirmware/app/extras/{extras[0]}" in theirs
+    assert sum(flag.startswith("-Ifirmware/app/extras/") for flag in theirs) == 1
 
 
 def test_the_chips_budgets_are_those_of_their_bootloaders():
