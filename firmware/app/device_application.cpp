@@ -8,6 +8,7 @@
 #include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
 #include "app/status_text.hpp"
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "protocol/mavlink.hpp"
 
 namespace strapdown {
@@ -109,19 +110,20 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     return interval;
 }
 
+namespace {
+// A sensor's counts as floats: out of line, one copy of the three conversions for every sensor.
+[[gnu::noinline]] Vector3T<float> countsOf(const int16_t counts[3]) {
+    return Vector3T<float>(float(counts[0]), float(counts[1]), float(counts[2]));
+}
+}  // namespace
+
 // The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
 // frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its
 // quaternion and bias straight into lastOutput_, not into locals.
 void DeviceApplication::processSample(const RawImuSample& raw) {
-    {
-        const Vector3T<float> rawAcc(raw.accelerometer[0], raw.accelerometer[1], raw.accelerometer[2]);
-        lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, rawAcc);
-    }
+    lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, countsOf(raw.accelerometer));
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
-    {
-        const Vector3T<float> rawMag(raw.magnetometer[0], raw.magnetometer[1], raw.magnetometer[2]);
-        lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, rawMag);
-    }
+    lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
     const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
 
@@ -221,6 +223,7 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
                                     frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamScaledImu: {
+            if (!DeviceExtras::kScaledImu) break;
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
             length = frames_.scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
@@ -307,8 +310,12 @@ void DeviceApplication::sendReply() {
     reply_ = DeviceAction::None;
     switch (reply) {
         case DeviceAction::SendVersion: sendVersion(); break;
-        case DeviceAction::SendProtocolVersion: sendProtocolVersion(); break;
-        case DeviceAction::SendMessageInterval: sendMessageInterval(replyMessageId_); break;
+        case DeviceAction::SendProtocolVersion:
+            if (DeviceExtras::kProtocolVersion) sendProtocolVersion();
+            break;
+        case DeviceAction::SendMessageInterval:
+            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_);
+            break;
         default: break;
     }
 }
@@ -414,32 +421,36 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
         if (changed >= 0) applySettings(previousEstimator, streamOfParameter(size_t(changed)));
         return;
     }
-    switch (message.messageId) {
-        case MAVLINK_MSG_ID_COMMAND_LONG: {
-            mavlink_command_long_t command;
-            decode(message, command);
-            if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
-                           message.componentId);
-            sendReply();
-            break;
-        }
-        case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses x, y, z (positions)
-            mavlink_command_int_t command;
-            decode(message, command);
-            if (!outbox_.addressedToUs(command.target_system)) return;
-            sendCommandAck(command.command, handleCommand(command.command, command.param1, command.param2), message.systemId,
-                           message.componentId);
+    // Every message handled here has an id below 2^16: 16-bit comparisons (on the AVR, half the code).
+    if (message.messageId > 0xFFFFu) return;
+    switch (uint16_t(message.messageId)) {
+        case MAVLINK_MSG_ID_COMMAND_LONG:
+        case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses COMMAND_INT's x, y, z (positions)
+            uint16_t command;
+            float param1, param2;
+            uint8_t target;
+            if (message.messageId == MAVLINK_MSG_ID_COMMAND_LONG) {
+                mavlink_command_long_t request;
+                decode(message, request);
+                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
+            } else {
+                mavlink_command_int_t request;
+                decode(message, request);
+                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
+            }
+            if (!outbox_.addressedToUs(target)) return;
+            sendCommandAck(command, handleCommand(command, param1, param2), message.systemId, message.componentId);
             sendReply();
             break;
         }
         case MAVLINK_MSG_ID_FILE_TRANSFER_PROTOCOL:
-            handleFileTransfer(message);
+            if (DeviceExtras::kFileTransferNak) handleFileTransfer(message);
             break;
         case MAVLINK_MSG_ID_SETUP_SIGNING:
             handleSetupSigning(message);
             break;
         case MAVLINK_MSG_ID_TIMESYNC: {
+            if (!DeviceExtras::kTimesync) break;
             mavlink_timesync_t sync;
             decode(message, sync);
             if (sync.tc1 == 0) {  // a request: answer with our clock, echoing theirs

@@ -9,9 +9,18 @@
 #include "estimator_bank.hpp"  // the estimators of this build: firmware/app/estimators/<choice>/, on the include path
 
 namespace strapdown {
+namespace {
+// Whether the build has radio settings (firmware/app/radio/<choice>), LNK_RADIO among them, known to
+// the compiler: a build without (the AVR) leaves the check of LNK_RADIO's value out.
+#define STRAPDOWN_RADIO_PARAMETER_ONE(...) 1
+constexpr int kRadioParameterOnes[] = {STRAPDOWN_RADIO_PARAMETERS(STRAPDOWN_RADIO_PARAMETER_ONE) 0};
+#undef STRAPDOWN_RADIO_PARAMETER_ONE
+constexpr bool kHasRadioParameters = sizeof kRadioParameterOnes > sizeof(int);
+}  // namespace
 
 bool ParameterProtocol::handles(uint32_t messageId) {
-    switch (messageId) {
+    if (messageId > 0xFFFFu) return false;  // the parameter protocols' ids are below 2^16: 16-bit comparisons
+    switch (uint16_t(messageId)) {
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST:
         case MAVLINK_MSG_ID_PARAM_REQUEST_READ:
         case MAVLINK_MSG_ID_PARAM_SET:
@@ -25,7 +34,7 @@ bool ParameterProtocol::handles(uint32_t messageId) {
 }
 
 int ParameterProtocol::handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
-    switch (message.messageId) {
+    switch (uint16_t(message.messageId)) {  // one of handles()'s: below 2^16
         case MAVLINK_MSG_ID_PARAM_REQUEST_LIST: {
             mavlink_param_request_list_t request;
             decode(message, request);
@@ -93,7 +102,7 @@ int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSe
     const ParameterSet result = decodeWireValue(set.param_value, set.param_type, requested)
                                     ? setParameter(settings, size_t(index), requested, 0)
                                     : ParameterSet::WrongType;
-    if (result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
+    if (kHasRadioParameters && result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
         settings.radio = previousRadio;  // valid, but not a radio this chip has (DeviceConfig::radioLinks)
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
+
 namespace strapdown {
 
 StreamSchedule::StreamSchedule() {
@@ -39,14 +41,25 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
 // A switch of the table's lines, not a search of kStreams: the table (with its parameter names)
 // then needs no copy in the program's data, which on the AVR is RAM.
 int StreamSchedule::find(uint32_t messageId) {
+    // A stream the build does not publish (device_extras.hpp) is no stream: asked for, it is refused.
+    if (!DeviceExtras::kScaledImu && messageId == MAVLINK_MSG_ID_SCALED_IMU) return -1;
 #define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
     case message: return int(id);
-    switch (messageId) {
+    // Every stream's message id is below 2^16 (static_assert below): 16-bit comparisons.
+    if (messageId > 0xFFFFu) return -1;
+    switch (uint16_t(messageId)) {
         STRAPDOWN_STREAMS(STRAPDOWN_STREAM_CASE)
         default: return -1;
     }
 #undef STRAPDOWN_STREAM_CASE
 }
+
+constexpr bool streamIdsBelow65536() {
+    for (const StreamInfo& stream : kStreams)
+        if (stream.messageId > 0xFFFFu) return false;
+    return true;
+}
+static_assert(streamIdsBelow65536(), "StreamSchedule::find compares 16-bit message ids");
 
 bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     const int i = find(messageId);

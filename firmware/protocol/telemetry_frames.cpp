@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <new>
 
 namespace strapdown {
 
@@ -21,17 +22,18 @@ FrameSigner g_signer = nullptr;
 void setFrameSigner(FrameSigner signer) { g_signer = signer; }
 
 // Out of line: three frames take it, and inlined in each (link-time optimisation) it was three copies.
-// Long division by 1000 in 16-bit digits, each a 32-bit division (no 64-bit one: __udivdi3 is the
-// largest of libgcc's on the AVR). The leading zero digits are skipped (their quotient and remainder
-// are 0): below 2^32 µs (71 minutes of uptime) two divisions, not four (on the Mega a 32-bit
-// division is ~575 cycles; ATTITUDE_QUATERNION's and ATTITUDE's took 4,600 per sample).
+// In 32-bit arithmetic: a 64-bit division is the largest of libgcc's routines on the AVR, and 64-bit
+// shifts cost it 256 bytes here. With us = high·2^32 + low and high = 1000·a + b (b < 1000),
+// ⌊us/1000⌋ = a·2^32 + ⌊(b·2^32 + low)/1000⌋, whose first term vanishes modulo 2^32 and whose second
+// is below 2^32: the long division by 1000 of b and the two 16-bit digits of low, each step a 32-bit
+// division (the remainder < 1000: no overflow). Below 2^32 µs (71 minutes of uptime) one division.
 [[gnu::noinline]] uint32_t millisecondsOf(uint64_t us) {
-    uint32_t quotient = 0, remainder = 0;
-    int shift = 48;
-    while (shift > 0 && uint16_t(us >> shift) == 0) shift -= 16;
-    for (; shift >= 0; shift -= 16) {
-        const uint32_t part = remainder << 16 | uint16_t(us >> shift);  // remainder < 1000: no overflow
-        quotient = quotient << 16 | part / 1000u;                       // the digits above 32 bits fall off
+    const uint32_t high = uint32_t(us >> 32), low = uint32_t(us);
+    if (high == 0) return low / 1000u;
+    uint32_t remainder = high % 1000u, quotient = 0;
+    for (int shift = 16; shift >= 0; shift -= 16) {
+        const uint32_t part = remainder << 16 | uint16_t(low >> shift);
+        quotient = quotient << 16 | part / 1000u;
         remainder = part % 1000u;
     }
     return quotient;
@@ -78,6 +80,41 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     static_assert(sizeof(p) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload"); \
     return pack(buffer, capacity, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, &(p), sizeof(p))
 
+namespace {
+// The payload of a frame, zeroed. Where the payload struct has alignment 1 (the AVR, which aligns
+// nothing) it is built where the frame holds it (at kFrameHeaderLength), so that pack() finds it in
+// place: no copy of the struct on the stack beside the frame, and no copying it in (on the AVR a
+// stack frame over 63 bytes costs each access two more instructions). Elsewhere (mavgen's structs
+// are aligned, the frame's payload is not) a local, which pack() copies into the frame.
+template <typename Payload, bool InPlace = alignof(Payload) == 1>
+class FramePayload {
+public:
+    explicit FramePayload(uint8_t* buffer) : payload_(new (buffer + kFrameHeaderLength) Payload{}) {}
+    Payload* operator->() { return payload_; }
+    Payload& operator*() { return *payload_; }
+
+private:
+    Payload* payload_;
+};
+
+template <typename Payload>
+class FramePayload<Payload, false> {
+public:
+    explicit FramePayload(uint8_t*) {}
+    Payload* operator->() { return &payload_; }
+    Payload& operator*() { return payload_; }
+
+private:
+    Payload payload_{};
+};
+}  // namespace
+
+// Declares `p`, the FramePayload of mavgen's struct TYPE in `buffer`; returns 0 if `capacity`
+// cannot hold its frame (checked before anything is written).
+#define SD_PAYLOAD(TYPE, p)                              \
+    if (capacity < frameLength(sizeof(TYPE))) return 0; \
+    FramePayload<TYPE> p(buffer)
+
 [[gnu::noinline]] size_t TelemetryFrames::pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra,
                                                const void* payload, size_t length) const {
     return packFrame(buffer, capacity, systemId_, componentId_, channel_, messageId, crcExtra, payload, length);
@@ -86,54 +123,55 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
 size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const {
     // A vehicle's autopilot (INVALID is what non-vehicles, ground stations among them, declare):
     // MAVProxy, MAVSDK and QGroundControl take the board as their vehicle from this field.
-    mavlink_heartbeat_t p{};
-    p.type = MAV_TYPE_GENERIC;
-    p.autopilot = MAV_AUTOPILOT_GENERIC;
-    p.system_status = systemStatus;
-    p.mavlink_version = MAVLINK_VERSION;
-    SD_PACK(HEARTBEAT, p);
+    SD_PAYLOAD(mavlink_heartbeat_t, p);
+    p->type = MAV_TYPE_GENERIC;
+    p->autopilot = MAV_AUTOPILOT_GENERIC;
+    p->system_status = systemStatus;
+    p->mavlink_version = MAVLINK_VERSION;
+    SD_PACK(HEARTBEAT, *p);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_quaternion_t p{};  // repr_offset_q: none (zeros)
-    p.time_boot_ms = millisecondsOf(s.timeUsec);
-    p.q1 = q(0);
-    p.q2 = q(1);
-    p.q3 = q(2);
-    p.q4 = q(3);
-    p.rollspeed = w(0);
-    p.pitchspeed = w(1);
-    p.yawspeed = w(2);
-    SD_PACK(ATTITUDE_QUATERNION, p);
+    SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
+    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    // q1..q4 and the three rates follow one another in mavgen's layout: copied as two blocks.
+    static_assert(offsetof(mavlink_attitude_quaternion_t, q4) - offsetof(mavlink_attitude_quaternion_t, q1) == 3 * sizeof(float) &&
+                      offsetof(mavlink_attitude_quaternion_t, yawspeed) - offsetof(mavlink_attitude_quaternion_t, rollspeed) ==
+                          2 * sizeof(float),
+                  "ATTITUDE_QUATERNION's quaternion and rates are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, q1), q.data(), 4 * sizeof(float));
+    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, rollspeed), w.data(), 3 * sizeof(float));
+    SD_PACK(ATTITUDE_QUATERNION, *p);
 }
 
 size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
-    mavlink_attitude_t p{};
-    p.time_boot_ms = millisecondsOf(s.timeUsec);
-    p.roll = euler(0);
-    p.pitch = euler(1);
-    p.yaw = euler(2);
-    p.rollspeed = w(0);
-    p.pitchspeed = w(1);
-    p.yawspeed = w(2);
-    SD_PACK(ATTITUDE, p);
+    SD_PAYLOAD(mavlink_attitude_t, p);
+    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    // roll, pitch, yaw and the three rates follow one another in mavgen's layout: copied as two blocks.
+    static_assert(offsetof(mavlink_attitude_t, yaw) - offsetof(mavlink_attitude_t, roll) == 2 * sizeof(float) &&
+                      offsetof(mavlink_attitude_t, yawspeed) - offsetof(mavlink_attitude_t, rollspeed) == 2 * sizeof(float),
+                  "ATTITUDE's angles and rates are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_attitude_t, roll), euler.data(), 3 * sizeof(float));
+    std::memcpy(payload + offsetof(mavlink_attitude_t, rollspeed), w.data(), 3 * sizeof(float));
+    SD_PACK(ATTITUDE, *p);
 }
 
 size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
-    mavlink_strapdown_estimator_status_t p{};
-    p.time_usec = s.timeUsec;
-    p.gyro_bias[0] = b(0);
-    p.gyro_bias[1] = b(1);
-    p.gyro_bias[2] = b(2);
-    p.execution_time = s.executionTimeUs;
-    p.flags = s.flags;
-    p.estimator = s.estimator;
-    SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, p);
+    SD_PAYLOAD(mavlink_strapdown_estimator_status_t, p);
+    p->time_usec = s.timeUsec;
+    std::memcpy(reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_strapdown_estimator_status_t, gyro_bias), b.data(),
+                sizeof p->gyro_bias);
+    p->execution_time = s.executionTimeUs;
+    p->flags = s.flags;
+    p->estimator = s.estimator;
+    SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, *p);
 }
 
 namespace {
@@ -150,42 +188,43 @@ int16_t centidegrees(bool hasTemperature, float celsius) {
 size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc, const Vector3T<float>& gyr,
                                    const Vector3T<float>& mag, bool hasMag, uint8_t* buffer, size_t capacity,
                                    bool hasTemperature, float temperature) const {
-    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
-    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01).
-    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
-    float fields[9];
-    for (int sensor = 0; sensor < 3; ++sensor)
-        for (int axis = 0; axis < 3; ++axis) {
-            const float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
-            fields[3 * sensor + axis] = sensor == 2 ? v * 0.01f : v;
-        }
-    mavlink_highres_imu_t p{};
+    SD_PAYLOAD(mavlink_highres_imu_t, p);
     static_assert(offsetof(mavlink_highres_imu_t, zmag) - offsetof(mavlink_highres_imu_t, xacc) == 8 * sizeof(float),
                   "HIGHRES_IMU's nine fields follow one another");
-    p.time_usec = timeUsec;
-    std::memcpy(&p.xacc, fields, sizeof fields);
-    p.temperature = hasTemperature ? temperature : 0.0f;
+    p->time_usec = timeUsec;
+    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
+    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01),
+    // written where the frame holds them.
+    uint8_t* field = reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_highres_imu_t, xacc);
+    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
+    for (int sensor = 0; sensor < 3; ++sensor)
+        for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
+            float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
+            if (sensor == 2) v *= 0.01f;
+            std::memcpy(field, &v, sizeof v);
+        }
+    p->temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.
-    p.fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
-    SD_PACK(HIGHRES_IMU, p);
+    p->fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
+    SD_PACK(HIGHRES_IMU, *p);
 }
 
 size_t TelemetryFrames::rawImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
                                uint8_t* buffer, size_t capacity, bool hasTemperature, float temperature) const {
-    mavlink_raw_imu_t p{};
-    p.time_usec = timeUsec;
-    p.xacc = acc[0];
-    p.yacc = acc[1];
-    p.zacc = acc[2];
-    p.xgyro = gyr[0];
-    p.ygyro = gyr[1];
-    p.zgyro = gyr[2];
-    p.xmag = mag[0];
-    p.ymag = mag[1];
-    p.zmag = mag[2];
-    p.temperature = centidegrees(hasTemperature, temperature);
-    SD_PACK(RAW_IMU, p);
+    SD_PAYLOAD(mavlink_raw_imu_t, p);
+    p->time_usec = timeUsec;
+    // x, y, z of each sensor follow one another in mavgen's layout: copied as three blocks.
+    static_assert(offsetof(mavlink_raw_imu_t, zacc) - offsetof(mavlink_raw_imu_t, xacc) == 2 * sizeof(int16_t) &&
+                      offsetof(mavlink_raw_imu_t, zgyro) - offsetof(mavlink_raw_imu_t, xgyro) == 2 * sizeof(int16_t) &&
+                      offsetof(mavlink_raw_imu_t, zmag) - offsetof(mavlink_raw_imu_t, xmag) == 2 * sizeof(int16_t),
+                  "RAW_IMU's axes are contiguous");
+    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xacc), acc, 3 * sizeof(int16_t));
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xgyro), gyr, 3 * sizeof(int16_t));
+    std::memcpy(payload + offsetof(mavlink_raw_imu_t, xmag), mag, 3 * sizeof(int16_t));
+    p->temperature = centidegrees(hasTemperature, temperature);
+    SD_PACK(RAW_IMU, *p);
 }
 
 size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const int16_t gyr[3], const int16_t mag[3],
@@ -205,13 +244,13 @@ size_t TelemetryFrames::scaledImu(uint64_t timeUsec, const int16_t acc[3], const
         for (int axis = 0; axis < 3; ++axis)
             scaled[3 * sensor + axis] = clamp16(float(counts[sensor][axis]) * sensitivity[sensor] * unit);
     }
-    mavlink_scaled_imu_t p{};
+    SD_PAYLOAD(mavlink_scaled_imu_t, p);
     static_assert(offsetof(mavlink_scaled_imu_t, zmag) - offsetof(mavlink_scaled_imu_t, xacc) == 8 * sizeof(int16_t),
                   "SCALED_IMU's nine fields follow one another");
-    p.time_boot_ms = millisecondsOf(timeUsec);
-    std::memcpy(&p.xacc, scaled, sizeof scaled);
-    p.temperature = centidegrees(hasTemperature, temperature);
-    SD_PACK(SCALED_IMU, p);
+    p->time_boot_ms = millisecondsOf(timeUsec);
+    std::memcpy(&p->xacc, scaled, sizeof scaled);
+    p->temperature = centidegrees(hasTemperature, temperature);
+    SD_PACK(SCALED_IMU, *p);
 }
 
 size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool hasMag, uint32_t dropRatePerMille,
@@ -220,44 +259,44 @@ size_t TelemetryFrames::sysStatus(uint16_t loadPerMille, bool imuHealthy, bool h
     uint32_t present = MAV_SYS_STATUS_SENSOR_3D_GYRO | MAV_SYS_STATUS_SENSOR_3D_ACCEL | MAV_SYS_STATUS_AHRS;
     if (hasMag) present |= MAV_SYS_STATUS_SENSOR_3D_MAG;
     const auto saturated = [](uint32_t v) { return static_cast<uint16_t>(v > 65535 ? 65535 : v); };
-    mavlink_sys_status_t p{};
-    p.onboard_control_sensors_present = present;
-    p.onboard_control_sensors_enabled = present;
-    p.onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
-    p.load = loadPerMille;
-    p.current_battery = -1;
-    p.battery_remaining = -1;
-    p.drop_rate_comm = static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10);
-    p.errors_comm = saturated(rejectedFrames);
-    p.errors_count1 = saturated(linkBytesRefused);
-    p.errors_count2 = saturated(linkPacketsLost);
-    SD_PACK(SYS_STATUS, p);
+    SD_PAYLOAD(mavlink_sys_status_t, p);
+    p->onboard_control_sensors_present = present;
+    p->onboard_control_sensors_enabled = present;
+    p->onboard_control_sensors_health = imuHealthy ? present : (present & MAV_SYS_STATUS_AHRS);
+    p->load = loadPerMille;
+    p->current_battery = -1;
+    p->battery_remaining = -1;
+    p->drop_rate_comm = static_cast<uint16_t>(dropRatePerMille > 10000 ? 10000 : dropRatePerMille * 10);
+    p->errors_comm = saturated(rejectedFrames);
+    p->errors_count1 = saturated(linkBytesRefused);
+    p->errors_count2 = saturated(linkPacketsLost);
+    SD_PACK(SYS_STATUS, *p);
 }
 
 size_t TelemetryFrames::commandAck(uint16_t command, uint8_t result, uint8_t targetSystem, uint8_t targetComponent,
                                    uint8_t* buffer, size_t capacity) const {
-    mavlink_command_ack_t p{};
-    p.command = command;
-    p.result = result;
-    p.target_system = targetSystem;
-    p.target_component = targetComponent;
-    SD_PACK(COMMAND_ACK, p);
+    SD_PAYLOAD(mavlink_command_ack_t, p);
+    p->command = command;
+    p->result = result;
+    p->target_system = targetSystem;
+    p->target_component = targetComponent;
+    SD_PACK(COMMAND_ACK, *p);
 }
 
 size_t TelemetryFrames::protocolVersion(uint8_t* buffer, size_t capacity) const {
     // MAVLink 2 only (200); no hash of the definitions is claimed (zeros: "not known").
-    mavlink_protocol_version_t p{};
-    p.version = 200;
-    p.min_version = 200;
-    p.max_version = 200;
-    SD_PACK(PROTOCOL_VERSION, p);
+    SD_PAYLOAD(mavlink_protocol_version_t, p);
+    p->version = 200;
+    p->min_version = 200;
+    p->max_version = 200;
+    SD_PACK(PROTOCOL_VERSION, *p);
 }
 
 size_t TelemetryFrames::messageInterval(uint16_t messageId, int32_t intervalUs, uint8_t* buffer, size_t capacity) const {
-    mavlink_message_interval_t p{};
-    p.message_id = messageId;
-    p.interval_us = intervalUs;
-    SD_PACK(MESSAGE_INTERVAL, p);
+    SD_PAYLOAD(mavlink_message_interval_t, p);
+    p->message_id = messageId;
+    p->interval_us = intervalUs;
+    SD_PACK(MESSAGE_INTERVAL, *p);
 }
 
 size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComponent, const uint8_t request[12],
@@ -284,10 +323,10 @@ size_t TelemetryFrames::fileTransferNak(uint8_t targetSystem, uint8_t targetComp
 }
 
 size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size_t capacity) const {
-    mavlink_timesync_t p{};
-    p.tc1 = tc1;
-    p.ts1 = ts1;
-    SD_PACK(TIMESYNC, p);
+    SD_PAYLOAD(mavlink_timesync_t, p);
+    p->tc1 = tc1;
+    p->ts1 = ts1;
+    SD_PACK(TIMESYNC, *p);
 }
 
 #undef SD_PACK
