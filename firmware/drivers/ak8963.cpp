@@ -8,27 +8,37 @@ constexpr uint8_t kPowerDown = 0x00, kFuseRom = 0x0F, kContinuous2Bits16 = 0x16,
 constexpr uint8_t kDataReady = 0x01, kOverflow = 0x08;
 constexpr uint8_t kMpuIntPinCfg = 0x37, kMpuUserCtrl = 0x6A, kBypassEnable = 0x02;
 
-int16_t clamp16(float v) {
-    const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;
-    return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
+// The adjusted value H·((ASA − 128)/256 + 1) = H·(ASA + 128)/256, rounded half away from zero and
+// clamped to 16 bits, from the exact product `scaled` = H·(ASA + 128) (|H| ≤ 2¹⁵, ASA + 128 ≤ 383:
+// below 2²⁴). In float, H times the factor is that product over 256, exact, and so is ±0.5 on it:
+// the float form (the datasheet's formula, tests/drivers/test_ak8963.cpp) gives the same integer,
+// without the AVR's float multiplications and rounding code.
+int16_t adjusted(int32_t scaled) {
+    const int32_t magnitude = ((scaled < 0 ? -scaled : scaled) + 128) >> 8;
+    const int32_t rounded = scaled < 0 ? -magnitude : magnitude;
+    return int16_t(rounded > 32767 ? 32767 : (rounded < -32768 ? -32768 : rounded));
 }
 }  // namespace
+
+// A register write, then `delayAfterMs` if it went through: out of line, so that each step of
+// begin() is one call with constants, not the bus's virtual call (AVR: 170 bytes less).
+bool Ak8963::write(uint8_t device, uint8_t reg, uint8_t value, uint8_t delayAfterMs) {
+    if (bus_.write(device, reg, value) != BusStatus::Ok) return false;
+    if (delayAfterMs) bus_.delayMs(delayAfterMs);
+    return true;
+}
 
 bool Ak8963::begin() {
     present_ = false;
     // The MPU-9250 passes its auxiliary I²C bus through when its own master is off.
-    if (bus_.write(mpuAddress_, kMpuUserCtrl, 0x00) != BusStatus::Ok ||
-        bus_.write(mpuAddress_, kMpuIntPinCfg, kBypassEnable) != BusStatus::Ok)
-        return false;
+    if (!write(mpuAddress_, kMpuUserCtrl, 0x00, 0) || !write(mpuAddress_, kMpuIntPinCfg, kBypassEnable, 0)) return false;
     if (bus_.read(kAddress, kWia, &whoAmI_, 1) != BusStatus::Ok || whoAmI_ != kExpectedWia) return false;
     uint8_t asa[3];
-    const bool ok = bus_.write(kAddress, kCntl2, kSoftReset) == BusStatus::Ok &&
-                    (bus_.delayMs(10), bus_.write(kAddress, kCntl1, kFuseRom) == BusStatus::Ok) &&
-                    (bus_.delayMs(10), bus_.read(kAddress, kAsax, asa, 3) == BusStatus::Ok) &&
-                    bus_.write(kAddress, kCntl1, kPowerDown) == BusStatus::Ok &&
-                    (bus_.delayMs(10), bus_.write(kAddress, kCntl1, kContinuous2Bits16) == BusStatus::Ok);
+    const bool ok = write(kAddress, kCntl2, kSoftReset, 10) && write(kAddress, kCntl1, kFuseRom, 10) &&
+                    bus_.read(kAddress, kAsax, asa, 3) == BusStatus::Ok && write(kAddress, kCntl1, kPowerDown, 10) &&
+                    write(kAddress, kCntl1, kContinuous2Bits16, 0);
     if (!ok) return false;
-    for (int i = 0; i < 3; ++i) adjustment_[i] = (float(asa[i]) - 128.0f) / 256.0f + 1.0f;
+    for (int i = 0; i < 3; ++i) asa_[i] = asa[i];
     present_ = true;
     return true;
 }
@@ -43,11 +53,11 @@ bool Ak8963::read(int16_t board[3]) {
         ++overflows_;
         return false;
     }
-    float m[3];
-    for (int i = 0; i < 3; ++i) m[i] = float(int16_t(uint16_t(data[2 * i + 1]) << 8 | data[2 * i])) * adjustment_[i];
-    board[0] = clamp16(m[1]);
-    board[1] = clamp16(m[0]);
-    board[2] = clamp16(-m[2]);
+    int32_t m[3];
+    for (int i = 0; i < 3; ++i) m[i] = int32_t(int16_t(uint16_t(data[2 * i + 1]) << 8 | data[2 * i])) * int32_t(asa_[i] + 128);
+    board[0] = adjusted(m[1]);
+    board[1] = adjusted(m[0]);
+    board[2] = adjusted(-m[2]);
     return true;
 }
 

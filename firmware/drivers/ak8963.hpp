@@ -23,18 +23,24 @@ public:
     bool begin();
     bool present() const { return present_; }
     uint8_t whoAmI() const { return whoAmI_; }
-    const float* adjustment() const { return adjustment_; }  // ASA factors x, y, z (magnetometer axes)
+    // The ASA factor of `axis` (0 x, 1 y, 2 z, magnetometer axes): (ASA − 128)/256 + 1.
+    float adjustment(int axis) const { return float(asa_[axis] + 128) / 256.0f; }
 
     // A new, valid sample in board axes (raw counts after the ASA correction); false otherwise.
     bool read(int16_t board[3]);
     uint32_t overflows() const { return overflows_; }
 
 private:
+    bool write(uint8_t device, uint8_t reg, uint8_t value, uint8_t delayAfterMs);
+
     RegisterBus& bus_;
     uint8_t mpuAddress_;
     bool present_ = false;
     uint8_t whoAmI_ = 0;
-    float adjustment_[3] = {1.0f, 1.0f, 1.0f};
+    // The fuse ROM's ASA bytes as read, 128 (a factor of 1) until then: 3 bytes instead of three
+    // floats, whose initial image avr-gcc kept in the AVR's RAM (.data). read() applies them in
+    // integers, exactly as the float form (ak8963.cpp).
+    uint8_t asa_[3] = {128, 128, 128};
     uint32_t overflows_ = 0;
 };
 

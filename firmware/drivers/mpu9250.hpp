@@ -20,7 +20,7 @@ public:
     InvensenseModel begin() {
         const InvensenseModel model = inertial_.begin();
         magnetometerPresent_ = inertial_.healthy() && magnetometer_.begin();
-        inertialResets_ = inertial_.resets();
+        inertialResets_ = uint8_t(inertial_.resets());
         return model;
     }
     bool magnetometerPresent() const { return magnetometerPresent_; }
@@ -29,10 +29,10 @@ public:
 
     bool read(RawImuSample& sample) override {
         if (!inertial_.read(sample)) return false;
-        if (inertial_.resets() != inertialResets_) {
+        if (uint8_t(inertial_.resets()) != inertialResets_) {
             // The re-initialisation reset the MPU, bypass included: the AK8963 is out of reach
             // until it is set up again, and the field held from before is no longer current.
-            inertialResets_ = inertial_.resets();
+            inertialResets_ = uint8_t(inertial_.resets());
             magnetometerPresent_ = magnetometer_.begin();
             haveField_ = false;
         }
@@ -67,7 +67,9 @@ private:
     // (every 71.6 minutes), and no 64-bit arithmetic on an AVR.
     uint32_t lastFieldUs_ = 0;
     uint16_t samplesWithoutField_ = 0;
-    uint32_t inertialResets_ = 0;  // re-initialisations of the MPU already followed by the AK8963's
+    // The low byte of the MPU's re-initialisations already followed by the AK8963's: enough to see
+    // a new one, since inertial_.read() makes at most one per call and each call is followed here.
+    uint8_t inertialResets_ = 0;
 };
 
 }  // namespace strapdown

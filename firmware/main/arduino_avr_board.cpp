@@ -9,6 +9,7 @@
 #include <new>
 
 #include "app/device_application.hpp"
+#include "drivers/invensense_scales.hpp"
 #include "drivers/mpu9250.hpp"
 #include "platform/avr/avr_clock.hpp"
 #include "platform/avr/avr_eeprom_storage.hpp"
@@ -99,8 +100,11 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.defaults.estimator = EstimatorBank::resolve(uint8_t(EstimatorKind::AquaKalmanFilter));
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);
     config.defaults.serialBaud = baud;
-    config.defaults.accelerometerSensitivity = imu->inertial().accelerometerSensitivity();
-    config.defaults.gyroscopeSensitivity = imu->inertial().gyroscopeSensitivity();
+    // The ranges the driver was given (what Mpu6050::accelerometerSensitivity() reads back): known
+    // here, so the compiler works the sensitivities out, with no division at boot and no table of
+    // the gyroscope's in RAM (avr-gcc keeps constant tables in .data).
+    config.defaults.accelerometerSensitivity = invensenseAccelerometerSensitivity(imuSettings.accelRange);
+    config.defaults.gyroscopeSensitivity = invensenseGyroscopeSensitivity(imuSettings.gyroRange);
     config.defaults.magnetometerSensitivity = 0.15f;  // the AK8963's 0.15 µT/LSB (none on an MPU-6050)
     return new (g_appStorage) DeviceApplication(*imu, g_link, g_clock, config, &g_storage);
 }

@@ -64,8 +64,8 @@ TEST_CASE("AK8963: found through the bypass, ASA read, 16-bit continuous mode 2"
     REQUIRE(mag.begin());
     CHECK(bus.mpu[0x37] == 0x02);  // bypass on
     CHECK(bus.mode == 0x16);       // continuous 2, 16-bit
-    CHECK(mag.adjustment()[0] == doctest::Approx(1.1875f));
-    CHECK(mag.adjustment()[2] == doctest::Approx(0.75f));
+    CHECK(mag.adjustment(0) == doctest::Approx(1.1875f));
+    CHECK(mag.adjustment(2) == doctest::Approx(0.75f));
 }
 
 TEST_CASE("AK8963: sensitivity adjustment, axes remapped into the board frame, overflow discarded") {
@@ -98,4 +98,36 @@ TEST_CASE("a MPU-9250 without its magnetometer (or a clone with another id) is r
     CHECK(other.whoAmI() == 0x13);
     int16_t board[3];
     CHECK_FALSE(other.read(board));
+}
+
+// The driver applies the ASA in integers (ak8963.cpp); the datasheet's formula in float, as the
+// driver had it: H·((ASA − 128)/256 + 1), rounded half away from zero, clamped to 16 bits.
+static int16_t adjustedAsInTheDatasheet(int16_t h, uint8_t asa) {
+    const float v = float(h) * ((float(asa) - 128.0f) / 256.0f + 1.0f);
+    const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;
+    return int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
+}
+
+TEST_CASE("AK8963: the integer sensitivity adjustment equals the float formula for every reading") {
+    const uint8_t factoryValues[] = {0, 1, 64, 127, 128, 129, 176, 200, 254, 255};
+    for (const uint8_t asa : factoryValues) {
+        FakeAk8963Bus bus;
+        bus.ak[0x10] = bus.ak[0x11] = bus.ak[0x12] = asa;
+        Ak8963 mag(bus);
+        REQUIRE(mag.begin());
+        CHECK(mag.adjustment(1) == (float(asa) - 128.0f) / 256.0f + 1.0f);
+        int mismatches = 0;
+        for (int32_t h = -32768; h <= 32767; ++h) {
+            bus.sample(int16_t(h), int16_t(h), int16_t(h));
+            int16_t board[3];
+            REQUIRE(mag.read(board));
+            const int16_t expected = adjustedAsInTheDatasheet(int16_t(h), asa);
+            // z_board = −z_mag: the float form rounded −(H·factor).
+            const float v = -(float(h) * ((float(asa) - 128.0f) / 256.0f + 1.0f));
+            const float r = v >= 0.0f ? v + 0.5f : v - 0.5f;
+            const int16_t expectedZ = int16_t(r > 32767.0f ? 32767.0f : (r < -32768.0f ? -32768.0f : r));
+            mismatches += (board[0] != expected) + (board[1] != expected) + (board[2] != expectedZ);
+        }
+        CHECK(mismatches == 0);
+    }
 }
