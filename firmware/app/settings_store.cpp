@@ -66,15 +66,14 @@ bool saveSettings(Storage* storage, const DeviceSettings& settings) {
            storage->write(0, reinterpret_cast<const uint8_t*>(&header), sizeof header);
 }
 
+// Tests, not a switch: avr-gcc made the switch a table of the texts' addresses, which it keeps in
+// RAM (.data, 8 bytes of the ATmega328P's 2 KB).
 const ReadOnlyText* describe(SettingsLoad result) {
-    switch (result) {
-        case SettingsLoad::Loaded: return SD_TEXT("settings loaded");
-        case SettingsLoad::Empty: return SD_TEXT("no stored settings: defaults");
-        case SettingsLoad::Corrupt: return SD_TEXT("stored settings corrupt (CRC): defaults");
-        case SettingsLoad::OtherVersion: return SD_TEXT("stored settings of another version: defaults");
-        case SettingsLoad::NoStorage:
-        default: return SD_TEXT("no storage: defaults");
-    }
+    if (result == SettingsLoad::Loaded) return SD_TEXT("settings loaded");
+    if (result == SettingsLoad::Empty) return SD_TEXT("no stored settings: defaults");
+    if (result == SettingsLoad::Corrupt) return SD_TEXT("stored settings corrupt (CRC): defaults");
+    if (result == SettingsLoad::OtherVersion) return SD_TEXT("stored settings of another version: defaults");
+    return SD_TEXT("no storage: defaults");  // SettingsLoad::NoStorage
 }
 
 }  // namespace strapdown
