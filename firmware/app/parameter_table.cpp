@@ -57,26 +57,53 @@ constexpr ParameterInfo kDefinitions[] = {
 
 constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
 
-// The table the program keeps (read_only_data.hpp: in flash on the AVR): per parameter its name
-// without the terminating NUL (MAVLink's param_id is 16 characters, NUL-padded, not terminated),
-// its offset, and its type with the index of its range in a table of the distinct ranges (most
-// parameters share one): 19 bytes instead of ParameterInfo's 28 (72 parameters on the Uno: 1,368 +
-// 120 bytes instead of 2,016). Built from kDefinitions by the compiler.
-constexpr size_t kNameLength = kParameterNameCapacity - 1;
-struct StoredParameter {
-    char name[kNameLength];
-    uint8_t typeAndRange;  // ParameterType in bits 0-1, the range's index above
-    uint16_t offset;
-};
-struct ParameterRange {
-    float minimum;
-    float maximum;
-};
+// The table the program keeps (read_only_data.hpp: in flash on the AVR), built from kDefinitions by
+// the compiler: the parameters one after the other, each
+//   a header byte: ParameterType in bits 0-1, bit 2 "a range index follows" (else the previous
+//     parameter's range), bit 3 "an offset follows" (else it is held right after the previous
+//     one: previous offset + its size), bits 4-7 how many leading characters its name shares with
+//     the previous parameter's (front coding: CAL_ACC_MIS01 after CAL_ACC_MIS00 is "1");
+//   the range index (one byte) and the offset (two, little-endian) when the header says so;
+//   the rest of the name and a NUL;
+// and the distinct ranges (most parameters share one). The Uno's 72 parameters take 468 bytes and
+// 22 ranges 176: 644 bytes of flash instead of 1,544 (19 bytes a parameter, its name in a fixed 16).
+// Parameters are found by walking the table from its start (parameterInfo, findParameter: on the
+// AVR at most ~10,000 cycles, for a host's request, never on the estimator's path).
+constexpr uint8_t kTypeBits = 0x03, kRangeFollows = 0x04, kOffsetFollows = 0x08;
+constexpr unsigned kPrefixShift = 4;
+constexpr size_t kMaximumPrefix = 15;
 
+constexpr size_t heldSize(ParameterType type) {
+    return type == ParameterType::Real32 || type == ParameterType::Uint32 ? 4 : type == ParameterType::Uint16 ? 2 : 1;
+}
+constexpr size_t nameLength(const char* name) {
+    size_t n = 0;
+    while (n < kParameterNameCapacity - 1 && name[n] != '\0') ++n;
+    return n;
+}
 constexpr bool sameRange(const ParameterInfo& a, const ParameterInfo& b) {
     return a.minimum == b.minimum && a.maximum == b.maximum;
 }
-
+constexpr size_t sharedPrefix(size_t i) {
+    if (i == 0) return 0;
+    const char* a = kDefinitions[i - 1].name;
+    const char* b = kDefinitions[i].name;
+    size_t n = 0;
+    while (n < kMaximumPrefix && n < nameLength(b) && a[n] == b[n]) ++n;
+    return n;
+}
+constexpr bool rangeFollows(size_t i) { return i == 0 || !sameRange(kDefinitions[i - 1], kDefinitions[i]); }
+constexpr bool offsetFollows(size_t i) {
+    return i == 0 || kDefinitions[i].offset != kDefinitions[i - 1].offset + heldSize(kDefinitions[i - 1].type);
+}
+constexpr size_t entrySize(size_t i) {
+    return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(kDefinitions[i].name) - sharedPrefix(i) + 1;
+}
+constexpr size_t tableSize() {
+    size_t n = 0;
+    for (size_t i = 0; i < kCount; ++i) n += entrySize(i);
+    return n;
+}
 constexpr size_t countRanges() {
     size_t n = 0;
     for (size_t i = 0; i < kCount; ++i) {
@@ -87,16 +114,20 @@ constexpr size_t countRanges() {
     return n;
 }
 constexpr size_t kRangeCount = countRanges();
-static_assert(kRangeCount <= 63, "a range index takes 6 bits of typeAndRange");
+static_assert(kRangeCount <= 256, "a range index is one byte");
 
+struct ParameterRange {
+    float minimum;
+    float maximum;
+};
 struct ParameterTable {
-    StoredParameter parameters[kCount];
+    uint8_t entries[tableSize()];
     ParameterRange ranges[kRangeCount];
 };
 
 constexpr ParameterTable buildTable() {
     ParameterTable table{};
-    size_t ranges = 0;
+    size_t ranges = 0, at = 0;
     for (size_t i = 0; i < kCount; ++i) {
         const ParameterInfo& definition = kDefinitions[i];
         size_t range = 0;
@@ -104,49 +135,114 @@ constexpr ParameterTable buildTable() {
                                    table.ranges[range].maximum == definition.maximum))
             ++range;
         if (range == ranges) table.ranges[ranges++] = ParameterRange{definition.minimum, definition.maximum};
-        StoredParameter& stored = table.parameters[i];
-        for (size_t k = 0; k < kNameLength; ++k) stored.name[k] = definition.name[k];
-        stored.typeAndRange = uint8_t(uint8_t(definition.type) | range << 2);
-        stored.offset = definition.offset;
+        const size_t prefix = sharedPrefix(i);
+        table.entries[at++] = uint8_t(uint8_t(definition.type) | (rangeFollows(i) ? kRangeFollows : 0) |
+                                      (offsetFollows(i) ? kOffsetFollows : 0) | prefix << kPrefixShift);
+        if (rangeFollows(i)) table.entries[at++] = uint8_t(range);
+        if (offsetFollows(i)) {
+            table.entries[at++] = uint8_t(definition.offset & 0xFF);
+            table.entries[at++] = uint8_t(definition.offset >> 8);
+        }
+        for (size_t k = prefix; k < nameLength(definition.name); ++k) table.entries[at++] = uint8_t(definition.name[k]);
+        table.entries[at++] = 0;
     }
     return table;
 }
 
 constexpr ParameterTable kTable SD_READ_ONLY = buildTable();
 
-uint16_t storedOffset(size_t index) {
-    uint16_t offset;
-    readOnlyCopy(&offset, &kTable.parameters[index].offset, sizeof offset);
-    return offset;
+// Walks the table: each next() decodes the following parameter into `info`. `Read` gives the
+// table's bytes: from where the program keeps it (flash on the AVR), or, for the compiler's check
+// below, from the table being built.
+template <typename Read> class TableWalkT {
+public:
+    constexpr explicit TableWalkT(Read read) : read_(read) {}
+    constexpr void next() {
+        const uint8_t header = read_(at_++);
+        const ParameterType previousType = info.type;
+        info.type = ParameterType(header & kTypeBits);
+        if (header & kRangeFollows) range = read_(at_++);
+        if (header & kOffsetFollows) {
+            info.offset = uint16_t(read_(at_) | uint16_t(read_(at_ + 1)) << 8);
+            at_ += 2;
+        } else {
+            info.offset = uint16_t(info.offset + heldSize(previousType));
+        }
+        size_t k = header >> kPrefixShift;
+        for (uint8_t c = read_(at_++); c != 0; c = read_(at_++)) info.name[k++] = char(c);
+        info.name[k] = '\0';
+    }
+    ParameterInfo info{};
+    uint8_t range = 0;  // the index of the decoded parameter's range
+
+private:
+    Read read_;
+    size_t at_ = 0;
+};
+
+struct StoredTable {
+    // Out of line: one copy of the read for the five in next().
+    [[gnu::noinline]] uint8_t operator()(size_t at) const { return readOnlyByte(&kTable.entries[at]); }
+};
+using TableWalk = TableWalkT<StoredTable>;
+
+// The compiler's proof that the table holds the definitions: decoded, every parameter has its
+// name, type, offset and range.
+struct BuiltTable {
+    const ParameterTable* table;
+    constexpr uint8_t operator()(size_t at) const { return table->entries[at]; }
+};
+constexpr bool decodesToDefinitions() {
+    constexpr ParameterTable built = buildTable();
+    TableWalkT<BuiltTable> walk{BuiltTable{&built}};
+    for (size_t i = 0; i < kCount; ++i) {
+        walk.next();
+        const ParameterInfo& definition = kDefinitions[i];
+        if (walk.info.type != definition.type || walk.info.offset != definition.offset) return false;
+        if (built.ranges[walk.range].minimum != definition.minimum || built.ranges[walk.range].maximum != definition.maximum)
+            return false;
+        for (size_t k = 0; k < kParameterNameCapacity; ++k) {
+            if (walk.info.name[k] != definition.name[k]) return false;
+            if (definition.name[k] == '\0') break;
+        }
+    }
+    return true;
+}
+static_assert(decodesToDefinitions(), "the parameter table decodes to kDefinitions");
+
+ParameterRange storedRange(uint8_t index) {
+    ParameterRange range;
+    readOnlyCopy(&range, &kTable.ranges[index], sizeof range);
+    return range;
 }
 
 }  // namespace
 
 size_t parameterCount() { return kCount; }
 ParameterInfo parameterInfo(size_t index) {
-    StoredParameter stored;
-    readOnlyCopy(&stored, &kTable.parameters[index < kCount ? index : 0], sizeof stored);
-    ParameterRange range;
-    readOnlyCopy(&range, &kTable.ranges[stored.typeAndRange >> 2], sizeof range);
-    ParameterInfo info;
-    std::memcpy(info.name, stored.name, kNameLength);
-    info.name[kNameLength] = '\0';
-    info.type = ParameterType(stored.typeAndRange & 3u);
-    info.offset = stored.offset;
-    info.minimum = range.minimum;
-    info.maximum = range.maximum;
-    return info;
+    TableWalk walk{StoredTable{}};
+    for (size_t i = 0; i <= (index < kCount ? index : 0); ++i) walk.next();
+    const ParameterRange range = storedRange(walk.range);
+    walk.info.minimum = range.minimum;
+    walk.info.maximum = range.maximum;
+    return walk.info;
 }
 
 int findParameter(const char* name) {
-    for (size_t i = 0; i < kCount; ++i)
-        if (readOnlyCompare(name, kTable.parameters[i].name, kNameLength) == 0) return int(i);
+    TableWalk walk{StoredTable{}};
+    for (size_t i = 0; i < kCount; ++i) {
+        walk.next();
+        if (std::strncmp(name, walk.info.name, kParameterNameCapacity - 1) == 0) return int(i);
+    }
     return -1;
 }
 
 int findParameterAt(size_t offset) {
-    for (size_t i = 0; i < kCount; ++i)
-        if (storedOffset(i) == offset) return int(i);
+    TableWalk walk{StoredTable{}};
+    for (size_t i = 0; i < kCount; ++i) {
+        walk.next();
+        if (walk.info.offset == offset) return int(i);
+    }
     return -1;
 }
 

@@ -16,6 +16,7 @@ namespace strapdown {
 struct ReadOnlyText;
 
 inline void readOnlyCopy(void* to, const void* from, size_t size) { memcpy_P(to, from, size); }
+inline uint8_t readOnlyByte(const uint8_t* from) { return pgm_read_byte(from); }
 inline size_t readOnlyLength(const ReadOnlyText* text) { return strlen_P(reinterpret_cast<const char*>(text)); }
 inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
     strncpy_P(to, reinterpret_cast<const char*>(text), size);

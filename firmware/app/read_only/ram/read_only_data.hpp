@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 
 // On the definition of a constant table: where it is kept (nothing to say here).
@@ -23,6 +24,8 @@ struct ReadOnlyText;
 inline const char* plainText(const ReadOnlyText* text) { return reinterpret_cast<const char*>(text); }
 
 inline void readOnlyCopy(void* to, const void* from, size_t size) { std::memcpy(to, from, size); }
+// One byte of a read-only table.
+inline uint8_t readOnlyByte(const uint8_t* from) { return *from; }
 inline size_t readOnlyLength(const ReadOnlyText* text) { return std::strlen(reinterpret_cast<const char*>(text)); }
 // strncpy of the read-only text into `to`: up to `size` characters, the rest zeros.
 inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
