@@ -65,13 +65,20 @@ constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
 //     the previous parameter's (front coding: CAL_ACC_MIS01 after CAL_ACC_MIS00 is "1");
 //   the range index (one byte) and the offset (two, little-endian) when the header says so;
 //   the rest of the name and a NUL;
-// and the distinct ranges (most parameters share one). The Uno's 72 parameters take 468 bytes and
-// 22 ranges 176: 644 bytes of flash instead of 1,544 (19 bytes a parameter, its name in a fixed 16).
-// Parameters are found by walking the table from its start (parameterInfo, findParameter: on the
-// AVR at most ~10,000 cycles, for a host's request, never on the estimator's path).
+// then the distinct ranges (most parameters share one) and the checkpoints (below). The Uno's 72
+// parameters take 551 bytes, its 22 ranges 176 and 9 checkpoints 18: 745 bytes of flash instead of
+// 1,544 (19 bytes a parameter, its name in a fixed 16). A parameter is decoded by walking from the
+// checkpoint before it; a name is found by walking the whole table (a PARAM_SET or a
+// PARAM_REQUEST_READ by name, as the fixed table was searched).
 constexpr uint8_t kTypeBits = 0x03, kRangeFollows = 0x04, kOffsetFollows = 0x08;
 constexpr unsigned kPrefixShift = 4;
 constexpr size_t kMaximumPrefix = 15;
+// Every 8th parameter is written whole (its full name, range and offset) and its place is kept, so
+// that a parameter is decoded from the nearest such one before it: at most 8 entries of walking
+// (~1,500 cycles on the AVR), not the whole table, for each PARAM_VALUE of a list.
+constexpr size_t kCheckpointEvery = 8;
+constexpr size_t kCheckpointCount = (kCount + kCheckpointEvery - 1) / kCheckpointEvery;
+constexpr bool checkpoint(size_t i) { return i % kCheckpointEvery == 0; }
 
 constexpr size_t heldSize(ParameterType type) {
     return type == ParameterType::Real32 || type == ParameterType::Uint32 ? 4 : type == ParameterType::Uint16 ? 2 : 1;
@@ -85,16 +92,16 @@ constexpr bool sameRange(const ParameterInfo& a, const ParameterInfo& b) {
     return a.minimum == b.minimum && a.maximum == b.maximum;
 }
 constexpr size_t sharedPrefix(size_t i) {
-    if (i == 0) return 0;
+    if (checkpoint(i)) return 0;
     const char* a = kDefinitions[i - 1].name;
     const char* b = kDefinitions[i].name;
     size_t n = 0;
     while (n < kMaximumPrefix && n < nameLength(b) && a[n] == b[n]) ++n;
     return n;
 }
-constexpr bool rangeFollows(size_t i) { return i == 0 || !sameRange(kDefinitions[i - 1], kDefinitions[i]); }
+constexpr bool rangeFollows(size_t i) { return checkpoint(i) || !sameRange(kDefinitions[i - 1], kDefinitions[i]); }
 constexpr bool offsetFollows(size_t i) {
-    return i == 0 || kDefinitions[i].offset != kDefinitions[i - 1].offset + heldSize(kDefinitions[i - 1].type);
+    return checkpoint(i) || kDefinitions[i].offset != kDefinitions[i - 1].offset + heldSize(kDefinitions[i - 1].type);
 }
 constexpr size_t entrySize(size_t i) {
     return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(kDefinitions[i].name) - sharedPrefix(i) + 1;
@@ -123,6 +130,7 @@ struct ParameterRange {
 struct ParameterTable {
     uint8_t entries[tableSize()];
     ParameterRange ranges[kRangeCount];
+    uint16_t checkpoints[kCheckpointCount];  // where in `entries` parameters 0, 8, 16, ... start
 };
 
 constexpr ParameterTable buildTable() {
@@ -136,6 +144,7 @@ constexpr ParameterTable buildTable() {
             ++range;
         if (range == ranges) table.ranges[ranges++] = ParameterRange{definition.minimum, definition.maximum};
         const size_t prefix = sharedPrefix(i);
+        if (checkpoint(i)) table.checkpoints[i / kCheckpointEvery] = uint16_t(at);
         table.entries[at++] = uint8_t(uint8_t(definition.type) | (rangeFollows(i) ? kRangeFollows : 0) |
                                       (offsetFollows(i) ? kOffsetFollows : 0) | prefix << kPrefixShift);
         if (rangeFollows(i)) table.entries[at++] = uint8_t(range);
@@ -156,7 +165,8 @@ constexpr ParameterTable kTable SD_READ_ONLY = buildTable();
 // below, from the table being built.
 template <typename Read> class TableWalkT {
 public:
-    constexpr explicit TableWalkT(Read read) : read_(read) {}
+    // From the start of the table, or from the checkpoint at `at` (a parameter written whole).
+    constexpr explicit TableWalkT(Read read, size_t at = 0) : read_(read), at_(at) {}
     constexpr void next() {
         const uint8_t header = read_(at_++);
         const ParameterType previousType = info.type;
@@ -177,7 +187,7 @@ public:
 
 private:
     Read read_;
-    size_t at_ = 0;
+    size_t at_;
 };
 
 struct StoredTable {
@@ -199,6 +209,15 @@ constexpr bool decodesToDefinitions() {
         walk.next();
         const ParameterInfo& definition = kDefinitions[i];
         if (walk.info.type != definition.type || walk.info.offset != definition.offset) return false;
+        if (checkpoint(i)) {  // decoded from its checkpoint alone, it is the same parameter
+            TableWalkT<BuiltTable> alone{BuiltTable{&built}, built.checkpoints[i / kCheckpointEvery]};
+            alone.next();
+            if (alone.info.offset != definition.offset || alone.range != walk.range) return false;
+            for (size_t k = 0; k < kParameterNameCapacity; ++k) {
+                if (alone.info.name[k] != definition.name[k]) return false;
+                if (definition.name[k] == '\0') break;
+            }
+        }
         if (built.ranges[walk.range].minimum != definition.minimum || built.ranges[walk.range].maximum != definition.maximum)
             return false;
         for (size_t k = 0; k < kParameterNameCapacity; ++k) {
@@ -220,8 +239,11 @@ ParameterRange storedRange(uint8_t index) {
 
 size_t parameterCount() { return kCount; }
 ParameterInfo parameterInfo(size_t index) {
-    TableWalk walk{StoredTable{}};
-    for (size_t i = 0; i <= (index < kCount ? index : 0); ++i) walk.next();
+    if (index >= kCount) index = 0;
+    uint16_t from;
+    readOnlyCopy(&from, &kTable.checkpoints[index / kCheckpointEvery], sizeof from);
+    TableWalk walk{StoredTable{}, from};
+    for (size_t i = index - index % kCheckpointEvery; i <= index; ++i) walk.next();
     const ParameterRange range = storedRange(walk.range);
     walk.info.minimum = range.minimum;
     walk.info.maximum = range.maximum;
