@@ -38,9 +38,9 @@ struct DeviceSettings {
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
     float sampleRateHz = kDefaultSampleRateHz;  // the platform's IMU rate, applied at boot
-    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp), set
-    // by the constructor one by one: an array initialiser here made avr-gcc copy them from an image
-    // in .data, which on the AVR is RAM.
+    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp),
+    // copied by the constructor from a table in flash (settings_store.cpp): an array initialiser
+    // here made avr-gcc copy them from an image in .data, which on the AVR is RAM.
     float streamIntervalUs[kStreamCount];
     // Links, applied at boot by platforms that have them.
     uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)

@@ -14,12 +14,17 @@ struct RecordHeader {
     uint32_t crc;
 };
 
+// The streams' default intervals (stream_table.hpp) as one table kept with the constant data (in
+// flash on the AVR), copied in one call: 8 stores of float constants were ~100 bytes of AVR code.
+#define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) interval,
+constexpr float kDefaultStreamIntervals[kStreamCount] SD_READ_ONLY = {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)};
+#undef STRAPDOWN_STREAM_DEFAULT
+static_assert(sizeof kDefaultStreamIntervals == sizeof DeviceSettings::streamIntervalUs, "one default per stream");
+
 }  // namespace
 
 DeviceSettings::DeviceSettings() {
-#define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) streamIntervalUs[id] = interval;
-    STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)
-#undef STRAPDOWN_STREAM_DEFAULT
+    readOnlyCopy(streamIntervalUs, kDefaultStreamIntervals, sizeof streamIntervalUs);
 }
 
 uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
