@@ -27,7 +27,9 @@ DeviceSettings::DeviceSettings() {
     readOnlyCopy(streamIntervalUs, kDefaultStreamIntervals, sizeof streamIntervalUs);
 }
 
-uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
+// Out of line: one copy for the load and the save, which the AVR's link-time optimisation inlined
+// into both.
+[[gnu::noinline]] uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
     // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
     crc = ~crc;
     for (size_t i = 0; i < length; ++i) {
