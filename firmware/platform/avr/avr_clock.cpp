@@ -8,7 +8,35 @@ namespace {
 volatile uint32_t g_timer1Overflows = 0;  // 65536 cycles each (4.096 ms at 16 MHz)
 }
 
-ISR(TIMER1_OVF_vect) { ++g_timer1Overflows; }
+// ++g_timer1Overflows, a byte at a time with one register (inc sets Z when a byte wraps): the
+// compiler's version pushed eight registers, which an interrupt puts on top of the deepest stack
+// path (the RAM budget of the ATmega328P counts them).
+ISR(TIMER1_OVF_vect, ISR_NAKED) {
+    asm volatile(
+        "push r24\n\t"
+        "in r24, __SREG__\n\t"
+        "push r24\n\t"
+        "lds r24, %[count]\n\t"
+        "inc r24\n\t"
+        "sts %[count], r24\n\t"
+        "brne 1f\n\t"
+        "lds r24, %[count]+1\n\t"
+        "inc r24\n\t"
+        "sts %[count]+1, r24\n\t"
+        "brne 1f\n\t"
+        "lds r24, %[count]+2\n\t"
+        "inc r24\n\t"
+        "sts %[count]+2, r24\n\t"
+        "brne 1f\n\t"
+        "lds r24, %[count]+3\n\t"
+        "inc r24\n\t"
+        "sts %[count]+3, r24\n"
+        "1:\n\t"
+        "pop r24\n\t"
+        "out __SREG__, r24\n\t"
+        "pop r24\n\t"
+        "reti\n\t" ::[count] "i"(&g_timer1Overflows));
+}
 
 namespace strapdown {
 

@@ -38,14 +38,48 @@ volatile Index g_txHead = 0, g_txTail = 0;  // head: written by write(); tail: b
 uint16_t g_pollsPerByte = 0;  // how long write() waits for one free slot: about two byte times
 }  // namespace
 
-ISR(USART_RX_vect_NAME) {
-    const uint8_t status = UCSR0A;
-    const uint8_t byte = UDR0;
-    if (status & (_BV(FE0) | _BV(DOR0))) return;  // framing error or overrun: the frame's CRC will fail anyway
-    const Index next = Index((g_rxHead + 1) & (STRAPDOWN_UART_RX_SIZE - 1));
-    if (next == g_rxTail) return;  // full: dropped, MAVLink's CRC and sequence numbers say so
-    g_rx[g_rxHead] = byte;
-    g_rxHead = next;
+// Written with the five registers it uses, as the transmit interrupt below: the compiler's version
+// pushed nine (r0, r1, r18 among them), and an interrupt's pushes land on top of the deepest stack
+// path, whatever it is (the ATmega328P's RAM budget counts them: 11 bytes there, now 7).
+//   status = UCSR0A; byte = UDR0;
+//   if (status & (FE0 | DOR0)) return;   // framing error or overrun: the frame's CRC will fail anyway
+//   next = (head + 1) & (size - 1);
+//   if (next == g_rxTail) return;        // full: dropped, MAVLink's CRC and sequence numbers say so
+//   g_rx[head] = byte; g_rxHead = next;
+ISR(USART_RX_vect_NAME, ISR_NAKED) {
+    asm volatile(
+        "push r24\n\t"
+        "in r24, __SREG__\n\t"
+        "push r24\n\t"
+        "push r25\n\t"
+        "push r30\n\t"
+        "push r31\n\t"
+        "lds r24, %[ucsra]\n\t"
+        "lds r25, %[udr]\n\t"
+        "andi r24, %[errors]\n\t"
+        "brne 1f\n\t"
+        "lds r30, %[head]\n\t"
+        "mov r24, r30\n\t"
+        "inc r24\n\t"
+        "andi r24, %[mask]\n\t"
+        "lds r31, %[tail]\n\t"
+        "cp r24, r31\n\t"
+        "breq 1f\n\t"
+        "ldi r31, 0\n\t"
+        "subi r30, lo8(-(%[ring]))\n\t"
+        "sbci r31, hi8(-(%[ring]))\n\t"
+        "st Z, r25\n\t"
+        "sts %[head], r24\n"
+        "1:\n\t"
+        "pop r31\n\t"
+        "pop r30\n\t"
+        "pop r25\n\t"
+        "pop r24\n\t"
+        "out __SREG__, r24\n\t"
+        "pop r24\n\t"
+        "reti\n\t" ::[ucsra] "i"(&UCSR0A),
+        [udr] "i"(&UDR0), [errors] "i"(_BV(FE0) | _BV(DOR0)), [head] "i"(&g_rxHead), [tail] "i"(&g_rxTail),
+        [mask] "i"(STRAPDOWN_UART_RX_SIZE - 1), [ring] "i"(g_rx));
 }
 
 // One interrupt per byte sent (every frame's byte: ~16,000 a second with the Mega's default streams
