@@ -51,9 +51,9 @@ RAM_SIZE   := 2048
 # then bench_avr.py's deepest_stack: a parameter list, refused sets, a save): 554 B, a UART
 # interrupt on top of a refused PARAM_SET's STATUSTEXT or of the MEKF's update (538 and 535 B
 # without it), when the receive interrupt was the compiler's (9 registers pushed). In assembly
-# (avr_uart_link.cpp, avr_clock.cpp: 5 pushes at most) it is 4 bytes less: 550 B (a run on
-# 6ec66b4's successor measured 541 B, the paths without an interrupt 538 B). It was 1441 B on unofit's branch (cadfc94)
-# and 754 B before the application's cuts of issue 14, read with the simulator's SP trace
+# (avr_uart_link.cpp, avr_clock.cpp: 5 pushes at most) it is 4 bytes less: 550 B (measured with
+# it: a 541 B peak, 538 B on the paths without an interrupt). It was 1441 B on unofit's branch
+# (cadfc94) and 754 B before the application's cuts of issue 14, read with the simulator's SP trace
 # corrected (a half-written SP is no reading: tests/avr/sim). The 328P's return addresses are 2
 # bytes, not 3, so its own is a little less: once its ELF runs, `STACK_RESERVE=0 make test-avr`
 # (the tests print the peak it measured, failing above the reserve) and write that figure here.
