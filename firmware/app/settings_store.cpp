@@ -14,15 +14,22 @@ struct RecordHeader {
     uint32_t crc;
 };
 
+// The streams' default intervals (stream_table.hpp) as one table kept with the constant data (in
+// flash on the AVR), copied in one call: 8 stores of float constants were ~100 bytes of AVR code.
+#define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) interval,
+constexpr float kDefaultStreamIntervals[kStreamCount] SD_READ_ONLY = {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)};
+#undef STRAPDOWN_STREAM_DEFAULT
+static_assert(sizeof kDefaultStreamIntervals == sizeof DeviceSettings::streamIntervalUs, "one default per stream");
+
 }  // namespace
 
 DeviceSettings::DeviceSettings() {
-#define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) streamIntervalUs[id] = interval;
-    STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)
-#undef STRAPDOWN_STREAM_DEFAULT
+    readOnlyCopy(streamIntervalUs, kDefaultStreamIntervals, sizeof streamIntervalUs);
 }
 
-uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
+// Out of line: one copy for the load and the save, which the AVR's link-time optimisation inlined
+// into both.
+[[gnu::noinline]] uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
     // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
     crc = ~crc;
     for (size_t i = 0; i < length; ++i) {
@@ -66,15 +73,14 @@ bool saveSettings(Storage* storage, const DeviceSettings& settings) {
            storage->write(0, reinterpret_cast<const uint8_t*>(&header), sizeof header);
 }
 
+// Tests, not a switch: avr-gcc made the switch a table of the texts' addresses, which it keeps in
+// RAM (.data, 8 bytes of the ATmega328P's 2 KB).
 const ReadOnlyText* describe(SettingsLoad result) {
-    switch (result) {
-        case SettingsLoad::Loaded: return SD_TEXT("settings loaded");
-        case SettingsLoad::Empty: return SD_TEXT("no stored settings: defaults");
-        case SettingsLoad::Corrupt: return SD_TEXT("stored settings corrupt (CRC): defaults");
-        case SettingsLoad::OtherVersion: return SD_TEXT("stored settings of another version: defaults");
-        case SettingsLoad::NoStorage:
-        default: return SD_TEXT("no storage: defaults");
-    }
+    if (result == SettingsLoad::Loaded) return SD_TEXT("settings loaded");
+    if (result == SettingsLoad::Empty) return SD_TEXT("no stored settings: defaults");
+    if (result == SettingsLoad::Corrupt) return SD_TEXT("stored settings corrupt (CRC): defaults");
+    if (result == SettingsLoad::OtherVersion) return SD_TEXT("stored settings of another version: defaults");
+    return SD_TEXT("no storage: defaults");  // SettingsLoad::NoStorage
 }
 
 }  // namespace strapdown
