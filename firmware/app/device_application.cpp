@@ -69,7 +69,7 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
     }
 }
 
-void DeviceApplication::applySigning() { signing_.apply(settings_, config_.channel, clock_.microseconds()); }
+void DeviceApplication::applySigning() { signing_.apply(settings_, outbox_.channel(), clock_.microseconds()); }
 
 void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     mavlink_setup_signing_t setup;
@@ -81,7 +81,7 @@ void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     }
     const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
-        ++refusedSigningSetups_;
+        refusedSigningSetups_.increment();
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));
         return;
     }
@@ -125,16 +125,15 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
     lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
-    const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
+    const float dt =
+        haveSample_ ? float(uint32_t(raw.timeUsec) - uint32_t(lastRaw_.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
     const uint16_t flags = estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr,
                                               dt, lastOutput_.quaternion, lastOutput_.gyroscopeBias);
     lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
-    lastOutput_.timeUsec = raw.timeUsec;
     lastOutput_.angularRate = lastGyr_ - lastOutput_.gyroscopeBias;
-    lastOutput_.executionTimeUs = lastExecutionTimeUs_;
     lastOutput_.flags = flags;
     lastOutput_.estimator = EstimatorBank::resolve(settings_.estimator);
     if (gyroCalibration_.running()) {
@@ -146,7 +145,6 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
                                               lastMag_, dt))
         reportInUseCalibration(events);
     lastRaw_ = raw;
-    lastSampleUs_ = uint32_t(raw.timeUsec);
     haveSample_ = true;
     ++samples_;
 }
@@ -209,10 +207,10 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
             break;
         }
         case kStreamAttitudeQuaternion:
-            if (initialised) length = frames_.attitudeQuaternion(lastOutput_, frame, sizeof frame);
+            if (initialised) length = frames_.attitudeQuaternion(lastRaw_.timeUsec, lastOutput_, frame, sizeof frame);
             break;
         case kStreamAttitude:
-            if (initialised) length = frames_.attitude(lastOutput_, frame, sizeof frame);
+            if (initialised) length = frames_.attitude(lastRaw_.timeUsec, lastOutput_, frame, sizeof frame);
             break;
         case kStreamHighresImu:
             length = frames_.highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
@@ -233,7 +231,7 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
             break;
         }
         case kStreamEstimatorStatus:
-            length = frames_.estimatorStatus(lastOutput_, frame, sizeof frame);
+            length = frames_.estimatorStatus(lastRaw_.timeUsec, lastOutput_, lastExecutionTimeUs_, frame, sizeof frame);
             break;
         default:
             break;
@@ -314,7 +312,7 @@ void DeviceApplication::sendReply() {
             if (DeviceExtras::kProtocolVersion) sendProtocolVersion();
             break;
         case DeviceAction::SendMessageInterval:
-            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_);
+            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_.get());
             break;
         default: break;
     }
@@ -395,7 +393,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::SendProtocolVersion:
         case DeviceAction::SendMessageInterval:  // 0 ("not available") for a message the board does not send
             reply_ = wanted.action;
-            replyMessageId_ = uint32_t(param1);
+            replyMessageId_.set(uint32_t(param1));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::SendStream: {
             const int stream = StreamSchedule::find(uint32_t(param1));

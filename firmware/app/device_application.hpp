@@ -23,6 +23,7 @@
 #include "app/device_settings.hpp"
 #include "app/gyro_calibration.hpp"
 #include "in_use_calibration.hpp"  // this build's: firmware/app/in_use/<full|none>/, on the include path
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "device_signing.hpp"
 #include "frame_receiver.hpp"  // this build's receiver, beside its signing (firmware/app/signing/<mavlink|none>/)  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
 #include "app/outbox.hpp"
@@ -76,6 +77,24 @@ struct DeviceConfig {
     BoardDefaults defaults;
 };
 
+// A number a build keeps only with a feature (the signing, an extra's reply); without it, an
+// empty byte that reads 0 (the ATmega328P's RAM: 3 bytes each).
+template <bool kKept>
+struct KeptNumber {
+    uint32_t get() const { return value_; }
+    void set(uint32_t value) { value_ = value; }
+    void increment() { ++value_; }
+
+private:
+    uint32_t value_ = 0;
+};
+template <>
+struct KeptNumber<false> {
+    uint32_t get() const { return 0; }
+    void set(uint32_t) {}
+    void increment() {}
+};
+
 class DeviceApplication {
 public:
     // `storage` may be null (no persistence). Stored settings, if valid, replace the defaults.
@@ -102,7 +121,7 @@ public:
     uint32_t samplesProcessed() const { return samples_; }
     uint32_t bytesDropped() const { return outbox_.bytesDropped(); }  // the link refused them (congestion)
     // Unsigned, forged or replayed frames, and signing keys offered over a radio.
-    uint32_t rejectedSignatures() const { return signing_.refusedFrames() + refusedSigningSetups_; }
+    uint32_t rejectedSignatures() const { return signing_.refusedFrames() + refusedSigningSetups_.get(); }
     bool signing() const { return settings_.signingEnabled != 0; }
     float lastExecutionTimeUs() const { return lastExecutionTimeUs_; }
 
@@ -136,9 +155,22 @@ private:
     void handleSetupSigning(const ReceivedFrame& message);
     bool wired() const { return config_.linkIsUsbSerial || outbox_.link().lastReadWasWired(); }
 
+    // What of the DeviceConfig is read after construction (the ids and the channel are the
+    // outbox's, the radio links the parameter protocol's): 4 bytes of the ATmega328P's RAM fewer.
+    struct KeptConfig {
+        explicit KeptConfig(const DeviceConfig& config)
+            : nominalSamplePeriod(config.nominalSamplePeriod), linkIsUsbSerial(config.linkIsUsbSerial),
+              boardName(config.boardName), imuName(config.imuName), defaults(config.defaults) {}
+        float nominalSamplePeriod;
+        bool linkIsUsbSerial;
+        const char* boardName;
+        const char* imuName;
+        BoardDefaults defaults;
+    };
+
     Imu& imu_;
     const Clock& clock_;
-    DeviceConfig config_;
+    KeptConfig config_;
     Storage* storage_;
     DeviceSettings settings_;
     SettingsLoad settingsLoad_;
@@ -155,16 +187,15 @@ private:
     GyroCalibration gyroCalibration_;
     InUseCalibration inUse_;  // gyroscope b(T), hard iron learnt in use (issue 18)
     EstimatorBank estimators_;
-    AttitudeSample lastOutput_;
+    EstimatorOutput lastOutput_;  // of the sample lastRaw_ (its time), which took lastExecutionTimeUs_
     RawImuSample lastRaw_;
     Vector3T<float> lastAcc_, lastGyr_, lastMag_;
-    uint32_t lastSampleUs_ = 0;  // the low 32 bits of the last sample's time (dt is their difference)
     uint32_t samples_ = 0;
     float lastExecutionTimeUs_ = 0.0f;
     bool haveSample_ = false;
-    uint32_t refusedSigningSetups_ = 0;
+    KeptNumber<DeviceSigning::kAvailable> refusedSigningSetups_;  // only a build with signing refuses a key
     DeviceAction reply_ = DeviceAction::None;
-    uint32_t replyMessageId_ = 0;
+    KeptNumber<DeviceExtras::kMessageIntervalReply> replyMessageId_;  // of SendMessageInterval
 };
 
 }  // namespace strapdown

@@ -10,8 +10,6 @@ StreamSchedule::StreamSchedule() {
     for (Stream& stream : streams_) {
         stream.intervalUs = int32_t(kOff);
         stream.nextDueUs = 0;
-        stream.scheduled = false;
-        stream.requested = false;
     }
 }
 
@@ -33,7 +31,7 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
         const int32_t interval = intervalOf(settings.streamIntervalUs[i]);
         if (interval != streams_[i].intervalUs) {
             streams_[i].intervalUs = interval;
-            streams_[i].scheduled = false;
+            scheduled_ &= uint8_t(~bit(int(i)));
         }
     }
 }
@@ -65,21 +63,22 @@ bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     const int i = find(messageId);
     if (i < 0) return false;
     streams_[i].intervalUs = clampInterval(intervalUs);
-    streams_[i].scheduled = false;
+    scheduled_ &= uint8_t(~bit(i));
     return true;
 }
 
 bool StreamSchedule::due(StreamId id, uint32_t now, bool sampleStep) {
     Stream& stream = streams_[id];
-    if (stream.requested) {  // MAV_CMD_REQUEST_MESSAGE: once, now
-        stream.requested = false;
+    const uint8_t mask = bit(id);
+    if (requested_ & mask) {  // MAV_CMD_REQUEST_MESSAGE: once, now
+        requested_ &= uint8_t(~mask);
         return true;
     }
     if (stream.intervalUs < 0) return false;
     if (stream.intervalUs == kEveryStep) return sampleStep;
     const uint32_t interval = uint32_t(stream.intervalUs);
-    if (!stream.scheduled) {  // due at once, then on the phase of the clock's zero
-        stream.scheduled = true;
+    if (!(scheduled_ & mask)) {  // due at once, then on the phase of the clock's zero
+        scheduled_ |= mask;
         stream.nextDueUs = interval <= now ? now + interval : interval;
         return true;
     }

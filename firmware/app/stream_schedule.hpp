@@ -18,6 +18,7 @@ public:
     static constexpr int64_t kEveryStep = 0;
     static constexpr int64_t kOff = -1;
     static constexpr int kAll = kStreamCount;
+    static_assert(kStreamCount <= 8, "a bit per stream in a byte");
 
     // The intervals of the settings, of `stream` only or of all (a changed one restarts its phase).
     void apply(const DeviceSettings& settings, int stream = kAll);
@@ -27,7 +28,7 @@ public:
     static int find(uint32_t messageId);
     int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
     // MAV_CMD_REQUEST_MESSAGE: `stream` is due once at the next pass, whatever its interval.
-    void request(StreamId stream) { streams_[stream].requested = true; }
+    void request(StreamId stream) { requested_ |= bit(stream); }
     // Whether `stream` is to be sent now (`sampleStep`: this pass processed a sample). `nowUs`: the
     // low 32 bits of the device clock, which wrap every 71.6 minutes; times are compared by their
     // difference, so the wrap is harmless (an interval is at most 35 minutes).
@@ -44,11 +45,13 @@ private:
     struct Stream {
         int32_t intervalUs;
         uint32_t nextDueUs;
-        bool scheduled;  // nextDueUs holds a time (a new interval is due at once)
-        bool requested;
     };
     static int32_t clampInterval(int64_t intervalUs);
+    static uint8_t bit(int stream) { return uint8_t(1u << stream); }
     Stream streams_[kStreamCount];
+    // One bit per stream (StreamId), not a bool each: 14 bytes of the ATmega328P's RAM.
+    uint8_t scheduled_ = 0;  // the stream's nextDueUs holds a time (a new interval is due at once)
+    uint8_t requested_ = 0;  // MAV_CMD_REQUEST_MESSAGE asked for it
 };
 
 }  // namespace strapdown

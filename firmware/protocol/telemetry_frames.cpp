@@ -131,11 +131,12 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
     SD_PACK(HEARTBEAT, *p);
 }
 
-size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
+size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const EstimatorOutput& s, uint8_t* buffer,
+                                           size_t capacity) const {
     const Vector4T<float> q = toNedFrd<float>(s.quaternion);
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
-    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    p->time_boot_ms = millisecondsOf(timeUsec);
     // q1..q4 and the three rates follow one another in mavgen's layout: copied as two blocks.
     static_assert(offsetof(mavlink_attitude_quaternion_t, q4) - offsetof(mavlink_attitude_quaternion_t, q1) == 3 * sizeof(float) &&
                       offsetof(mavlink_attitude_quaternion_t, yawspeed) - offsetof(mavlink_attitude_quaternion_t, rollspeed) ==
@@ -147,11 +148,11 @@ size_t TelemetryFrames::attitudeQuaternion(const AttitudeSample& s, uint8_t* buf
     SD_PACK(ATTITUDE_QUATERNION, *p);
 }
 
-size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
+size_t TelemetryFrames::attitude(uint64_t timeUsec, const EstimatorOutput& s, uint8_t* buffer, size_t capacity) const {
     const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
     const Vector3T<float> w = toFrd<float>(s.angularRate);
     SD_PAYLOAD(mavlink_attitude_t, p);
-    p->time_boot_ms = millisecondsOf(s.timeUsec);
+    p->time_boot_ms = millisecondsOf(timeUsec);
     // roll, pitch, yaw and the three rates follow one another in mavgen's layout: copied as two blocks.
     static_assert(offsetof(mavlink_attitude_t, yaw) - offsetof(mavlink_attitude_t, roll) == 2 * sizeof(float) &&
                       offsetof(mavlink_attitude_t, yawspeed) - offsetof(mavlink_attitude_t, rollspeed) == 2 * sizeof(float),
@@ -162,13 +163,14 @@ size_t TelemetryFrames::attitude(const AttitudeSample& s, uint8_t* buffer, size_
     SD_PACK(ATTITUDE, *p);
 }
 
-size_t TelemetryFrames::estimatorStatus(const AttitudeSample& s, uint8_t* buffer, size_t capacity) const {
+size_t TelemetryFrames::estimatorStatus(uint64_t timeUsec, const EstimatorOutput& s, float executionTimeUs, uint8_t* buffer,
+                                        size_t capacity) const {
     const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
     SD_PAYLOAD(mavlink_strapdown_estimator_status_t, p);
-    p->time_usec = s.timeUsec;
+    p->time_usec = timeUsec;
     std::memcpy(reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_strapdown_estimator_status_t, gyro_bias), b.data(),
                 sizeof p->gyro_bias);
-    p->execution_time = s.executionTimeUs;
+    p->execution_time = executionTimeUs;
     p->flags = s.flags;
     p->estimator = s.estimator;
     SD_PACK(STRAPDOWN_ESTIMATOR_STATUS, *p);

@@ -36,15 +36,20 @@ uint32_t millisecondsOf(uint64_t us);
 using FrameSigner = void (*)(uint8_t channel, uint8_t* frame, size_t length);
 void setFrameSigner(FrameSigner signer);
 
-// One estimator output, in Strapdown's conventions.
-struct AttitudeSample {
-    uint64_t timeUsec;              // device clock, since boot
+// One estimator output, in Strapdown's conventions: what the application keeps of a step (its
+// time and duration it has already, in the raw sample and the execution time: not kept twice).
+struct EstimatorOutput {
     Vector4T<float> quaternion;     // q_EB (w, x, y, z), board (FLU) → ENU
     Vector3T<float> angularRate;    // rad/s, board frame, bias removed
     Vector3T<float> gyroscopeBias;  // rad/s, board frame
-    float executionTimeUs;          // the estimator step's duration on the device
     uint16_t flags;                 // estimator_flags.hpp
     uint8_t estimator;              // STRAPDOWN_ESTIMATOR (0 MEKF, 1 AQUA-KF)
+};
+
+// An estimator output with its time and duration (the host binding's frames for replays).
+struct AttitudeSample : EstimatorOutput {
+    uint64_t timeUsec;              // device clock, since boot
+    float executionTimeUs;          // the estimator step's duration on the device
 };
 
 class TelemetryFrames {
@@ -54,9 +59,19 @@ public:
 
     // Each returns the frame's length in `buffer` (at most frameLength(the payload)), or 0 if too small.
     size_t heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const;
-    size_t attitudeQuaternion(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
-    size_t attitude(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
-    size_t estimatorStatus(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const;
+    size_t attitudeQuaternion(uint64_t timeUsec, const EstimatorOutput& output, uint8_t* buffer, size_t capacity) const;
+    size_t attitude(uint64_t timeUsec, const EstimatorOutput& output, uint8_t* buffer, size_t capacity) const;
+    size_t estimatorStatus(uint64_t timeUsec, const EstimatorOutput& output, float executionTimeUs, uint8_t* buffer,
+                           size_t capacity) const;
+    size_t attitudeQuaternion(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
+        return attitudeQuaternion(sample.timeUsec, sample, buffer, capacity);
+    }
+    size_t attitude(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
+        return attitude(sample.timeUsec, sample, buffer, capacity);
+    }
+    size_t estimatorStatus(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
+        return estimatorStatus(sample.timeUsec, sample, sample.executionTimeUs, buffer, capacity);
+    }
     // The die temperature [°C] rides along where the message has a field for it: HIGHRES_IMU's
     // `temperature` (°C, fields_updated bit 12), RAW_IMU's and SCALED_IMU's (cdegC, 0 = none).
     // Calibrated sensors (a [m/s²], ω [rad/s], m [µT], board frame) as HIGHRES_IMU (FRD, gauss).

@@ -8,6 +8,7 @@
 // MAVLink 1 frames are ignored (the board speaks MAVLink 2, as its hosts do).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "app/string_parameters.hpp"
@@ -22,7 +23,11 @@ namespace strapdown {
 class FrameReceiver {
 public:
     // A build with text parameters (a radio) reads PARAM_EXT_SET's 147 bytes: then the whole payload.
-    static constexpr uint8_t kPayloadCapacity = kHasStringParameters ? 255 : 48;
+    // Otherwise 32 bytes hold every field the application reads: COMMAND_LONG's and COMMAND_INT's
+    // target_system is byte 30 (param3..7, x, y, z and confirmation, beyond it, are never read),
+    // PARAM_SET is 23 bytes, FILE_TRANSFER_PROTOCOL's header 15, TIMESYNC 16, and a SETUP_SIGNING,
+    // which this build only refuses, is read for its target_system (byte 8), not its key.
+    static constexpr uint8_t kPayloadCapacity = kHasStringParameters ? 255 : 32;
 
     explicit FrameReceiver(uint8_t) {}
 
@@ -107,6 +112,15 @@ private:
                               payload_};
         return true;
     }
+
+    static_assert(kHasStringParameters ||
+                      (offsetof(mavlink_command_long_t, target_system) < kPayloadCapacity &&
+                       offsetof(mavlink_command_int_t, target_system) < kPayloadCapacity &&
+                       offsetof(mavlink_setup_signing_t, target_system) < kPayloadCapacity &&
+                       sizeof(mavlink_param_set_t) <= kPayloadCapacity &&
+                       sizeof(mavlink_param_request_read_t) <= kPayloadCapacity &&
+                       sizeof(mavlink_timesync_t) <= kPayloadCapacity),
+                  "the payload kept holds every field the application reads");
 
     State state_ = State::Idle;
     uint8_t length_ = 0;
