@@ -31,7 +31,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
+      parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
     lastAcc_.setZero();
     lastGyr_.setZero();
     lastMag_.setZero();
@@ -133,7 +133,6 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
                                               dt, lastOutput_.quaternion, lastOutput_.gyroscopeBias);
     lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
-    lastOutput_.angularRate = lastGyr_ - lastOutput_.gyroscopeBias;
     lastOutput_.flags = flags;
     lastOutput_.estimator = EstimatorBank::resolve(settings_.estimator);
     if (gyroCalibration_.running()) {
@@ -187,6 +186,10 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
     }
 }
 
+// The last sample's rate with the estimated bias removed: from the two kept, not a third vector
+// (the same subtraction of the same floats, so the same value, now or when it was computed).
+[[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const { return lastGyr_ - lastOutput_.gyroscopeBias; }
+
 // Out of line, as are the other senders, with a frame the size of the largest telemetry frame
 // (kTelemetryFrameLength, 91 bytes, not MAVLink's 280): it sits on the stack under one frame's
 // packing only, not under publishDue's whole pass — which on the ATmega328P was its deepest path.
@@ -196,42 +199,42 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
     size_t length = 0;
     switch (stream) {
         case kStreamHeartbeat:
-            length = frames_.heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY);
+            length = outbox_.frames().heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY);
             break;
         case kStreamSysStatus: {
             // Load: the estimator's share of one sample period, per mille.
             const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
-            length = frames_.sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
+            length = outbox_.frames().sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
                                        rejectedSignatures(), outbox_.bytesDropped(), outbox_.link().packetsLost(), frame,
                                        sizeof frame);
             break;
         }
         case kStreamAttitudeQuaternion:
-            if (initialised) length = frames_.attitudeQuaternion(lastRaw_.timeUsec, lastOutput_, frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitudeQuaternion(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamAttitude:
-            if (initialised) length = frames_.attitude(lastRaw_.timeUsec, lastOutput_, frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitude(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamHighresImu:
-            length = frames_.highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
+            length = outbox_.frames().highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
                                         sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamRawImu:
-            length = frames_.rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+            length = outbox_.frames().rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
                                     frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamScaledImu: {
             if (!DeviceExtras::kScaledImu) break;
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
-            length = frames_.scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+            length = outbox_.frames().scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
                                        nominal.accelerometerSensitivity, nominal.gyroscopeSensitivity,
                                        nominal.magnetometerSensitivity, frame, sizeof frame, lastRaw_.hasTemperature,
                                        lastRaw_.temperature);
             break;
         }
         case kStreamEstimatorStatus:
-            length = frames_.estimatorStatus(lastRaw_.timeUsec, lastOutput_, lastExecutionTimeUs_, frame, sizeof frame);
+            length = outbox_.frames().estimatorStatus(lastRaw_.timeUsec, lastOutput_, lastExecutionTimeUs_, frame, sizeof frame);
             break;
         default:
             break;
@@ -242,12 +245,12 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 [[gnu::noinline]] void DeviceApplication::sendCommandAck(uint16_t command, uint8_t result, uint8_t system,
                                                          uint8_t component) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.commandAck(command, result, system, component, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().commandAck(command, result, system, component, frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendTimesync(int64_t nowNs, int64_t theirs) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.timesync(nowNs, theirs, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().timesync(nowNs, theirs, frame, sizeof frame));
 }
 
 void DeviceApplication::handleIncoming() {
@@ -277,18 +280,18 @@ void DeviceApplication::handleIncoming() {
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.protocolVersion(frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().protocolVersion(frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendMessageInterval(uint32_t messageId) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.messageInterval(uint16_t(messageId), int32_t(messageIntervalUs(messageId)), frame,
+    outbox_.send(frame, outbox_.frames().messageInterval(uint16_t(messageId), int32_t(messageIntervalUs(messageId)), frame,
                                                 sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.fileTransferNak(system, component, request, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().fileTransferNak(system, component, request, frame, sizeof frame));
 }
 
 void DeviceApplication::handleFileTransfer(const ReceivedFrame& message) {

@@ -136,6 +136,7 @@ private:
     // 64-bit arithmetic is several hundred bytes of libgcc on the AVR).
     void publishDue(uint32_t nowUs, bool sampleStep);  // the streams that are due
     void publish(StreamId stream);                     // one stream's frame, now
+    Vector3T<float> angularRate() const;  // rad/s, board frame, of the last sample: bias removed
     void warnWhileImuUnhealthy(uint32_t nowUs);       // a STATUSTEXT now and every 10 s while it is
     void sendCommandAck(uint16_t command, uint8_t result, uint8_t system, uint8_t component);
     void sendTimesync(int64_t nowNs, int64_t theirs);
@@ -179,7 +180,6 @@ private:
     bool imuWarned_ = false;        // one has gone out (they are 10 s apart at least)
     bool rebootRequested_ = false;
     Outbox outbox_;
-    TelemetryFrames frames_;
     ParameterProtocol parameters_;
     DeviceSigning signing_;
     FrameReceiver receiver_;

@@ -19,7 +19,7 @@ namespace strapdown {
 class Outbox {
 public:
     Outbox(Link& link, uint8_t systemId, uint8_t componentId, uint8_t channel)
-        : link_(link), systemId_(systemId), componentId_(componentId), channel_(channel) {}
+        : link_(link), frames_(systemId, componentId, channel) {}
 
     void send(const uint8_t* frame, size_t length);
     // A message from its payload struct (mavgen's mavlink_*_t), packed straight into a frame sized
@@ -39,11 +39,13 @@ public:
     }
 
     // Whether a message addressed to `targetSystem` is ours (0: every system).
-    bool addressedToUs(uint8_t targetSystem) const { return targetSystem == systemId_ || targetSystem == 0; }
+    bool addressedToUs(uint8_t targetSystem) const { return targetSystem == frames_.systemId() || targetSystem == 0; }
 
-    uint8_t systemId() const { return systemId_; }
-    uint8_t componentId() const { return componentId_; }
-    uint8_t channel() const { return channel_; }
+    uint8_t systemId() const { return frames_.systemId(); }
+    uint8_t componentId() const { return frames_.componentId(); }
+    uint8_t channel() const { return frames_.channel(); }
+    // The telemetry frames of this device's system, component and channel (kept once, here).
+    const TelemetryFrames& frames() const { return frames_; }
     Link& link() const { return link_; }
     uint32_t bytesDropped() const { return bytesDropped_; }
 
@@ -53,7 +55,7 @@ private:
     void statusText(uint8_t severity, const void* text, size_t length, bool readOnly);
 
     Link& link_;
-    uint8_t systemId_, componentId_, channel_;
+    TelemetryFrames frames_;
     uint32_t bytesDropped_ = 0;
     uint16_t statusTextId_ = 0;  // the id of the last text sent in chunks
 };

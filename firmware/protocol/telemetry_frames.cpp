@@ -131,10 +131,10 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
     SD_PACK(HEARTBEAT, *p);
 }
 
-size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const EstimatorOutput& s, uint8_t* buffer,
-                                           size_t capacity) const {
-    const Vector4T<float> q = toNedFrd<float>(s.quaternion);
-    const Vector3T<float> w = toFrd<float>(s.angularRate);
+size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
+                                           uint8_t* buffer, size_t capacity) const {
+    const Vector4T<float> q = toNedFrd<float>(quaternion);
+    const Vector3T<float> w = toFrd<float>(rate);
     SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
     p->time_boot_ms = millisecondsOf(timeUsec);
     // q1..q4 and the three rates follow one another in mavgen's layout: copied as two blocks.
@@ -148,9 +148,10 @@ size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const EstimatorOut
     SD_PACK(ATTITUDE_QUATERNION, *p);
 }
 
-size_t TelemetryFrames::attitude(uint64_t timeUsec, const EstimatorOutput& s, uint8_t* buffer, size_t capacity) const {
-    const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(s.quaternion));  // roll, pitch, yaw
-    const Vector3T<float> w = toFrd<float>(s.angularRate);
+size_t TelemetryFrames::attitude(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
+                                 uint8_t* buffer, size_t capacity) const {
+    const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(quaternion));  // roll, pitch, yaw
+    const Vector3T<float> w = toFrd<float>(rate);
     SD_PAYLOAD(mavlink_attitude_t, p);
     p->time_boot_ms = millisecondsOf(timeUsec);
     // roll, pitch, yaw and the three rates follow one another in mavgen's layout: copied as two blocks.

@@ -37,18 +37,19 @@ using FrameSigner = void (*)(uint8_t channel, uint8_t* frame, size_t length);
 void setFrameSigner(FrameSigner signer);
 
 // One estimator output, in Strapdown's conventions: what the application keeps of a step (its
-// time and duration it has already, in the raw sample and the execution time: not kept twice).
+// time, duration and the rate with the bias removed follow from what it has already: the raw
+// sample, the execution time, the compensated gyroscope; not kept twice).
 struct EstimatorOutput {
     Vector4T<float> quaternion;     // q_EB (w, x, y, z), board (FLU) → ENU
-    Vector3T<float> angularRate;    // rad/s, board frame, bias removed
     Vector3T<float> gyroscopeBias;  // rad/s, board frame
     uint16_t flags;                 // estimator_flags.hpp
     uint8_t estimator;              // STRAPDOWN_ESTIMATOR (0 MEKF, 1 AQUA-KF)
 };
 
-// An estimator output with its time and duration (the host binding's frames for replays).
+// An estimator output with its time, rate and duration (the host binding's frames for replays).
 struct AttitudeSample : EstimatorOutput {
     uint64_t timeUsec;              // device clock, since boot
+    Vector3T<float> angularRate;    // rad/s, board frame, bias removed
     float executionTimeUs;          // the estimator step's duration on the device
 };
 
@@ -56,18 +57,24 @@ class TelemetryFrames {
 public:
     // `channel` is the MAVLink channel (one per link) whose sequence numbers the frames take.
     TelemetryFrames(uint8_t systemId, uint8_t componentId, uint8_t channel);
+    uint8_t systemId() const { return systemId_; }
+    uint8_t componentId() const { return componentId_; }
+    uint8_t channel() const { return channel_; }
 
     // Each returns the frame's length in `buffer` (at most frameLength(the payload)), or 0 if too small.
     size_t heartbeat(uint8_t* buffer, size_t capacity, uint8_t systemStatus) const;
-    size_t attitudeQuaternion(uint64_t timeUsec, const EstimatorOutput& output, uint8_t* buffer, size_t capacity) const;
-    size_t attitude(uint64_t timeUsec, const EstimatorOutput& output, uint8_t* buffer, size_t capacity) const;
+    // `rate`: rad/s, board frame, bias removed.
+    size_t attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
+                              uint8_t* buffer, size_t capacity) const;
+    size_t attitude(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate, uint8_t* buffer,
+                    size_t capacity) const;
     size_t estimatorStatus(uint64_t timeUsec, const EstimatorOutput& output, float executionTimeUs, uint8_t* buffer,
                            size_t capacity) const;
     size_t attitudeQuaternion(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
-        return attitudeQuaternion(sample.timeUsec, sample, buffer, capacity);
+        return attitudeQuaternion(sample.timeUsec, sample.quaternion, sample.angularRate, buffer, capacity);
     }
     size_t attitude(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
-        return attitude(sample.timeUsec, sample, buffer, capacity);
+        return attitude(sample.timeUsec, sample.quaternion, sample.angularRate, buffer, capacity);
     }
     size_t estimatorStatus(const AttitudeSample& sample, uint8_t* buffer, size_t capacity) const {
         return estimatorStatus(sample.timeUsec, sample, sample.executionTimeUs, buffer, capacity);
