@@ -5,16 +5,30 @@
 
 namespace strapdown {
 
+namespace {
+// The decimal digits of `number`, at least `minimum` of them (leading zeros), written backwards
+// ending before `end`; returns where they begin. One loop for the whole part and the fraction.
+char* digitsBefore(char* end, uint32_t number, int minimum) {
+    do {
+        *--end = char('0' + number % 10);
+        number /= 10;
+        --minimum;
+    } while (number != 0 || minimum > 0);
+    return end;
+}
+}  // namespace
+
+// Written backwards from the end of a buffer (the fraction, the point, the whole part, the sign),
+// so that neither part needs a second buffer to reverse its digits: one digit loop, not three.
 size_t formatNumber(char* out, size_t capacity, float value) {
     char buffer[24];
-    size_t n = 0;
-    if (value < 0) {
-        buffer[n++] = '-';
-        value = -value;
-    }
+    char* const end = buffer + sizeof buffer;
+    char* begin = end;
+    const bool negative = value < 0;
+    if (negative) value = -value;
     if (!(value < 1e9f)) {
-        const char* big = "huge";
-        while (*big) buffer[n++] = *big++;
+        begin -= 4;  // by character: a string literal would be a copy in RAM on the AVR
+        begin[0] = 'h', begin[1] = 'u', begin[2] = 'g', begin[3] = 'e';
     } else {
         uint32_t whole = uint32_t(value);
         uint32_t fraction = uint32_t((value - float(whole)) * 1e6f + 0.5f);
@@ -22,27 +36,21 @@ size_t formatNumber(char* out, size_t capacity, float value) {
             fraction -= 1000000u;
             ++whole;
         }
-        char digits[12];
-        size_t d = 0;
-        do {
-            digits[d++] = char('0' + whole % 10);
-            whole /= 10;
-        } while (whole);
-        while (d) buffer[n++] = digits[--d];
-        if (fraction) {
-            buffer[n++] = '.';
-            char f[6];
-            for (int i = 5; i >= 0; --i) {
-                f[i] = char('0' + fraction % 10);
+        if (fraction) {  // six digits, the trailing zeros dropped
+            int digits = 6;
+            while (fraction % 10 == 0) {
                 fraction /= 10;
+                --digits;
             }
-            int last = 5;
-            while (last > 0 && f[last] == '0') --last;
-            for (int i = 0; i <= last; ++i) buffer[n++] = f[i];
+            begin = digitsBefore(begin, fraction, digits);
+            *--begin = '.';
         }
+        begin = digitsBefore(begin, whole, 1);
     }
+    if (negative) *--begin = '-';
+    const size_t n = size_t(end - begin);
     const size_t length = n < capacity - 1 ? n : capacity - 1;
-    std::memcpy(out, buffer, length);
+    std::memcpy(out, begin, length);
     out[length] = '\0';
     return length;
 }
