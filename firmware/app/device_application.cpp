@@ -188,7 +188,12 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 
 // The last sample's rate with the estimated bias removed: from the two kept, not a third vector
 // (the same subtraction of the same floats, so the same value, now or when it was computed).
-[[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const { return lastGyr_ - lastOutput_.gyroscopeBias; }
+// A loop, not Eigen's three unrolled subtractions: each is a libgcc call with its registers loaded.
+[[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const {
+    Vector3T<float> rate;
+    for (int axis = 0; axis < 3; ++axis) rate[axis] = lastGyr_[axis] - lastOutput_.gyroscopeBias[axis];
+    return rate;
+}
 
 // Out of line, as are the other senders, with a frame the size of the largest telemetry frame
 // (kTelemetryFrameLength, 91 bytes, not MAVLink's 280): it sits on the stack under one frame's
