@@ -31,7 +31,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      frames_(config.systemId, config.componentId, config.channel), parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
+      parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
     lastAcc_.setZero();
     lastGyr_.setZero();
     lastMag_.setZero();
@@ -69,7 +69,7 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
     }
 }
 
-void DeviceApplication::applySigning() { signing_.apply(settings_, config_.channel, clock_.microseconds()); }
+void DeviceApplication::applySigning() { signing_.apply(settings_, outbox_.channel(), clock_.microseconds()); }
 
 void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     mavlink_setup_signing_t setup;
@@ -81,7 +81,7 @@ void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     }
     const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
-        ++refusedSigningSetups_;
+        refusedSigningSetups_.increment();
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));
         return;
     }
@@ -125,16 +125,14 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
     lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
-    const float dt = haveSample_ ? float(uint32_t(raw.timeUsec) - lastSampleUs_) * 1e-6f : config_.nominalSamplePeriod;
+    const float dt =
+        haveSample_ ? float(uint32_t(raw.timeUsec) - uint32_t(lastRaw_.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
     const uint16_t flags = estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr,
                                               dt, lastOutput_.quaternion, lastOutput_.gyroscopeBias);
     lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
-    lastOutput_.timeUsec = raw.timeUsec;
-    lastOutput_.angularRate = lastGyr_ - lastOutput_.gyroscopeBias;
-    lastOutput_.executionTimeUs = lastExecutionTimeUs_;
     lastOutput_.flags = flags;
     lastOutput_.estimator = EstimatorBank::resolve(settings_.estimator);
     if (gyroCalibration_.running()) {
@@ -146,7 +144,6 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
                                               lastMag_, dt))
         reportInUseCalibration(events);
     lastRaw_ = raw;
-    lastSampleUs_ = uint32_t(raw.timeUsec);
     haveSample_ = true;
     ++samples_;
 }
@@ -189,6 +186,15 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
     }
 }
 
+// The last sample's rate with the estimated bias removed: from the two kept, not a third vector
+// (the same subtraction of the same floats, so the same value, now or when it was computed).
+// A loop, not Eigen's three unrolled subtractions: each is a libgcc call with its registers loaded.
+[[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const {
+    Vector3T<float> rate;
+    for (int axis = 0; axis < 3; ++axis) rate[axis] = lastGyr_[axis] - lastOutput_.gyroscopeBias[axis];
+    return rate;
+}
+
 // Out of line, as are the other senders, with a frame the size of the largest telemetry frame
 // (kTelemetryFrameLength, 91 bytes, not MAVLink's 280): it sits on the stack under one frame's
 // packing only, not under publishDue's whole pass — which on the ATmega328P was its deepest path.
@@ -198,42 +204,42 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
     size_t length = 0;
     switch (stream) {
         case kStreamHeartbeat:
-            length = frames_.heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY);
+            length = outbox_.frames().heartbeat(frame, sizeof frame, initialised ? MAV_STATE_ACTIVE : MAV_STATE_STANDBY);
             break;
         case kStreamSysStatus: {
             // Load: the estimator's share of one sample period, per mille.
             const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
-            length = frames_.sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
+            length = outbox_.frames().sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
                                        rejectedSignatures(), outbox_.bytesDropped(), outbox_.link().packetsLost(), frame,
                                        sizeof frame);
             break;
         }
         case kStreamAttitudeQuaternion:
-            if (initialised) length = frames_.attitudeQuaternion(lastOutput_, frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitudeQuaternion(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamAttitude:
-            if (initialised) length = frames_.attitude(lastOutput_, frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitude(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamHighresImu:
-            length = frames_.highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
+            length = outbox_.frames().highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
                                         sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamRawImu:
-            length = frames_.rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+            length = outbox_.frames().rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
                                     frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
             break;
         case kStreamScaledImu: {
             if (!DeviceExtras::kScaledImu) break;
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
-            length = frames_.scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+            length = outbox_.frames().scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
                                        nominal.accelerometerSensitivity, nominal.gyroscopeSensitivity,
                                        nominal.magnetometerSensitivity, frame, sizeof frame, lastRaw_.hasTemperature,
                                        lastRaw_.temperature);
             break;
         }
         case kStreamEstimatorStatus:
-            length = frames_.estimatorStatus(lastOutput_, frame, sizeof frame);
+            length = outbox_.frames().estimatorStatus(lastRaw_.timeUsec, lastOutput_, lastExecutionTimeUs_, frame, sizeof frame);
             break;
         default:
             break;
@@ -244,12 +250,12 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 [[gnu::noinline]] void DeviceApplication::sendCommandAck(uint16_t command, uint8_t result, uint8_t system,
                                                          uint8_t component) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.commandAck(command, result, system, component, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().commandAck(command, result, system, component, frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendTimesync(int64_t nowNs, int64_t theirs) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.timesync(nowNs, theirs, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().timesync(nowNs, theirs, frame, sizeof frame));
 }
 
 void DeviceApplication::handleIncoming() {
@@ -279,18 +285,18 @@ void DeviceApplication::handleIncoming() {
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.protocolVersion(frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().protocolVersion(frame, sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendMessageInterval(uint32_t messageId) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.messageInterval(uint16_t(messageId), int32_t(messageIntervalUs(messageId)), frame,
+    outbox_.send(frame, outbox_.frames().messageInterval(uint16_t(messageId), int32_t(messageIntervalUs(messageId)), frame,
                                                 sizeof frame));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendFileTransferNak(const uint8_t* request, uint8_t system, uint8_t component) {
     uint8_t frame[kTelemetryFrameLength];
-    outbox_.send(frame, frames_.fileTransferNak(system, component, request, frame, sizeof frame));
+    outbox_.send(frame, outbox_.frames().fileTransferNak(system, component, request, frame, sizeof frame));
 }
 
 void DeviceApplication::handleFileTransfer(const ReceivedFrame& message) {
@@ -314,7 +320,7 @@ void DeviceApplication::sendReply() {
             if (DeviceExtras::kProtocolVersion) sendProtocolVersion();
             break;
         case DeviceAction::SendMessageInterval:
-            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_);
+            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_.get());
             break;
         default: break;
     }
@@ -395,7 +401,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::SendProtocolVersion:
         case DeviceAction::SendMessageInterval:  // 0 ("not available") for a message the board does not send
             reply_ = wanted.action;
-            replyMessageId_ = uint32_t(param1);
+            replyMessageId_.set(uint32_t(param1));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::SendStream: {
             const int stream = StreamSchedule::find(uint32_t(param1));
