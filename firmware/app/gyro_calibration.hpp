@@ -36,7 +36,7 @@ private:
     // their wrap, every 71.6 minutes).
     uint32_t startUs_ = 0;
     GyroBiasEstimator mean_;
-    RestBiasEstimatorT<float> stillness_;
+    RestDetectorT<float> stillness_;  // the detection only: the bias is the counts' mean above
 };
 
 }  // namespace strapdown

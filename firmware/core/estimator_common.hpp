@@ -55,22 +55,17 @@ template <typename S> bool screenMotionSamples(const SampleLimitsT<S>& limits, c
     return dtOk && gyrOk;
 }
 
+// Built by aggregate initialisation, every field from a value (in the declaration order of the
+// structs), not default-initialised and then overwritten: avr-gcc copies a default-initialised
+// struct from a RAM (.data) image of its defaults (24 + 12 B of the ATmega328P's RAM).
 template <typename Parameters> RestDetectionParameters restDetectionParameters(const Parameters& p) {
-    RestDetectionParameters rest;
-    rest.gyroscopeThreshold = p.restGyroscopeThreshold;
-    rest.accelerometerThreshold = p.restAccelerometerThreshold;
-    rest.minimumTime = p.restMinimumTime;
-    rest.maximumBias = p.maximumGyroscopeBias;
-    rest.gravity = p.gravity;
-    return rest;
+    return RestDetectionParameters{p.restGyroscopeThreshold, p.restAccelerometerThreshold, p.restMinimumTime,
+                                   RestDetectionParameters{}.filterTimeConstant, p.maximumGyroscopeBias, p.gravity};
 }
 
 template <typename Parameters> MagneticDisturbanceParameters magneticDisturbanceParameters(const Parameters& p) {
-    MagneticDisturbanceParameters magnetic;
-    magnetic.normDeviationScale = p.magneticNormDeviationScale;
-    magnetic.dipDeviationScale = p.magneticDipDeviationScale;
-    magnetic.referenceTimeConstant = p.magneticReferenceTimeConstant;
-    return magnetic;
+    return MagneticDisturbanceParameters{p.magneticNormDeviationScale, p.magneticDipDeviationScale,
+                                         p.magneticReferenceTimeConstant};
 }
 
 }  // namespace strapdown

@@ -5,15 +5,29 @@
 
 namespace strapdown {
 
+namespace {
+constexpr MagneticDisturbanceParameters kDisturbanceDefaults{};
+}  // namespace
+
+template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT() {
+    set(kDisturbanceDefaults.normDeviationScale, kDisturbanceDefaults.dipDeviationScale,
+        kDisturbanceDefaults.referenceTimeConstant);
+}
+
 template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters) {
     setParameters(parameters);
 }
 
 template <typename S> void MagneticDisturbanceT<S>::setParameters(const MagneticDisturbanceParameters& p) {
-    inverseNormScaleSquared_ = p.normDeviationScale > 0.0f ? S(1) / (S(p.normDeviationScale) * S(p.normDeviationScale)) : S(0);
-    inverseDipScaleSquared_ = p.dipDeviationScale > 0.0f ? S(1) / (S(p.dipDeviationScale) * S(p.dipDeviationScale)) : S(0);
+    set(p.normDeviationScale, p.dipDeviationScale, p.referenceTimeConstant);
+}
+
+template <typename S>
+void MagneticDisturbanceT<S>::set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant) {
+    inverseNormScaleSquared_ = normDeviationScale > 0.0f ? S(1) / (S(normDeviationScale) * S(normDeviationScale)) : S(0);
+    inverseDipScaleSquared_ = dipDeviationScale > 0.0f ? S(1) / (S(dipDeviationScale) * S(dipDeviationScale)) : S(0);
     enabled_ = inverseNormScaleSquared_ > S(0) || inverseDipScaleSquared_ > S(0);
-    timeConstant_ = p.referenceTimeConstant > 0.0f ? S(p.referenceTimeConstant) : S(1);
+    timeConstant_ = referenceTimeConstant > 0.0f ? S(referenceTimeConstant) : S(1);
     alphaDt_ = S(-1);
 }
 

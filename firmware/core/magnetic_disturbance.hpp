@@ -32,7 +32,10 @@ template <typename Scalar> class MagneticDisturbanceT {
 public:
     using Vector3 = Vector3T<Scalar>;
 
-    explicit MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters = MagneticDisturbanceParameters());
+    // The defaults of MagneticDisturbanceParameters, taken field by field from a constexpr instance
+    // so that avr-gcc keeps no RAM (.data) image of the struct to copy from.
+    MagneticDisturbanceT();
+    explicit MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters);
     void setParameters(const MagneticDisturbanceParameters& parameters);
     void reset();
 
@@ -49,6 +52,7 @@ public:
     Scalar sinDipReference() const { return sinDipReference_; }
 
 private:
+    void set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant);
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
 
     Scalar inverseNormScaleSquared_ = Scalar(0);

@@ -4,28 +4,41 @@
 
 namespace strapdown {
 
-template <typename S>
-RestBiasEstimatorT<S>::RestBiasEstimatorT(const RestDetectionParameters& parameters) {
+namespace {
+constexpr RestDetectionParameters kRestDefaults{};
+}  // namespace
+
+template <typename S> RestDetectorT<S>::RestDetectorT() {
+    set(kRestDefaults.gyroscopeThreshold, kRestDefaults.accelerometerThreshold, kRestDefaults.minimumTime,
+        kRestDefaults.filterTimeConstant, kRestDefaults.gravity);
+    reset();
+}
+
+template <typename S> RestDetectorT<S>::RestDetectorT(const RestDetectionParameters& parameters) {
     setParameters(parameters);
     reset();
 }
 
-template <typename S> void RestBiasEstimatorT<S>::setParameters(const RestDetectionParameters& parameters) {
-    parameters_ = parameters;
+template <typename S> void RestDetectorT<S>::setParameters(const RestDetectionParameters& p) {
+    set(p.gyroscopeThreshold, p.accelerometerThreshold, p.minimumTime, p.filterTimeConstant, p.gravity);
+}
+
+template <typename S>
+void RestDetectorT<S>::set(float gyroscopeThreshold, float accelerometerThreshold, float minimumTime,
+                           float filterTimeConstant, float gravity) {
     alphaDt_ = S(-1);  // recompute the low-pass coefficient
-    const S thG = S(parameters.gyroscopeThreshold), thA = S(parameters.accelerometerThreshold), g = S(parameters.gravity);
+    const S thG = S(gyroscopeThreshold), thA = S(accelerometerThreshold), g = S(gravity);
     gyroscopeThreshold2_ = thG * thG;
     accelerometerThreshold2_ = thA * thA;
     accelerometerLowPassMin2_ = (g - thA) * (g - thA);
     accelerometerLowPassMax2_ = (g + thA) * (g + thA);
+    minimumTime_ = S(minimumTime);
+    filterTimeConstant_ = S(filterTimeConstant);
 }
 
-template <typename S> void RestBiasEstimatorT<S>::reset() {
+template <typename S> void RestDetectorT<S>::reset() {
     gyrLowPass_.setZero();
     accLowPass_.setZero();
-    bias_.setZero();
-    biasPending_ = false;
-    restMean_.reset();
     restTime_ = S(0);
     filtersStarted_ = false;
     atRest_ = false;
@@ -33,7 +46,7 @@ template <typename S> void RestBiasEstimatorT<S>::reset() {
     alpha_ = S(0);
 }
 
-template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
+template <typename S> bool RestDetectorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
     if (!filtersStarted_) {
         gyrLowPass_ = gyr;
         accLowPass_ = acc;
@@ -42,7 +55,7 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
         // First-order low-pass, exact discretisation of time constant τ; α is recomputed only when
         // the sample period changes (it is constant on a fixed-rate device).
         if (dt != alphaDt_) {
-            alpha_ = S(1) - std::exp(-dt / S(parameters_.filterTimeConstant));
+            alpha_ = S(1) - std::exp(-dt / filterTimeConstant_);
             alphaDt_ = dt;
         }
         // Per axis, both filters in one loop: the same operations as Eigen's x_lp += α (x − x_lp)
@@ -69,31 +82,63 @@ template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, con
                 squaredNorm3(gyrDeviation) < thG2 && squaredNorm3(accDeviation) < accelerometerThreshold2_;
     }
     if (!still) {
-        if (biasPending_) takeMean();  // the mean of the rest that ends is kept
         restTime_ = S(0);
         atRest_ = false;
-        restMean_.reset();
         return false;
     }
     restTime_ += dt;
+    atRest_ = restTime_ >= minimumTime_;
+    return true;
+}
+
+template <typename S> RestBiasEstimatorT<S>::RestBiasEstimatorT() : maximumBias_(S(kRestDefaults.maximumBias)) {
+    reset();
+}
+
+template <typename S>
+RestBiasEstimatorT<S>::RestBiasEstimatorT(const RestDetectionParameters& parameters) : detector_(parameters) {
+    maximumBias_ = S(parameters.maximumBias);
+    reset();
+}
+
+template <typename S> void RestBiasEstimatorT<S>::setParameters(const RestDetectionParameters& parameters) {
+    detector_.setParameters(parameters);
+    maximumBias_ = S(parameters.maximumBias);
+}
+
+template <typename S> void RestBiasEstimatorT<S>::reset() {
+    detector_.reset();
+    bias_.setZero();
+    biasPending_ = false;
+    restMean_.reset();
+}
+
+template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
+    if (!detector_.update(gyr, acc, dt)) {
+        if (biasPending_) takeMean();  // the mean of the rest that ends is kept
+        restMean_.reset();
+        return false;
+    }
     // Eq. 3 over the whole still period, so the first published mean already spans minimumTime.
     restMean_.addSample(float(gyr(0)), float(gyr(1)), float(gyr(2)));
-    atRest_ = restTime_ >= S(parameters_.minimumTime);
-    if (atRest_) biasPending_ = true;
-    return atRest_;
+    const bool atRest = detector_.atRest();
+    if (atRest) biasPending_ = true;
+    return atRest;
 }
 
 template <typename S> void RestBiasEstimatorT<S>::takeMean() const {
     biasPending_ = false;
     float mean[3];
     if (!restMean_.bias(mean)) return;
-    const S limit = S(parameters_.maximumBias);
+    const S limit = maximumBias_;
     for (int i = 0; i < 3; ++i) {
         const S b = S(mean[i]);
         bias_(i) = b > limit ? limit : (b < -limit ? -limit : b);
     }
 }
 
+template class RestDetectorT<float>;
+template class RestDetectorT<double>;
 template class RestBiasEstimatorT<float>;
 template class RestBiasEstimatorT<double>;
 

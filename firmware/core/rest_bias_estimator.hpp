@@ -23,40 +23,39 @@ struct RestDetectionParameters {
     float gravity = 9.80665f;              // m/s²
 };
 
-template <typename Scalar> class RestBiasEstimatorT {
+// The rest detection alone (the header comment's five conditions), for a caller that needs no
+// bias (the gyroscope calibration's stillness check): it carries none of the bias state.
+template <typename Scalar> class RestDetectorT {
 public:
     using Vector3 = Vector3T<Scalar>;
 
-    explicit RestBiasEstimatorT(const RestDetectionParameters& parameters = RestDetectionParameters());
+    // The defaults of RestDetectionParameters, taken field by field from a constexpr instance so
+    // that avr-gcc keeps no RAM (.data) image of the struct to copy from.
+    RestDetectorT();
+    explicit RestDetectorT(const RestDetectionParameters& parameters);
     void setParameters(const RestDetectionParameters& parameters);
 
     // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
-    // Returns whether the sensor is at rest after this sample.
+    // Returns whether this sample is still (the rest time grows); atRest() says whether the
+    // stillness has lasted minimumTime.
     bool update(const Vector3& gyr, const Vector3& acc, Scalar dt);
     void reset();
 
     bool atRest() const { return atRest_; }
-    // rad/s; zero until the first rest. The mean is taken when asked for (or when the rest ends),
-    // so a caller that never asks (the MEKF measures the bias itself) pays no division per sample.
-    const Vector3& bias() const {
-        if (biasPending_) takeMean();
-        return bias_;
-    }
     Scalar restTime() const { return restTime_; }  // s, of the current still period
 
 private:
-    void takeMean() const;
+    void set(float gyroscopeThreshold, float accelerometerThreshold, float minimumTime, float filterTimeConstant,
+             float gravity);
 
-    RestDetectionParameters parameters_;
     Scalar gyroscopeThreshold2_;        // thresholds squared, from the parameters once
     Scalar accelerometerThreshold2_;
     Scalar accelerometerLowPassMin2_;  // (g − threshold)²
     Scalar accelerometerLowPassMax2_;  // (g + threshold)²
+    Scalar minimumTime_;               // s
+    Scalar filterTimeConstant_;        // s
     Vector3 gyrLowPass_;
     Vector3 accLowPass_;
-    mutable Vector3 bias_;
-    mutable bool biasPending_;    // restMean_ has samples that bias_ does not show yet
-    GyroBiasEstimator restMean_;  // eq. 3 over the current rest period
     Scalar restTime_;
     Scalar alphaDt_;  // the Δt alpha_ was computed for
     Scalar alpha_;    // low-pass coefficient 1 − exp(−Δt/τ)
@@ -64,8 +63,43 @@ private:
     bool atRest_;
 };
 
+// The rest detection and the bias measured at rest (eq. 3).
+template <typename Scalar> class RestBiasEstimatorT {
+public:
+    using Vector3 = Vector3T<Scalar>;
+
+    RestBiasEstimatorT();  // the defaults, without a RAM image of them (as RestDetectorT())
+    explicit RestBiasEstimatorT(const RestDetectionParameters& parameters);
+    void setParameters(const RestDetectionParameters& parameters);
+
+    // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
+    // Returns whether the sensor is at rest after this sample.
+    bool update(const Vector3& gyr, const Vector3& acc, Scalar dt);
+    void reset();
+
+    bool atRest() const { return detector_.atRest(); }
+    // rad/s; zero until the first rest. The mean is taken when asked for (or when the rest ends),
+    // so a caller that never asks (the MEKF measures the bias itself) pays no division per sample.
+    const Vector3& bias() const {
+        if (biasPending_) takeMean();
+        return bias_;
+    }
+    Scalar restTime() const { return detector_.restTime(); }  // s, of the current still period
+
+private:
+    void takeMean() const;
+
+    RestDetectorT<Scalar> detector_;
+    Scalar maximumBias_;  // rad/s
+    mutable Vector3 bias_;
+    mutable bool biasPending_;    // restMean_ has samples that bias_ does not show yet
+    GyroBiasEstimator restMean_;  // eq. 3 over the current rest period
+};
+
 using RestBiasEstimator = RestBiasEstimatorT<float>;
 
+extern template class RestDetectorT<float>;
+extern template class RestDetectorT<double>;
 extern template class RestBiasEstimatorT<float>;
 extern template class RestBiasEstimatorT<double>;
 
