@@ -54,7 +54,6 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
-    parameters_ = p;
     limits_.set(p);
     coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
     coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
@@ -65,6 +64,12 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     state_.noiseDt = S(-1);
     coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
     coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
+    coefficients_.initialTiltSigma = S(p.initialTiltSigma);
+    coefficients_.initialHeadingSigma = S(p.initialHeadingSigma);
+    coefficients_.initialBiasSigma = S(p.initialBiasSigma);
+    coefficients_.gravity = S(p.gravity);
+    coefficients_.motionBiasAccelerationThreshold = S(p.motionBiasAccelerationThreshold);
+    coefficients_.maximumGyroscopeBias = S(p.maximumGyroscopeBias);
 
     rest_.setParameters(restDetectionParameters(p));
     magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
@@ -113,8 +118,8 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.dx.setZero();
     state_.corrected = false;
     state_.P.setZero();
-    const S tilt = S(parameters_.initialTiltSigma), heading = S(parameters_.initialHeadingSigma);
-    const S bias = S(parameters_.initialBiasSigma);
+    const S tilt = coefficients_.initialTiltSigma, heading = coefficients_.initialHeadingSigma;
+    const S bias = coefficients_.initialBiasSigma;
     for (int i = 0; i < 6; ++i) {
         const S sigma = i < 2 ? tilt : (i == 2 ? heading : bias);
         state_.P(i, i) = sigma * sigma;
@@ -326,7 +331,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
 
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
                                                      bool withoutHeading) {
-    const S deviation = std::sqrt(norm2) - S(parameters_.gravity);  // |a| − g
+    const S deviation = std::sqrt(norm2) - coefficients_.gravity;  // |a| − g
     Vector3 accEarth;  // specific force, earth frame (x⁻)
     for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
@@ -355,7 +360,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
     // white, and a bias learned from it would stay long after the motion.
-    const S biasThreshold = S(parameters_.motionBiasAccelerationThreshold);
+    const S biasThreshold = coefficients_.motionBiasAccelerationThreshold;
     // Bit tests first (magnitudeBelow needs a positive threshold; the parameter may be ≤ 0): the
     // soft-float comparison only when |deviation| is not below it.
     const bool keepBias = !(positiveValue(biasThreshold) && magnitudeBelow(deviation, biasThreshold)) &&
@@ -439,7 +444,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);
     if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
-    const S limit = S(parameters_.maximumGyroscopeBias);
+    const S limit = coefficients_.maximumGyroscopeBias;
     const bool positiveLimit = positiveValue(limit);  // magnitudeBelow needs it (the parameter is free)
     for (int i = 0; i < 3; ++i) {
         const S b = state_.b(i) + state_.dx(3 + i);

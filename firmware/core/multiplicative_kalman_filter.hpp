@@ -89,7 +89,6 @@ public:
 
     // Takes effect from the next step; the state is kept.
     void setParameters(const MultiplicativeKalmanFilterParameters& parameters);
-    const MultiplicativeKalmanFilterParameters& parameters() const { return parameters_; }
 
     // 9D step: ω [rad/s], a [m/s²], m [µT], Δt [s]. Returns the step's flags.
     uint16_t update(const Vector3& gyr, const Vector3& acc, const Vector3& mag, Scalar dt);
@@ -122,6 +121,14 @@ private:
         Scalar accelerometerTimeConstant;
         Scalar magnetometerVariance;  // µT²
         Scalar restVariance;
+        // The parameters that the update reads as they are (the filter keeps no copy of the
+        // whole parameter struct: 100 B of the ATmega328P's RAM, held by the settings already).
+        Scalar initialTiltSigma;
+        Scalar initialHeadingSigma;
+        Scalar initialBiasSigma;
+        Scalar gravity;
+        Scalar motionBiasAccelerationThreshold;
+        Scalar maximumGyroscopeBias;
     };
     struct State {
         Vector4 q;
@@ -152,7 +159,6 @@ private:
     void inject();
     bool stateFinite() const;
 
-    MultiplicativeKalmanFilterParameters parameters_;
     SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)
     Coefficients coefficients_;
     State state_;

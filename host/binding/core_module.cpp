@@ -104,36 +104,49 @@ template <typename S> nb::tuple runAqua(InputN3 acc, std::optional<InputN3> mag)
     return nb::make_tuple(quaternions, statusArray);
 }
 
+// A filter with the parameters it was set with, for Python's `parameters` property: the core
+// filters need not keep a copy of the whole parameter struct (the MEKF keeps only what its update
+// reads; on the ATmega328P the device's settings hold them already).
+template <typename Filter, typename Parameters> struct FilterWithParameters : Filter {
+    explicit FilterWithParameters(const Parameters& p) : Filter(p), parameters(p) {}
+    void setParameters(const Parameters& p) {
+        Filter::setParameters(p);
+        parameters = p;
+    }
+    Parameters parameters;
+};
+
 template <typename Filter, typename Parameters> void bindFilter(nb::module_& m, const char* name, const char* doc) {
     using S = typename Filter::Vector3::Scalar;
-    nb::class_<Filter>(m, name, doc)
+    using Bound = FilterWithParameters<Filter, Parameters>;
+    nb::class_<Bound>(m, name, doc)
         .def(nb::init<const Parameters&>(), nb::arg("parameters") = Parameters())
         .def(
             "update",
-            [](Filter& f, Input3 gyr, Input3 acc, std::optional<Input3> mag, double dt) -> uint16_t {
+            [](Bound& f, Input3 gyr, Input3 acc, std::optional<Input3> mag, double dt) -> uint16_t {
                 return mag ? f.update(vec3<S>(gyr.data()), vec3<S>(acc.data()), vec3<S>(mag->data()), S(dt))
                            : f.update(vec3<S>(gyr.data()), vec3<S>(acc.data()), S(dt));
             },
             nb::arg("gyr"), nb::arg("acc"), nb::arg("mag").none(), nb::arg("dt"),
             "One step: gyr [rad/s], acc [m/s²], mag [µT] or None (6D), dt [s]. Returns the step's flags.")
-        .def("reset", &Filter::reset)
+        .def("reset", [](Bound& f) { f.reset(); })
         .def(
-            "set_quaternion", [](Filter& f, Input4 q) {
+            "set_quaternion", [](Bound& f, Input4 q) {
                 const double* d = q.data();
                 return f.setQuaternion(Vector4T<S>(S(d[0]), S(d[1]), S(d[2]), S(d[3])));
             },
             nb::arg("q"))
-        .def_prop_ro("initialized", &Filter::initialized)
-        .def_prop_ro("quaternion", [](const Filter& f) { return toArray<S>(f.quaternion()); },
+        .def_prop_ro("initialized", [](const Bound& f) { return f.initialized(); })
+        .def_prop_ro("quaternion", [](const Bound& f) { return toArray<S>(f.quaternion()); },
                      nb::rv_policy::move, "q_EB (w, x, y, z): body → ENU earth")
-        .def_prop_ro("euler_angles", [](const Filter& f) {
+        .def_prop_ro("euler_angles", [](const Bound& f) {
             const Vector3T<S> e = f.eulerAngles();
             double* d;
             auto out = newArray<double, 1>(3, &d);
             for (int i = 0; i < 3; ++i) d[i] = double(e(i));
             return out;
         }, nb::rv_policy::move, "(roll, pitch, yaw) [rad], intrinsic z-y'-x'' in ENU")
-        .def_prop_ro("covariance", [](const Filter& f) {
+        .def_prop_ro("covariance", [](const Bound& f) {
             constexpr size_t n = std::remove_reference_t<decltype(f.covariance())>::RowsAtCompileTime;
             double* d;
             auto out = newArray<double, n>(n, &d);
@@ -141,17 +154,17 @@ template <typename Filter, typename Parameters> void bindFilter(nb::module_& m, 
                 for (int c = 0; c < n; ++c) d[n * r + c] = double(f.covariance()(r, c));
             return out;
         }, nb::rv_policy::move)
-        .def_prop_ro("flags", &Filter::flags)
-        .def_prop_ro("at_rest", &Filter::atRest)
-        .def_prop_ro("gyroscope_bias", [](const Filter& f) {
+        .def_prop_ro("flags", [](const Bound& f) { return f.flags(); })
+        .def_prop_ro("at_rest", [](const Bound& f) { return f.atRest(); })
+        .def_prop_ro("gyroscope_bias", [](const Bound& f) {
             const Vector3T<S>& b = f.gyroscopeBias();
             double* d;
             auto out = newArray<double, 1>(3, &d);
             for (int i = 0; i < 3; ++i) d[i] = double(b(i));
             return out;
         }, nb::rv_policy::move, "rad/s, measured at rest (eq. 3)")
-        .def_prop_ro("parameters", &Filter::parameters)
-        .def("set_parameters", &Filter::setParameters, nb::arg("parameters"));
+        .def_prop_ro("parameters", [](const Bound& f) { return f.parameters; })
+        .def("set_parameters", [](Bound& f, const Parameters& p) { f.setParameters(p); }, nb::arg("parameters"));
 }
 
 void copyMatrix(float dst[9], Input33 m) {
