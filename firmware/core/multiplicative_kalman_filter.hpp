@@ -162,7 +162,7 @@ private:
     SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)
     Coefficients coefficients_;
     State state_;
-    RestBiasEstimatorT<Scalar> rest_;
+    RestDetectorT<Scalar> rest_;  // the bias is the state's: the detector's mean is not needed
     MagneticDisturbanceT<Scalar> magneticDisturbance_;
 };
 

@@ -46,7 +46,7 @@ template <typename S> void RestDetectorT<S>::reset() {
     alpha_ = S(0);
 }
 
-template <typename S> bool RestDetectorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
+template <typename S> bool RestDetectorT<S>::step(const Vector3& gyr, const Vector3& acc, S dt) {
     if (!filtersStarted_) {
         gyrLowPass_ = gyr;
         accLowPass_ = acc;
@@ -114,7 +114,7 @@ template <typename S> void RestBiasEstimatorT<S>::reset() {
 }
 
 template <typename S> bool RestBiasEstimatorT<S>::update(const Vector3& gyr, const Vector3& acc, S dt) {
-    if (!detector_.update(gyr, acc, dt)) {
+    if (!detector_.step(gyr, acc, dt)) {
         if (biasPending_) takeMean();  // the mean of the rest that ends is kept
         restMean_.reset();
         return false;

@@ -24,7 +24,10 @@ struct RestDetectionParameters {
 };
 
 // The rest detection alone (the header comment's five conditions), for a caller that needs no
-// bias (the gyroscope calibration's stillness check): it carries none of the bias state.
+// bias (the gyroscope calibration's stillness check, the MEKF, which estimates the bias in its
+// state): it carries none of the bias state.
+template <typename Scalar> class RestBiasEstimatorT;
+
 template <typename Scalar> class RestDetectorT {
 public:
     using Vector3 = Vector3T<Scalar>;
@@ -36,15 +39,21 @@ public:
     void setParameters(const RestDetectionParameters& parameters);
 
     // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
-    // Returns whether this sample is still (the rest time grows); atRest() says whether the
-    // stillness has lasted minimumTime.
-    bool update(const Vector3& gyr, const Vector3& acc, Scalar dt);
+    // Returns whether the sensor is at rest after this sample.
+    bool update(const Vector3& gyr, const Vector3& acc, Scalar dt) {
+        step(gyr, acc, dt);
+        return atRest_;
+    }
     void reset();
 
     bool atRest() const { return atRest_; }
     Scalar restTime() const { return restTime_; }  // s, of the current still period
 
 private:
+    template <typename> friend class RestBiasEstimatorT;
+    // update() returning whether this sample is still (the rest time grows), which the bias's mean
+    // follows; atRest() says whether the stillness has lasted minimumTime.
+    bool step(const Vector3& gyr, const Vector3& acc, Scalar dt);
     void set(float gyroscopeThreshold, float accelerometerThreshold, float minimumTime, float filterTimeConstant,
              float gravity);
 
