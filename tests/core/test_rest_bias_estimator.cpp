@@ -118,6 +118,7 @@ template <typename S> void checkAgainstReference(unsigned seed) {
     std::normal_distribution<double> n(0.0, 1.0);
     std::uniform_int_distribution<int> kind(0, 4), length(20, 600);
     RestBiasEstimatorT<S> estimator;
+    RestDetectorT<S> detector;  // the detection alone (the MEKF's and the gyroscope calibration's)
     ReferenceRestDetector<S> reference;
     int samples = 0, atRest = 0;
     while (samples < 40000) {
@@ -133,6 +134,8 @@ template <typename S> void checkAgainstReference(unsigned seed) {
             const bool rest = estimator.update(gyr.cast<S>(), acc.cast<S>(), dt);
             REQUIRE(rest == reference.update(gyr.cast<S>(), acc.cast<S>(), dt));
             REQUIRE(estimator.restTime() == reference.restTime);
+            REQUIRE(detector.update(gyr.cast<S>(), acc.cast<S>(), dt) == rest);
+            REQUIRE(detector.restTime() == reference.restTime);
             if (i % 7 == 0) REQUIRE(estimator.bias() == reference.currentBias());
             atRest += rest;
         }
@@ -144,7 +147,7 @@ template <typename S> void checkAgainstReference(unsigned seed) {
 
 }  // namespace
 
-TEST_CASE("the rest detector equals its previous form bit for bit (float and double)") {
+TEST_CASE("the rest detector equals its previous form bit for bit, with its bias and alone (float and double)") {
     checkAgainstReference<float>(1);
     checkAgainstReference<float>(2);
     checkAgainstReference<double>(3);
