@@ -13,6 +13,7 @@
 #include "app/firmware_version.hpp"
 #include "app/parameter_table.hpp"
 #include "fake_platform.hpp"
+#include "host_side.hpp"
 #include "platform/posix/simulated_imu.hpp"
 
 using namespace strapdown;
@@ -20,36 +21,10 @@ using namespace strapdown_test;
 
 namespace {
 
-constexpr uint8_t kHostChannel = 2;  // the app speaks on channel 0; the "host" parses on its own
-
-DeviceConfig testConfig() {
-    DeviceConfig config;
-    config.defaults.accelerometerSensitivity = kSimAccelerometerSensitivity;
-    config.defaults.gyroscopeSensitivity = kSimGyroscopeSensitivity;
-    config.defaults.magnetometerSensitivity = kSimMagnetometerSensitivity;
-    return config;
-}
-
-std::vector<mavlink_message_t> received(QueueLink& link) {
-    std::vector<mavlink_message_t> out;
-    mavlink_message_t message;
-    mavlink_status_t status;
-    for (uint8_t byte : link.sent)
-        if (mavlink_parse_char(kHostChannel, byte, &message, &status) == MAVLINK_FRAMING_OK) out.push_back(message);
-    link.sent.clear();
-    return out;
-}
-
 size_t count(const std::vector<mavlink_message_t>& messages, uint32_t id) {
     size_t n = 0;
     for (const auto& m : messages) n += m.msgid == id;
     return n;
-}
-
-void hostSends(QueueLink& link, const mavlink_message_t& message) {
-    uint8_t buffer[MAVLINK_MAX_PACKET_LEN];
-    const uint16_t n = mavlink_msg_to_send_buffer(buffer, &message);
-    link.incoming.insert(link.incoming.end(), buffer, buffer + n);
 }
 
 // MAVLink's pack functions copy 16 characters of a parameter id: give them 16.

@@ -12,14 +12,13 @@
 #include "app/device_application.hpp"
 #include "device_extras.hpp"
 #include "fake_platform.hpp"
+#include "host_side.hpp"
 #include "platform/posix/simulated_imu.hpp"
 
 using namespace strapdown;
 using namespace strapdown_test;
 
 namespace {
-
-constexpr uint8_t kHostChannel = 2;
 
 static_assert(!DeviceExtras::kTimesync && !DeviceExtras::kProtocolVersion && !DeviceExtras::kMessageIntervalReply &&
                   !DeviceExtras::kFileTransferNak && !DeviceExtras::kScaledImu,
@@ -30,15 +29,8 @@ struct Rig {
     StillImu imu{clock};
     QueueLink link;
     ArrayStorage storage;
-    DeviceApplication app{imu, link, clock, config(), &storage};
+    DeviceApplication app{imu, link, clock, testConfig(), &storage};
 
-    static DeviceConfig config() {
-        DeviceConfig c;
-        c.defaults.accelerometerSensitivity = kSimAccelerometerSensitivity;
-        c.defaults.gyroscopeSensitivity = kSimGyroscopeSensitivity;
-        c.defaults.magnetometerSensitivity = kSimMagnetometerSensitivity;
-        return c;
-    }
     void run(uint64_t forUs) {
         const uint64_t until = clock.now + forUs;
         while (clock.now < until) {
@@ -46,20 +38,8 @@ struct Rig {
             app.step();
         }
     }
-    void send(const mavlink_message_t& message) {
-        uint8_t buffer[MAVLINK_MAX_PACKET_LEN];
-        const uint16_t n = mavlink_msg_to_send_buffer(buffer, &message);
-        link.incoming.insert(link.incoming.end(), buffer, buffer + n);
-    }
-    std::vector<mavlink_message_t> received() {
-        std::vector<mavlink_message_t> out;
-        mavlink_message_t message;
-        mavlink_status_t status;
-        for (uint8_t byte : link.sent)
-            if (mavlink_parse_char(kHostChannel, byte, &message, &status) == MAVLINK_FRAMING_OK) out.push_back(message);
-        link.sent.clear();
-        return out;
-    }
+    void send(const mavlink_message_t& message) { hostSends(link, message); }
+    std::vector<mavlink_message_t> received() { return strapdown_test::received(link); }
     // The COMMAND_ACK's result of `command` (−1 if none), and the messages that came with it.
     int command(uint16_t id, float param1, float param2, std::vector<mavlink_message_t>& answers) {
         mavlink_message_t request;
