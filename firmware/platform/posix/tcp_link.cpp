@@ -47,8 +47,11 @@ TcpServerLink::TcpServerLink(uint16_t port, uint8_t systemId) : systemId_(system
 }
 
 TcpServerLink::~TcpServerLink() {
-    for (Client& client : clients_) drop(client);
+    // The listener first: a ground station reconnects the moment its stream ends, and a listener
+    // still open then would complete that connection in its backlog only to reset it when it
+    // closes, a phantom "connected" (tests/platform/posix/test_tcp_link.cpp).
     if (listener_ >= 0) close(listener_);
+    for (Client& client : clients_) drop(client);
 }
 
 int TcpServerLink::clients() const {
