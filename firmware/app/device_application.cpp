@@ -13,7 +13,7 @@
 
 namespace strapdown {
 
-DeviceConfig::DeviceConfig() = default;
+DeviceConfig::DeviceConfig() : boardName(SD_TEXT("virtual board")), imuName(SD_TEXT("simulated IMU")) {}
 
 DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     DeviceSettings settings;

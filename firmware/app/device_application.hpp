@@ -28,6 +28,7 @@
 #include "frame_receiver.hpp"  // this build's receiver, beside its signing (firmware/app/signing/<mavlink|none>/)  // this build's signing: firmware/app/signing/<mavlink|none>/, on the include path
 #include "app/outbox.hpp"
 #include "app/parameter_protocol.hpp"
+#include "read_only_data.hpp"  // ReadOnlyText: firmware/app/read_only/<ram|flash>/, on the include path
 #include "app/settings_store.hpp"
 #include "app/stream_schedule.hpp"
 #include "core/compensation.hpp"
@@ -67,8 +68,11 @@ struct DeviceConfig {
     uint8_t channel = 0;  // MAVLink channel of the link
     float nominalSamplePeriod = 0.005f;  // s: Δt of the first sample
     bool linkIsUsbSerial = false;  // only a wired link may set the signing key
-    const char* boardName = "virtual board";  // reported with the version (AUTOPILOT_VERSION, STATUSTEXT)
-    const char* imuName = "simulated IMU";    // what the driver found
+    // Reported with the version (AUTOPILOT_VERSION, STATUSTEXT): texts in read-only data (SD_TEXT),
+    // in flash on the AVR, where literals would be copied to RAM. Defaults, set by the constructor
+    // (avr-gcc's PSTR is not allowed in a member initialiser): "virtual board", "simulated IMU".
+    const ReadOnlyText* boardName;
+    const ReadOnlyText* imuName;  // what the driver found
     // The links LNK_RADIO may choose (radioLinkBit): the chip's radios (the ESP32-S3/C3 have no
     // Classic Bluetooth: firmware/platform/esp32/chip/), every link elsewhere.
     uint8_t radioLinks = kAllRadioLinks;
@@ -164,8 +168,8 @@ private:
               boardName(config.boardName), imuName(config.imuName), defaults(config.defaults) {}
         float nominalSamplePeriod;
         bool linkIsUsbSerial;
-        const char* boardName;
-        const char* imuName;
+        const ReadOnlyText* boardName;
+        const ReadOnlyText* imuName;
         BoardDefaults defaults;
     };
 

@@ -5,7 +5,7 @@
 
 namespace strapdown {
 
-void versionText(StatusText& text, const char* boardName, const char* imuName) {
+void versionText(StatusText& text, const ReadOnlyText* boardName, const ReadOnlyText* imuName) {
     text[0] = '\0';
     appendReadOnly(text, sizeof text, SD_TEXT("strapdown "));
     appendNumber(text, sizeof text, float(kFirmwareMajor));
@@ -14,9 +14,9 @@ void versionText(StatusText& text, const char* boardName, const char* imuName) {
     appendReadOnly(text, sizeof text, SD_TEXT("."));
     appendNumber(text, sizeof text, float(kFirmwarePatch));
     appendReadOnly(text, sizeof text, SD_TEXT(" "));
-    appendText(text, sizeof text, boardName);
+    appendReadOnly(text, sizeof text, boardName);
     appendReadOnly(text, sizeof text, SD_TEXT(", IMU "));
-    appendText(text, sizeof text, imuName);
+    appendReadOnly(text, sizeof text, imuName);
 }
 
 void gyroBiasText(StatusText& text, const float bias[3]) {

@@ -8,6 +8,7 @@
 
 #include "app/parameter_table.hpp"
 #include "app/string_parameters.hpp"
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
 
 namespace strapdown {
 
@@ -15,7 +16,7 @@ constexpr size_t kStatusTextCapacity = 80;
 using StatusText = char[kStatusTextCapacity];
 
 // "strapdown 1.2.3 <board>, IMU <imu>"
-void versionText(StatusText& text, const char* boardName, const char* imuName);
+void versionText(StatusText& text, const ReadOnlyText* boardName, const ReadOnlyText* imuName);
 // "gyro bias measured (save to keep): <x> <y> <z>" (counts)
 void gyroBiasText(StatusText& text, const float bias[3]);
 // "unknown parameter <id>"

@@ -94,8 +94,8 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.channel = 0;
     config.nominalSamplePeriod = 1.0f / rate;
     config.linkIsUsbSerial = true;
-    config.boardName = "Arduino AVR";
-    config.imuName = imu->magnetometerPresent() ? "MPU-9250 (AK8963)" : "MPU-6050 family";
+    config.boardName = SD_TEXT("Arduino AVR");  // in flash, not RAM
+    config.imuName = imu->magnetometerPresent() ? SD_TEXT("MPU-9250 (AK8963)") : SD_TEXT("MPU-6050 family");
     // AQUA-KF where the build carries it (the Mega, the 1284P), else what it runs (the Uno: the MEKF).
     config.defaults.estimator = EstimatorBank::resolve(uint8_t(EstimatorKind::AquaKalmanFilter));
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);

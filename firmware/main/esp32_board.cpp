@@ -168,8 +168,8 @@ void setup() {
     detectImu();  // what it found is named in the version message and SYS_STATUS says whether it is healthy
 
     static DeviceConfig config;
-    config.boardName = STRAPDOWN_BOARD_NAME;
-    config.imuName = imuName;
+    config.boardName = SD_TEXT(STRAPDOWN_BOARD_NAME);
+    config.imuName = readOnlyText(imuName);
     config.radioLinks = kChipRadioLinks;
     config.nominalSamplePeriod = 1.0f / boot.sampleRateHz;
     // Nominal sensitivities of the driver's ranges (±8 g, ±1000 °/s, the AK8963's 0.15 µT/LSB):

@@ -113,8 +113,8 @@ void setup() {
     imuName = modelName(mpu.begin());  // the application reports the IMU unhealthy in SYS_STATUS if none
 
     static DeviceConfig config;
-    config.boardName = STRAPDOWN_BOARD_NAME;
-    config.imuName = imuName;
+    config.boardName = SD_TEXT(STRAPDOWN_BOARD_NAME);
+    config.imuName = readOnlyText(imuName);
     config.radioLinks = kEsp8266RadioLinks;
     config.nominalSamplePeriod = 1.0f / boot.sampleRateHz;
     // Nominal sensitivities of the driver's ranges (±8 g, ±1000 °/s, the AK8963's 0.15 µT/LSB):

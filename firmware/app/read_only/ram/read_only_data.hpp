@@ -22,6 +22,8 @@ struct ReadOnlyText;
 
 // The text itself: here, where read-only data is ordinary memory, for a board's own log lines.
 inline const char* plainText(const ReadOnlyText* text) { return reinterpret_cast<const char*>(text); }
+// And the other way: any text is read-only data here (a driver's modelName() for DeviceConfig).
+inline const ReadOnlyText* readOnlyText(const char* text) { return reinterpret_cast<const ReadOnlyText*>(text); }
 
 inline void readOnlyCopy(void* to, const void* from, size_t size) { std::memcpy(to, from, size); }
 // One byte of a read-only table.
