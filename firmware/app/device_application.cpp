@@ -149,7 +149,7 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
 }
 
 bool DeviceApplication::step() {
-    if (settings_.signingEnabled) signing_.advance(settings_, clock_.microseconds());
+    if (DeviceSigning::enabled(settings_)) signing_.advance(settings_, clock_.microseconds());
     if (!settingsReported_) {
         settingsReported_ = true;
         const bool bad = settingsLoad_ == SettingsLoad::Corrupt || settingsLoad_ == SettingsLoad::OtherVersion;
@@ -371,7 +371,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
             return result == SettingsLoad::Loaded ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
         }
         case DeviceAction::SaveSettings: {
-            if (settings_.signingEnabled) settings_.signingTimestamp = signing_.timestamp();
+            signing_.keepTimestamp(settings_);
             const bool ok = saveSettings(storage_, settings_);
             outbox_.statusText(ok ? MAV_SEVERITY_INFO : MAV_SEVERITY_ERROR, ok ? SD_TEXT("settings saved") : SD_TEXT("settings NOT saved: no storage"));
             return ok ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;

@@ -126,7 +126,7 @@ public:
     uint32_t bytesDropped() const { return outbox_.bytesDropped(); }  // the link refused them (congestion)
     // Unsigned, forged or replayed frames, and signing keys offered over a radio.
     uint32_t rejectedSignatures() const { return signing_.refusedFrames() + refusedSigningSetups_.get(); }
-    bool signing() const { return settings_.signingEnabled != 0; }
+    bool signing() const { return DeviceSigning::enabled(settings_); }
     float lastExecutionTimeUs() const { return lastExecutionTimeUs_; }
 
 private:

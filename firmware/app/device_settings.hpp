@@ -9,6 +9,7 @@
 #include "estimator_settings.hpp"  // this build's: firmware/app/estimators/<choice>/, on the include path
 #include "in_use_calibration.hpp"  // firmware/app/in_use/<full|none>/, on the include path
 #include "radio_settings.hpp"  // firmware/app/radio/<wireless|wired>/, on the include path
+#include "signing_settings.hpp"  // firmware/app/signing/<mavlink|none>/, on the include path
 
 namespace strapdown {
 
@@ -46,10 +47,10 @@ struct DeviceSettings {
     uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
     uint32_t serialBaud = kDefaultSerialBaud;  // USB serial
     RadioSettings radio;  // radio_settings.hpp of this build: empty on boards without a radio
-    // MAVLink 2 signing: set over USB serial only (SETUP_SIGNING), kept with the settings.
-    uint8_t signingEnabled = 0;
-    uint8_t signingKey[32] = {};
-    uint64_t signingTimestamp = 0;  // 10 µs units since 2015-01-01, as MAVLink counts
+    // MAVLink 2 signing, set over USB serial only (SETUP_SIGNING): signingEnabled, signingKey[32],
+    // signingTimestamp (signing_settings.hpp of this build: none on boards without signing). Flat
+    // and last, where stored records have them.
+    STRAPDOWN_SIGNING_SETTINGS
 };
 
 }  // namespace strapdown

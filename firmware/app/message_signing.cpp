@@ -34,9 +34,9 @@ bool MessageSigning::acceptUnsigned(const mavlink_status_t* status, uint32_t mes
     return false;
 }
 
-void MessageSigning::apply(const DeviceSettings& settings, uint8_t channel, uint64_t nowUs) {
+void MessageSigning::apply(bool enabled, const Key& key, uint64_t keptTimestamp, uint8_t channel, uint64_t nowUs) {
     mavlink_status_t* status = mavlink_get_channel_status(channel);
-    if (!settings.signingEnabled) {
+    if (!enabled) {
         status->signing = nullptr;
         status->signing_streams = nullptr;
         return;
@@ -45,8 +45,9 @@ void MessageSigning::apply(const DeviceSettings& settings, uint8_t channel, uint
     std::memset(&state_.streams, 0, sizeof state_.streams);
     state_.signing.flags = MAVLINK_SIGNING_FLAG_SIGN_OUTGOING;
     state_.signing.link_id = channel;
-    state_.signing.timestamp = settings.signingTimestamp;
-    std::memcpy(state_.signing.secret_key, settings.signingKey, sizeof state_.signing.secret_key);
+    state_.signing.timestamp = keptTimestamp;
+    static_assert(sizeof key == sizeof state_.signing.secret_key, "a 32-byte key");
+    std::memcpy(state_.signing.secret_key, key, sizeof state_.signing.secret_key);
     state_.signing.accept_unsigned_callback = acceptUnsigned;
     baseUs_ = nowUs;
     setFrameSigner(signFrame);
@@ -54,19 +55,20 @@ void MessageSigning::apply(const DeviceSettings& settings, uint8_t channel, uint
     status->signing_streams = &state_.streams;
 }
 
-void MessageSigning::advance(const DeviceSettings& settings, uint64_t nowUs) {
-    const uint64_t now = settings.signingTimestamp + (nowUs - baseUs_) / 10u;
+void MessageSigning::advance(uint64_t keptTimestamp, uint64_t nowUs) {
+    const uint64_t now = keptTimestamp + (nowUs - baseUs_) / 10u;
     if (now > state_.signing.timestamp) state_.signing.timestamp = now;
 }
 
-SigningSetup MessageSigning::setup(const mavlink_setup_signing_t& request, bool wired, DeviceSettings& settings) {
+SigningSetup MessageSigning::setup(const mavlink_setup_signing_t& request, bool wired, uint8_t& enabled, Key& key,
+                                   uint64_t& keptTimestamp) {
     if (!wired) return SigningSetup::Refused;
     bool any = false;
     for (uint8_t b : request.secret_key) any = any || b != 0;
-    settings.signingEnabled = any ? 1 : 0;
-    static_assert(sizeof settings.signingKey == sizeof request.secret_key, "a 32-byte key");
-    std::memcpy(settings.signingKey, request.secret_key, sizeof settings.signingKey);
-    settings.signingTimestamp = request.initial_timestamp;
+    enabled = any ? 1 : 0;
+    static_assert(sizeof key == sizeof request.secret_key, "a 32-byte key");
+    std::memcpy(key, request.secret_key, sizeof key);
+    keptTimestamp = request.initial_timestamp;
     return any ? SigningSetup::On : SigningSetup::Off;
 }
 

@@ -6,7 +6,6 @@
 
 #include <cstdint>
 
-#include "app/device_settings.hpp"
 #include "protocol/mavlink.hpp"
 
 namespace strapdown {
@@ -19,15 +18,21 @@ public:
     MessageSigning(const MessageSigning&) = delete;  // the channel's status points into it
     MessageSigning& operator=(const MessageSigning&) = delete;
 
+    // The settings are the three a device keeps (DeviceSettings' signingEnabled, signingKey,
+    // signingTimestamp: firmware/app/signing/mavlink/), passed one by one: this file compiles in
+    // every build, those without signing too, whose DeviceSettings has none of them.
+    using Key = uint8_t[32];
+
     // Signing on `channel` on or off as the settings say; `nowUs` (device clock) anchors the
     // timestamp the settings hold.
-    void apply(const DeviceSettings& settings, uint8_t channel, uint64_t nowUs);
+    void apply(bool enabled, const Key& key, uint64_t keptTimestamp, uint8_t channel, uint64_t nowUs);
     // With signing on: moves the signing timestamp (10 µs units) with the device clock; it never
     // goes back.
-    void advance(const DeviceSettings& settings, uint64_t nowUs);
+    void advance(uint64_t keptTimestamp, uint64_t nowUs);
     // SETUP_SIGNING into the settings (a key of zeros turns signing off): refused unless it came
     // over a wire, where the key cannot be overheard. The caller saves and applies.
-    static SigningSetup setup(const mavlink_setup_signing_t& request, bool wired, DeviceSettings& settings);
+    static SigningSetup setup(const mavlink_setup_signing_t& request, bool wired, uint8_t& enabled, Key& key,
+                              uint64_t& keptTimestamp);
 
     uint64_t timestamp() const { return state_.signing.timestamp; }  // what `save` keeps
     uint32_t refusedFrames() const { return state_.refusedFrames; }

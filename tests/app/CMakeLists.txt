@@ -21,6 +21,13 @@ strapdown_app_test(app_tests strapdown_app
   test_telemetry_time.cpp
   test_frame_conventions.cpp
   test_settings_store.cpp)
+# The settings record's size the native build has stored since version 4, known for CMake's default
+# variants (both estimators, the radio, the in-use calibrations, signing): test_settings_store.cpp.
+if(STRAPDOWN_ESTIMATORS STREQUAL "all" AND STRAPDOWN_RADIO STREQUAL "wireless" AND STRAPDOWN_IN_USE STREQUAL "full")
+  target_compile_definitions(app_tests PRIVATE STRAPDOWN_STORED_SETTINGS_SIZE=648)
+else()
+  target_compile_definitions(app_tests PRIVATE STRAPDOWN_STORED_SETTINGS_SIZE=0)
+endif()
 
 # The small receiver of the builds without signing (the ATmega328P's), apart: the application's
 # tests are built with MAVLink's receiver, which has the same name.

@@ -16,9 +16,11 @@ class DeviceSigning {
 public:
     static constexpr bool kAvailable = false;
 
+    static bool enabled(const DeviceSettings&) { return false; }
     void apply(const DeviceSettings&, uint8_t, uint64_t) {}
     void advance(const DeviceSettings&, uint64_t) {}
     static SigningSetup setup(const mavlink_setup_signing_t&, bool, DeviceSettings&) { return SigningSetup::Refused; }
+    void keepTimestamp(DeviceSettings&) const {}  // DeviceSettings has no signing fields here
     uint64_t timestamp() const { return 0; }
     uint32_t refusedFrames() const { return 0; }
 };
