@@ -142,11 +142,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 
     const bool motionOk = screenMotionSamples(limits_, gyr, dt, flags);
     const bool dtOk = (flags & kFlagTimeStepRejected) == 0;  // screenMotionSamples' timeStepValid
-    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    Vector3 theta;  // the step's rotation vector, body frame
-    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
-    const S theta2 = dot3(theta.data(), theta.data());
-    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
+    const S theta2 = motionOk ? predictAttitude(gyr, dt) : S(0);
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
     if (motionOk) predictCovariance(R, dt, theta2);
@@ -171,6 +167,18 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     if (state_.initialized) flags |= kFlagInitialized;
     state_.flags = flags;
     return flags;
+}
+
+// Out of line (one call a step): the rotation vector and the quaternions it makes are then in its
+// own frame, not in step()'s beside R, which keeps step()'s frame within the AVR's 63-byte
+// displacements (two more instructions per access beyond them).
+template <typename S> [[gnu::noinline]] S MultiplicativeKalmanFilterT<S>::predictAttitude(const Vector3& gyr, S dt) {
+    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
+    Vector3 theta;  // the step's rotation vector, body frame
+    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    const S theta2 = dot3(theta.data(), theta.data());
+    state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
+    return theta2;
 }
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
@@ -206,11 +214,12 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    // Each (H C)_ij, N_ij and M_ij as soon as it can be formed, M written to P at once (B_ij is
-    // not read again, C and A are not written here), and H Nᵀ's two terms of each upper element
-    // at its use: two 3×3 arrays (HC, X) fewer, and the AVR's frame within its 63-byte
-    // displacements (two more instructions per access beyond them).
-    S H[3][3], N[3][3];
+    // N and H C kept in P itself rather than in arrays of their own: N_ij in the upper-right block
+    // (B_ij is not read again once N_ij is formed), (H C)_ij in its mirror, the lower-left block
+    // (written last anyway, as M = N + H C): one 3×3 array (H) on the stack, not three, so that the
+    // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
+    // them). The same operations in the same order as with the arrays: the same bits.
+    S H[3][3];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
@@ -220,24 +229,30 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             const S* h = H[i];
             const S* column = &P(3, 3 + j);
             const S hc = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
-            const S n = P(i, 3 + j) + hc;
-            N[i][j] = n;
-            const S m = n + hc;  // M = N + H C
-            P(i, 3 + j) = m;
-            P(3 + j, i) = m;
+            P(i, 3 + j) += hc;  // N = B + H C
+            P(3 + j, i) = hc;
         }
+    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            const S xij = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];  // (H Nᵀ)_ij
-            const S xji = i == j ? xij : H[j][0] * N[i][0] + H[j][1] * N[i][1] + H[j][2] * N[i][2];
+            const S* ni = &P(i, 3);
+            const S* nj = &P(j, 3);
+            const S xij = H[i][0] * nj[0] + H[i][1] * nj[6] + H[i][2] * nj[12];  // (H Nᵀ)_ij
+            const S xji = i == j ? xij : H[j][0] * ni[0] + H[j][1] * ni[6] + H[j][2] * ni[12];
             S sum = xij + xji;
-            S a = P(i, j) + twice(sum);  // exact
-            if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
+            const S a = P(i, j) + twice(sum);  // exact
             P(i, j) = a;
             P(j, i) = a;
         }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
+        }
+    // Q on the diagonal, added last (the same sums as within the loops above: the same bits).
     const S biasNoise = state_.biasNoise;
-    for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
+    for (int i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();

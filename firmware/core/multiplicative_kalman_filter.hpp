@@ -150,6 +150,7 @@ private:
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
+    Scalar predictAttitude(const Vector3& gyr, Scalar dt);  // q ← q ⊗ exp((ω − b) Δt / 2); returns |θ|²
     void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt, Scalar theta2);
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
