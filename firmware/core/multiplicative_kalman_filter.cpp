@@ -55,15 +55,15 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
     limits_.set(p);
-    coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
-    coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
-    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
+    setSquare(coefficients_.gyroscopeVariance, p.gyroscopeNoise);
+    setSquare(coefficients_.biasVariancePerSecond, p.biasRandomWalk);
+    setSquare(coefficients_.accelerometerVariance, p.accelerometerNoise);
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
-    coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
-    coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
+    setSquare(coefficients_.magnetometerVariance, p.magnetometerNoise);
+    setSquare(coefficients_.restVariance, p.restGyroscopeNoise);
     coefficients_.initialTiltSigma = S(p.initialTiltSigma);
     coefficients_.initialHeadingSigma = S(p.initialHeadingSigma);
     coefficients_.initialBiasSigma = S(p.initialBiasSigma);
@@ -181,6 +181,27 @@ template <typename S> [[gnu::noinline]] S MultiplicativeKalmanFilterT<S>::predic
     return theta2;
 }
 
+// The low-passed specific force was expressed with the old estimate: turned alike by the correction
+// exp(δθ/2) (inject). Out of line, so that its vectors are in its own frame, not in inject()'s (the
+// AVR's 63-byte displacements).
+template <typename S>
+[[gnu::noinline]] void MultiplicativeKalmanFilterT<S>::turnLowPass(const Vector4& correction, bool firstOrder) {
+    // For |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
+    // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
+    // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
+    Vector3& f = state_.accLowPass;
+    if (firstOrder) {
+        const Vector3 t = cross(Vector3(state_.dx.template head<3>()), f);
+        for (int i = 0; i < 3; ++i) f(i) += t(i);
+    } else {
+        const Vector3 u = correction.template tail<3>();
+        Vector3 t = cross(u, f);
+        for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+        const Vector3 ut = cross(u, t);
+        for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
+    }
+}
+
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
     // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
@@ -293,27 +314,33 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // I − v vᵀ). Otherwise W is a 0/1 mask.
     const bool zeroBias = outlier || keepBias;
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
-    const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+    // The rows in the gain (W's 0/1 diagonal, or its projected bias rows) and those where e may be
+    // non-zero, as bit masks (bit i: row i) rather than bool arrays: the AVR's frame stays within
+    // its 63-byte displacements (two more instructions per access beyond them).
+    const unsigned inclinationRows = headingOnly ? 0u : 0x03u, headingRow = fixedBiasDirection == nullptr ? 0x04u : 0u;
+    const unsigned use = inclinationRows | headingRow | (zeroBias ? 0u : 0x38u);
     // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
     // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
-    // sixth-element array (the AVR's frame stays within its 63-byte displacements).
-    bool hasE[6];  // e_i may be non-zero
-    for (int i = 0; i < 6; ++i) hasE[i] = !use[i] || (projected && i >= 3);
+    // sixth-element array.
+    const unsigned hasE = (~use & 0x3fu) | (projected ? 0x38u : 0u);  // e_i may be non-zero
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
         for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
-    S k[6];
-    for (int i = 0; i < 6; ++i) {
-        if (!use[i]) {
-            k[i] = S(0);
-            continue;
+    // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
+    // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
+    // rather than a sixth-element array on the stack. k_index only enters δx.
+    S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
+    for (int i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
+        S ki = S(0);
+        if (use & bit) {
+            ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
+            const S step = ki * nu;
+            dx(i) = first ? step : dx(i) + step;
         }
-        k[i] = (hasE[i] ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
-        const S step = k[i] * nu;
-        dx(i) = first ? step : dx(i) + step;
+        if (i != index) k[6 * i] = ki;
     }
     state_.corrected = true;
     // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
@@ -323,15 +350,16 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
         if (i == index) continue;
         const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
-        for (int j = i; j < 6; ++j) {
+        const S ki = k[6 * i];
+        for (int j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
             if (j == index) continue;
-            if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+            if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
             S p = P(i, j);
-            if (use[i]) p -= k[i] * c[j];
-            if (hasE[i] && use[j]) p -= ei * k[j];
+            if (use & bitI) p -= ki * c[j];
+            if ((hasE & bitI) && (use & bitJ)) p -= ei * k[6 * j];
             P(i, j) = p;
             P(j, i) = p;
         }
@@ -418,16 +446,15 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
-    const Vector3 dtheta = state_.dx.template head<3>();
+    const S* dtheta = state_.dx.data();  // δθ, read in place
     // Each |δθ_i| below `unitLimit` bounds |δθ|² by 3 unitLimit² ≤ 2ε, and below 2^-15 by 3·2^-30 <
     // 1e-8: bounds by comparisons, without |δθ|² (three products and two sums) on the common path.
     const S unitLimit = sizeof(S) == 4 ? S(1.0 / 4096) : S(1.0 / 134217728);  // 2^-12, 2^-27: 3 t² ≤ 2ε
     bool unitScalar = true, firstOrder = true;
     for (int i = 0; i < 3; ++i) {
-        unitScalar = unitScalar && magnitudeBelow(dtheta(i), unitLimit);
-        firstOrder = firstOrder && magnitudeBelow(dtheta(i), S(1.0 / 32768));
+        unitScalar = unitScalar && magnitudeBelow(dtheta[i], unitLimit);
+        firstOrder = firstOrder && magnitudeBelow(dtheta[i], S(1.0 / 32768));
     }
-    const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
     if (state_.corrected) {
         // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2) when
         // unitScalar (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an
@@ -435,26 +462,13 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         Vector4 correction;
         if (unitScalar) {
             correction(0) = S(1);
-            for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta(i));
+            for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta[i]);
         } else {
-            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
+            const Vector3 rotation(dtheta[0], dtheta[1], dtheta[2]);
+            correction = quat::fromRotationVectorUnnormalised<S>(rotation, dot3(dtheta, dtheta));
         }
         state_.q = quat::multiply<S>(correction, state_.q);
-        // The low-passed specific force was expressed with the old estimate: turn it alike. For
-        // |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
-        // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
-        // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
-        Vector3& f = state_.accLowPass;
-        if (firstOrder) {
-            const Vector3 t = cross(dtheta, f);
-            for (int i = 0; i < 3; ++i) f(i) += t(i);
-        } else {
-            const Vector3 u = correction.template tail<3>();
-            Vector3 t = cross(u, f);
-            for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
-            const Vector3 ut = cross(u, t);
-            for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
-        }
+        turnLowPass(correction, firstOrder);
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);

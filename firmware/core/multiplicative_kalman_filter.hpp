@@ -158,6 +158,7 @@ private:
     bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
                       const Vector3* fixedBiasDirection);
     void inject();
+    void turnLowPass(const Vector4& correction, bool firstOrder);
     bool stateFinite() const;
 
     SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)

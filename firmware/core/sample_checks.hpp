@@ -85,6 +85,11 @@ template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum
     return normWithin<S>(v, minimum, maximum, norm2);
 }
 
+// out = x², the parameter read through its address: out of line, so that setting parameters (never
+// on a step's path) costs the AVR a call with two addresses per square, not two loads of a float,
+// a multiplication and a store (about 20 bytes less each). The same product.
+template <typename S> [[gnu::noinline]] void setSquare(S& out, const float& x) { out = S(x) * S(x); }
+
 // The screening's limits (screenFieldSamples, screenMotionSamples in estimator_common.hpp) as it
 // compares them, with |v|²: squared once, when the parameters are set, instead of two
 // multiplications per vector and step (the same products: the same decisions). Set from any
@@ -98,11 +103,11 @@ template <typename S> struct SampleLimitsT {
     SampleLimitsT() = default;
     template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
     template <typename Parameters> void set(const Parameters& p) {
-        minimumAcceleration2 = S(p.minimumAcceleration) * S(p.minimumAcceleration);
-        maximumAcceleration2 = S(p.maximumAcceleration) * S(p.maximumAcceleration);
-        minimumMagneticField2 = S(p.minimumMagneticField) * S(p.minimumMagneticField);
-        maximumMagneticField2 = S(p.maximumMagneticField) * S(p.maximumMagneticField);
-        maximumAngularRate2 = S(p.maximumAngularRate) * S(p.maximumAngularRate);
+        setSquare(minimumAcceleration2, p.minimumAcceleration);
+        setSquare(maximumAcceleration2, p.maximumAcceleration);
+        setSquare(minimumMagneticField2, p.minimumMagneticField);
+        setSquare(maximumMagneticField2, p.maximumMagneticField);
+        setSquare(maximumAngularRate2, p.maximumAngularRate);
         maximumTimeStep = p.maximumTimeStep;
     }
 };
