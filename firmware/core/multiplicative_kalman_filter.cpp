@@ -43,6 +43,48 @@ template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>&
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
 template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
 
+// q / |q| in place, as AQUA normalises its attitude (aqua.cpp): √(Σ q_i²), then q_i / |q|.
+template <typename S> void normalise(Vector4T<S>& q) {
+    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+    for (int i = 0; i < 4; ++i) q(i) /= norm;
+}
+
+// AQUA's attitude from one sample (aqua.hpp, aquaAttitude: Valenti, Dryanovski & Xiao 2015,
+// q = q_mag ⊗ q_acc, eq. 25, 26, 35, 36), composed of the filter's own rotation-matrix and
+// quaternion code rather than AQUA's scaled solution (aquaSolve): the same factors and branches,
+// the levelled field l = R(q_acc) m taken with the unit q_acc, so the same quaternion to rounding
+// (tests/core/test_multiplicative_kalman_filter.cpp holds it to aqua9D's and aqua6D's), and an
+// MEKF-only build links none of AQUA (the ATmega328P: 1.9 KB of flash). In 6D (no field, or one
+// within ~0.6° of vertical) the same operations as AQUA: the same bits.
+// For a_z < 0, eq. 25's other branch is the first one of the sample turned by 180° about x,
+// a' = (a_x, −a_y, −a_z) (and m alike), times e_x afterwards (aqua.cpp): exact sign flips.
+template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
+    const S acc2 = squaredNorm3(acc);
+    if (!positiveValue(acc2) || !isFiniteValue(acc2)) return false;  // no direction (the samples are screened finite)
+    const bool upperBranch = notNegativeValue(acc(2));  // a_z ≥ 0
+    const S ay = upperBranch ? acc(1) : -acc(1), az = upperBranch ? acc(2) : -acc(2);
+    q = Vector4T<S>(std::sqrt(acc2) + az, ay, -acc(0), S(0));  // q_acc'(a') = |a| s q_acc (eq. 25)
+    if (mag != nullptr) {
+        const Vector3T<S> m((*mag)(0), upperBranch ? (*mag)(1) : -(*mag)(1), upperBranch ? (*mag)(2) : -(*mag)(2));
+        Vector4T<S> unitAcc = q;
+        normalise(unitAcc);
+        const Matrix3T<S> R = quat::toRotationMatrix<S>(unitAcc);
+        const S lx = rowTimes(R, 0, m), ly = rowTimes(R, 1, m);  // the levelled field's horizontal part (eq. 26)
+        const S horizontal2 = lx * lx + ly * ly;
+        const S ratio = aquaMinimumHorizontalFieldRatio<S>();
+        if (horizontal2 > ratio * ratio * squaredNorm3(m)) {  // else no heading: q_acc alone (6D)
+            // Eq. 35 times its denominator: (G + l_y, 0, 0, l_x) for l_y ≥ 0, else (l_x, 0, 0, G − l_y).
+            const S horizontal = std::sqrt(horizontal2);
+            const bool north = notNegativeValue(ly);
+            const Vector4T<S> heading(north ? horizontal + ly : lx, S(0), S(0), north ? lx : horizontal - ly);
+            q = quat::multiply<S>(heading, q);  // eq. 36, q_mag' ⊗ q_acc'
+        }
+    }
+    if (!upperBranch) q = Vector4T<S>(-q(1), q(0), q(3), -q(2));  // ⊗ e_x
+    normalise(q);
+    return true;
+}
+
 }  // namespace
 
 MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() = default;
@@ -112,7 +154,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::update(const Vect
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
-    if (!aquaAttitude<S>(acc, mag, q)) return false;
+    if (!aquaInitialAttitude<S>(acc, mag, q)) return false;
     state_.q = q;
     state_.b.setZero();
     state_.dx.setZero();

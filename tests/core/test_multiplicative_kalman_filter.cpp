@@ -6,6 +6,7 @@
 #include <random>
 
 #include "allocation_counter.hpp"
+#include "core/aqua.hpp"
 #include "core/multiplicative_kalman_filter.hpp"
 #include "test_support.hpp"
 
@@ -168,6 +169,50 @@ TEST_CASE("MEKF initialises from AQUA and tracks consistent data exactly") {
     }
     CHECK(worst < 1e-6);
     CHECK(f.gyroscopeBias().norm() < 1e-6);
+}
+
+// The MEKF composes AQUA's attitude of its own rotation code (aquaInitialAttitude): the quaternion
+// aqua9D gives (the same branch, the same sign) to rounding, and aqua6D's bit for bit without a
+// heading (no field, or one too close to vertical), on both of eq. 25's branches.
+template <typename S> void checkInitialAttitudeIsAqua(double tolerance) {
+    using V3 = Vector3T<S>;
+    using V4 = Vector4T<S>;
+    Noise noise(2024);
+    int headings = 0, withoutHeading = 0, lowerBranch = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const Vec3 a = noise.vec(1.0).normalized() * (2.0 + 0.001 * (trial % 28000));
+        Vec3 m = noise.vec(30.0);
+        if (trial % 7 == 3) m = a.normalized() * -40.0 + noise.vec(0.1);  // within ~0.2° of vertical: no heading
+        const V3 acc = a.cast<S>(), mag = m.cast<S>();
+        const bool nineD = trial % 5 != 0;
+        MultiplicativeKalmanFilterT<S> f;
+        const uint16_t flags = nineD ? f.update(V3::Zero(), acc, mag, S(0.01)) : f.update(V3::Zero(), acc, S(0.01));
+        REQUIRE((flags & kFlagInitializedNow) != 0);
+        V4 expected;
+        const AquaStatus status = nineD ? aqua9D<S>(acc, mag, expected) : aqua6D<S>(acc, expected);
+        REQUIRE(status != AquaStatus::AccelerometerInvalid);
+        const V4 q = f.quaternion();
+        if (nineD && status == AquaStatus::Ok) {
+            ++headings;
+            // Rounding, amplified where the heading is ill-conditioned: by |m| / |m_h|, m_h the
+            // field's part normal to a (at most 100: a field closer to vertical gives no heading).
+            const Vec3 up = a.normalized();
+            const double conditioning = m.norm() / (m - m.dot(up) * up).norm();
+            CHECK((q - expected).cwiseAbs().maxCoeff() < tolerance * conditioning);
+        } else {
+            ++withoutHeading;
+            for (int i = 0; i < 4; ++i) CHECK(sameBits(q(i), expected(i)));
+        }
+        if (a(2) < 0) ++lowerBranch;
+    }
+    CHECK(headings > 10000);
+    CHECK(withoutHeading > 4000);
+    CHECK(lowerBranch > 8000);
+}
+
+TEST_CASE("the MEKF's initial attitude is AQUA's: aqua9D's to rounding, aqua6D's exactly") {
+    checkInitialAttitudeIsAqua<double>(1e-14);
+    checkInitialAttitudeIsAqua<float>(1e-6);
 }
 
 TEST_CASE("a constant gyroscope bias is learned at rest within seconds") {
