@@ -45,7 +45,9 @@ template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>&
 
 // q / |q| in place, as AQUA normalises its attitude (aqua.cpp): √(Σ q_i²), then q_i / |q|.
 template <typename S> void normalise(Vector4T<S>& q) {
-    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+    S norm2 = q(0) * q(0);  // summed in the order q_0² + q_1² + q_2² + q_3², as a loop
+    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
+    const S norm = std::sqrt(norm2);
     for (int i = 0; i < 4; ++i) q(i) /= norm;
 }
 
@@ -287,21 +289,18 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            // (H C)_ij: C's column j is contiguous (column-major). Written out rather than dot3():
-            // a call per element costs the AVR about 150 cycles beyond its three products.
-            const S* h = H[i];
-            const S* column = &P(3, 3 + j);
-            const S hc = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
+            // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
+            // below: one call site of its three products and two sums instead of three inline
+            // copies (AVR: ~400 B of flash, for ~150 cycles a call).
+            const S hc = dot3(H[i], &P(3, 3 + j));
             P(i, 3 + j) += hc;  // N = B + H C
             P(3 + j, i) = hc;
         }
     // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            const S* ni = &P(i, 3);
-            const S* nj = &P(j, 3);
-            const S xij = H[i][0] * nj[0] + H[i][1] * nj[6] + H[i][2] * nj[12];  // (H Nᵀ)_ij
-            const S xji = i == j ? xij : H[j][0] * ni[0] + H[j][1] * ni[6] + H[j][2] * ni[12];
+            const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
+            const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
             S sum = xij + xji;
             const S a = P(i, j) + twice(sum);  // exact
             P(i, j) = a;
@@ -368,7 +367,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
-        const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+        const S along = dot3(v.data(), c + 3);
         for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
     // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not

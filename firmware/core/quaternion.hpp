@@ -218,7 +218,8 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 // For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
 // quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    const S n2 = q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3);
+    S n2 = q(0) * q(0);  // |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site each on a core without an FPU
+    for (int i = 1; i < 4; ++i) n2 += q(i) * q(i);
     const S e = n2 - S(1);
     S scale;
     if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {
