@@ -37,6 +37,8 @@ public:
     MagneticDisturbanceT();
     explicit MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters);
     void setParameters(const MagneticDisturbanceParameters& parameters);
+    // The same, field by field (as RestDetectorT::set).
+    void set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant);
     void reset();
 
     // Variance factor (≥ 1) for one finite sample: `up` (any length > 0) and m [µT] in the body
@@ -52,7 +54,6 @@ public:
     Scalar sinDipReference() const { return sinDipReference_; }
 
 private:
-    void set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant);
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
 
     Scalar inverseNormScaleSquared_ = Scalar(0);

@@ -115,8 +115,11 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.motionBiasAccelerationThreshold = S(p.motionBiasAccelerationThreshold);
     coefficients_.maximumGyroscopeBias = S(p.maximumGyroscopeBias);
 
-    rest_.setParameters(restDetectionParameters(p));
-    magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
+    // The detectors' settings as restDetectionParameters() and magneticDisturbanceParameters()
+    // (estimator_common.hpp) give them, passed field by field.
+    rest_.set(p.restGyroscopeThreshold, p.restAccelerometerThreshold, p.restMinimumTime,
+              RestDetectionParameters{}.filterTimeConstant, p.gravity);
+    magneticDisturbance_.set(p.magneticNormDeviationScale, p.magneticDipDeviationScale, p.magneticReferenceTimeConstant);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {

@@ -37,6 +37,10 @@ public:
     RestDetectorT();
     explicit RestDetectorT(const RestDetectionParameters& parameters);
     void setParameters(const RestDetectionParameters& parameters);
+    // The same, field by field: a filter that names them in its own parameters passes them as they
+    // are, without a RestDetectionParameters built for the call (AVR: ~150 B of copies).
+    void set(float gyroscopeThreshold, float accelerometerThreshold, float minimumTime, float filterTimeConstant,
+             float gravity);
 
     // One sample of calibrated ω [rad/s] and a [m/s²], Δt [s] (all already checked finite).
     // Returns whether the sensor is at rest after this sample.
@@ -54,8 +58,6 @@ private:
     // update() returning whether this sample is still (the rest time grows), which the bias's mean
     // follows; atRest() says whether the stillness has lasted minimumTime.
     bool step(const Vector3& gyr, const Vector3& acc, Scalar dt);
-    void set(float gyroscopeThreshold, float accelerometerThreshold, float minimumTime, float filterTimeConstant,
-             float gravity);
 
     Scalar gyroscopeThreshold2_;        // thresholds squared, from the parameters once
     Scalar accelerometerThreshold2_;
