@@ -1,5 +1,7 @@
 #include "core/compensation.hpp"
 
+#include "core/sample_checks.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -109,10 +111,12 @@ void GyroBiasEstimator::reset() {
 // The axes in loops over an array: the same checks and sums in the same order, one copy of each
 // (AVR: 330 -> 274 bytes of flash).
 bool GyroBiasEstimator::addSample(float x, float y, float z) {
-    const float sample[3] = {x, y, z};
-    for (const float v : sample)
-        if (!std::isfinite(v)) return false;
-    for (int i = 0; i < 3; ++i) sum_[i] += sample[i];
+    // Finite by the exponent's bits (sample_checks.hpp), not std::isfinite's software comparisons
+    // (AVR: an unordered test and a comparison with the largest float per value): the same answer.
+    if (!isFiniteValue(x) || !isFiniteValue(y) || !isFiniteValue(z)) return false;
+    sum_[0] += x;
+    sum_[1] += y;
+    sum_[2] += z;
     ++count_;
     return true;
 }

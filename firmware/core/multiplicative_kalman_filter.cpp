@@ -456,9 +456,13 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody(R(2, 0), R(2, 1), R(2, 2));
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
-    const bool gx = scalarUpdate(0, f(1) * inverseLength, variance, false, keepBias, true, fixed);
-    const bool gy = scalarUpdate(1, -f(0) * inverseLength, variance, false, keepBias, true, fixed);
-    return (gx || gy) ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
+    // ν = (f_y, −f_x) / |f| on δθ_x, then δθ_y: one call site (−(f_x/|f|) is (−f_x)/|f| exactly).
+    bool disturbed = false;
+    for (int axis = 0; axis < 2; ++axis) {
+        const S component = axis == 0 ? f(1) : -f(0);
+        disturbed |= scalarUpdate(axis, component * inverseLength, variance, false, keepBias, true, fixed);
+    }
+    return disturbed ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
 
 template <typename S>
