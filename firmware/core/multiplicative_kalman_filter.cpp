@@ -43,6 +43,50 @@ template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>&
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
 template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
 
+// q / |q| in place, as AQUA normalises its attitude (aqua.cpp): √(Σ q_i²), then q_i / |q|.
+template <typename S> void normalise(Vector4T<S>& q) {
+    S norm2 = q(0) * q(0);  // summed in the order q_0² + q_1² + q_2² + q_3², as a loop
+    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
+    const S norm = std::sqrt(norm2);
+    for (int i = 0; i < 4; ++i) q(i) /= norm;
+}
+
+// AQUA's attitude from one sample (aqua.hpp, aquaAttitude: Valenti, Dryanovski & Xiao 2015,
+// q = q_mag ⊗ q_acc, eq. 25, 26, 35, 36), composed of the filter's own rotation-matrix and
+// quaternion code rather than AQUA's scaled solution (aquaSolve): the same factors and branches,
+// the levelled field l = R(q_acc) m taken with the unit q_acc, so the same quaternion to rounding
+// (tests/core/test_multiplicative_kalman_filter.cpp holds it to aqua9D's and aqua6D's), and an
+// MEKF-only build links none of AQUA (the ATmega328P: 1.9 KB of flash). In 6D (no field, or one
+// within ~0.6° of vertical) the same operations as AQUA: the same bits.
+// For a_z < 0, eq. 25's other branch is the first one of the sample turned by 180° about x,
+// a' = (a_x, −a_y, −a_z) (and m alike), times e_x afterwards (aqua.cpp): exact sign flips.
+template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vector3T<S>* mag, Vector4T<S>& q) {
+    const S acc2 = squaredNorm3(acc);
+    if (!positiveValue(acc2) || !isFiniteValue(acc2)) return false;  // no direction (the samples are screened finite)
+    const bool upperBranch = notNegativeValue(acc(2));  // a_z ≥ 0
+    const S ay = upperBranch ? acc(1) : -acc(1), az = upperBranch ? acc(2) : -acc(2);
+    q = Vector4T<S>(std::sqrt(acc2) + az, ay, -acc(0), S(0));  // q_acc'(a') = |a| s q_acc (eq. 25)
+    if (mag != nullptr) {
+        const Vector3T<S> m((*mag)(0), upperBranch ? (*mag)(1) : -(*mag)(1), upperBranch ? (*mag)(2) : -(*mag)(2));
+        Vector4T<S> unitAcc = q;
+        normalise(unitAcc);
+        const Matrix3T<S> R = quat::toRotationMatrix<S>(unitAcc);
+        const S lx = rowTimes(R, 0, m), ly = rowTimes(R, 1, m);  // the levelled field's horizontal part (eq. 26)
+        const S horizontal2 = lx * lx + ly * ly;
+        const S ratio = aquaMinimumHorizontalFieldRatio<S>();
+        if (horizontal2 > ratio * ratio * squaredNorm3(m)) {  // else no heading: q_acc alone (6D)
+            // Eq. 35 times its denominator: (G + l_y, 0, 0, l_x) for l_y ≥ 0, else (l_x, 0, 0, G − l_y).
+            const S horizontal = std::sqrt(horizontal2);
+            const bool north = notNegativeValue(ly);
+            const Vector4T<S> heading(north ? horizontal + ly : lx, S(0), S(0), north ? lx : horizontal - ly);
+            q = quat::multiply<S>(heading, q);  // eq. 36, q_mag' ⊗ q_acc'
+        }
+    }
+    if (!upperBranch) q = Vector4T<S>(-q(1), q(0), q(3), -q(2));  // ⊗ e_x
+    normalise(q);
+    return true;
+}
+
 }  // namespace
 
 MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() = default;
@@ -55,15 +99,15 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
     limits_.set(p);
-    coefficients_.gyroscopeVariance = S(p.gyroscopeNoise) * S(p.gyroscopeNoise);
-    coefficients_.biasVariancePerSecond = S(p.biasRandomWalk) * S(p.biasRandomWalk);
-    coefficients_.accelerometerVariance = S(p.accelerometerNoise) * S(p.accelerometerNoise);
+    setSquare(coefficients_.gyroscopeVariance, p.gyroscopeNoise);
+    setSquare(coefficients_.biasVariancePerSecond, p.biasRandomWalk);
+    setSquare(coefficients_.accelerometerVariance, p.accelerometerNoise);
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
     coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
-    coefficients_.magnetometerVariance = S(p.magnetometerNoise) * S(p.magnetometerNoise);
-    coefficients_.restVariance = S(p.restGyroscopeNoise) * S(p.restGyroscopeNoise);
+    setSquare(coefficients_.magnetometerVariance, p.magnetometerNoise);
+    setSquare(coefficients_.restVariance, p.restGyroscopeNoise);
     coefficients_.initialTiltSigma = S(p.initialTiltSigma);
     coefficients_.initialHeadingSigma = S(p.initialHeadingSigma);
     coefficients_.initialBiasSigma = S(p.initialBiasSigma);
@@ -71,8 +115,11 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
     coefficients_.motionBiasAccelerationThreshold = S(p.motionBiasAccelerationThreshold);
     coefficients_.maximumGyroscopeBias = S(p.maximumGyroscopeBias);
 
-    rest_.setParameters(restDetectionParameters(p));
-    magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
+    // The detectors' settings as restDetectionParameters() and magneticDisturbanceParameters()
+    // (estimator_common.hpp) give them, passed field by field.
+    rest_.set(p.restGyroscopeThreshold, p.restAccelerometerThreshold, p.restMinimumTime,
+              RestDetectionParameters{}.filterTimeConstant, p.gravity);
+    magneticDisturbance_.set(p.magneticNormDeviationScale, p.magneticDipDeviationScale, p.magneticReferenceTimeConstant);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
@@ -112,7 +159,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::update(const Vect
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
-    if (!aquaAttitude<S>(acc, mag, q)) return false;
+    if (!aquaInitialAttitude<S>(acc, mag, q)) return false;
     state_.q = q;
     state_.b.setZero();
     state_.dx.setZero();
@@ -142,11 +189,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 
     const bool motionOk = screenMotionSamples(limits_, gyr, dt, flags);
     const bool dtOk = (flags & kFlagTimeStepRejected) == 0;  // screenMotionSamples' timeStepValid
-    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
-    Vector3 theta;  // the step's rotation vector, body frame
-    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
-    const S theta2 = dot3(theta.data(), theta.data());
-    if (motionOk) state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
+    const S theta2 = motionOk ? predictAttitude(gyr, dt) : S(0);
     // R(q⁻), formed once: the prediction's Φ and both corrections use it.
     const Matrix3T<S> R = quat::toRotationMatrix<S>(state_.q);
     if (motionOk) predictCovariance(R, dt, theta2);
@@ -171,6 +214,39 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     if (state_.initialized) flags |= kFlagInitialized;
     state_.flags = flags;
     return flags;
+}
+
+// Out of line (one call a step): the rotation vector and the quaternions it makes are then in its
+// own frame, not in step()'s beside R, which keeps step()'s frame within the AVR's 63-byte
+// displacements (two more instructions per access beyond them).
+template <typename S> [[gnu::noinline]] S MultiplicativeKalmanFilterT<S>::predictAttitude(const Vector3& gyr, S dt) {
+    // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
+    Vector3 theta;  // the step's rotation vector, body frame
+    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    const S theta2 = dot3(theta.data(), theta.data());
+    state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
+    return theta2;
+}
+
+// The low-passed specific force was expressed with the old estimate: turned alike by the correction
+// exp(δθ/2) (inject). Out of line, so that its vectors are in its own frame, not in inject()'s (the
+// AVR's 63-byte displacements).
+template <typename S>
+[[gnu::noinline]] void MultiplicativeKalmanFilterT<S>::turnLowPass(const Vector4& correction, bool firstOrder) {
+    // For |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
+    // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
+    // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
+    Vector3& f = state_.accLowPass;
+    if (firstOrder) {
+        const Vector3 t = cross(Vector3(state_.dx.template head<3>()), f);
+        for (int i = 0; i < 3; ++i) f(i) += t(i);
+    } else {
+        const Vector3 u = correction.template tail<3>();
+        Vector3 t = cross(u, f);
+        for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+        const Vector3 ut = cross(u, t);
+        for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
+    }
 }
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
@@ -206,38 +282,42 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    // Each (H C)_ij, N_ij and M_ij as soon as it can be formed, M written to P at once (B_ij is
-    // not read again, C and A are not written here), and H Nᵀ's two terms of each upper element
-    // at its use: two 3×3 arrays (HC, X) fewer, and the AVR's frame within its 63-byte
-    // displacements (two more instructions per access beyond them).
-    S H[3][3], N[3][3];
+    // N and H C kept in P itself rather than in arrays of their own: N_ij in the upper-right block
+    // (B_ij is not read again once N_ij is formed), (H C)_ij in its mirror, the lower-left block
+    // (written last anyway, as M = N + H C): one 3×3 array (H) on the stack, not three, so that the
+    // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
+    // them). The same operations in the same order as with the arrays: the same bits.
+    S H[3][3];
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
     for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
-            // (H C)_ij: C's column j is contiguous (column-major). Written out rather than dot3():
-            // a call per element costs the AVR about 150 cycles beyond its three products.
-            const S* h = H[i];
-            const S* column = &P(3, 3 + j);
-            const S hc = h[0] * column[0] + h[1] * column[1] + h[2] * column[2];
-            const S n = P(i, 3 + j) + hc;
-            N[i][j] = n;
-            const S m = n + hc;  // M = N + H C
-            P(i, 3 + j) = m;
-            P(3 + j, i) = m;
+            // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
+            // below: one call site of its three products and two sums instead of three inline
+            // copies (AVR: ~400 B of flash, for ~150 cycles a call).
+            const S hc = dot3(H[i], &P(3, 3 + j));
+            P(i, 3 + j) += hc;  // N = B + H C
+            P(3 + j, i) = hc;
         }
+    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
     for (int i = 0; i < 3; ++i)
         for (int j = i; j < 3; ++j) {
-            const S xij = H[i][0] * N[j][0] + H[i][1] * N[j][1] + H[i][2] * N[j][2];  // (H Nᵀ)_ij
-            const S xji = i == j ? xij : H[j][0] * N[i][0] + H[j][1] * N[i][1] + H[j][2] * N[i][2];
+            const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
+            const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
             S sum = xij + xji;
-            S a = P(i, j) + twice(sum);  // exact
-            if (i == j) a += i < 2 ? inclinationNoise : attitudeNoise;
+            const S a = P(i, j) + twice(sum);  // exact
             P(i, j) = a;
             P(j, i) = a;
         }
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+            const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
+            P(i, 3 + j) = m;
+            P(3 + j, i) = m;
+        }
+    // Q on the diagonal, added last (the same sums as within the loops above: the same bits).
     const S biasNoise = state_.biasNoise;
-    for (int i = 3; i < 6; ++i) P(i, i) += biasNoise;
+    for (int i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
@@ -278,27 +358,33 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // I − v vᵀ). Otherwise W is a 0/1 mask.
     const bool zeroBias = outlier || keepBias;
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
-    const bool use[6] = {!headingOnly, !headingOnly, fixedBiasDirection == nullptr, !zeroBias, !zeroBias, !zeroBias};
+    // The rows in the gain (W's 0/1 diagonal, or its projected bias rows) and those where e may be
+    // non-zero, as bit masks (bit i: row i) rather than bool arrays: the AVR's frame stays within
+    // its 63-byte displacements (two more instructions per access beyond them).
+    const unsigned inclinationRows = headingOnly ? 0u : 0x03u, headingRow = fixedBiasDirection == nullptr ? 0x04u : 0u;
+    const unsigned use = inclinationRows | headingRow | (zeroBias ? 0u : 0x38u);
     // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
     // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
-    // sixth-element array (the AVR's frame stays within its 63-byte displacements).
-    bool hasE[6];  // e_i may be non-zero
-    for (int i = 0; i < 6; ++i) hasE[i] = !use[i] || (projected && i >= 3);
+    // sixth-element array.
+    const unsigned hasE = (~use & 0x3fu) | (projected ? 0x38u : 0u);  // e_i may be non-zero
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
-        const S along = v(0) * c[3] + v(1) * c[4] + v(2) * c[5];
+        const S along = dot3(v.data(), c + 3);
         for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
-    S k[6];
-    for (int i = 0; i < 6; ++i) {
-        if (!use[i]) {
-            k[i] = S(0);
-            continue;
+    // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
+    // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
+    // rather than a sixth-element array on the stack. k_index only enters δx.
+    S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
+    for (int i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
+        S ki = S(0);
+        if (use & bit) {
+            ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
+            const S step = ki * nu;
+            dx(i) = first ? step : dx(i) + step;
         }
-        k[i] = (hasE[i] ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
-        const S step = k[i] * nu;
-        dx(i) = first ? step : dx(i) + step;
+        if (i != index) k[6 * i] = ki;
     }
     state_.corrected = true;
     // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
@@ -308,15 +394,16 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
         if (i == index) continue;
         const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
-        for (int j = i; j < 6; ++j) {
+        const S ki = k[6 * i];
+        for (int j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
             if (j == index) continue;
-            if (!use[i] && !use[j]) continue;  // k_i = k_j = 0: unchanged
+            if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
             S p = P(i, j);
-            if (use[i]) p -= k[i] * c[j];
-            if (hasE[i] && use[j]) p -= ei * k[j];
+            if (use & bitI) p -= ki * c[j];
+            if ((hasE & bitI) && (use & bitJ)) p -= ei * k[6 * j];
             P(i, j) = p;
             P(j, i) = p;
         }
@@ -369,9 +456,13 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // small correlations would still let tilt noise walk them. Keep both fixed.
     const Vector3 verticalInBody(R(2, 0), R(2, 1), R(2, 2));
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
-    const bool gx = scalarUpdate(0, f(1) * inverseLength, variance, false, keepBias, true, fixed);
-    const bool gy = scalarUpdate(1, -f(0) * inverseLength, variance, false, keepBias, true, fixed);
-    return (gx || gy) ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
+    // ν = (f_y, −f_x) / |f| on δθ_x, then δθ_y: one call site (−(f_x/|f|) is (−f_x)/|f| exactly).
+    bool disturbed = false;
+    for (int axis = 0; axis < 2; ++axis) {
+        const S component = axis == 0 ? f(1) : -f(0);
+        disturbed |= scalarUpdate(axis, component * inverseLength, variance, false, keepBias, true, fixed);
+    }
+    return disturbed ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
 
 template <typename S>
@@ -403,16 +494,15 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
-    const Vector3 dtheta = state_.dx.template head<3>();
+    const S* dtheta = state_.dx.data();  // δθ, read in place
     // Each |δθ_i| below `unitLimit` bounds |δθ|² by 3 unitLimit² ≤ 2ε, and below 2^-15 by 3·2^-30 <
     // 1e-8: bounds by comparisons, without |δθ|² (three products and two sums) on the common path.
     const S unitLimit = sizeof(S) == 4 ? S(1.0 / 4096) : S(1.0 / 134217728);  // 2^-12, 2^-27: 3 t² ≤ 2ε
     bool unitScalar = true, firstOrder = true;
     for (int i = 0; i < 3; ++i) {
-        unitScalar = unitScalar && magnitudeBelow(dtheta(i), unitLimit);
-        firstOrder = firstOrder && magnitudeBelow(dtheta(i), S(1.0 / 32768));
+        unitScalar = unitScalar && magnitudeBelow(dtheta[i], unitLimit);
+        firstOrder = firstOrder && magnitudeBelow(dtheta[i], S(1.0 / 32768));
     }
-    const S dtheta2 = state_.corrected && !unitScalar ? dot3(dtheta.data(), dtheta.data()) : S(0);
     if (state_.corrected) {
         // exp(δθ/2) = (1 − |δθ|²/8 + …, (1/2 − |δθ|²/48 + …) δθ) rounds to exactly (1, δθ/2) when
         // unitScalar (|δθ|²/8 is at most a quarter of an ulp below 1, |δθ|²/48 less than half an
@@ -420,26 +510,13 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         Vector4 correction;
         if (unitScalar) {
             correction(0) = S(1);
-            for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta(i));
+            for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta[i]);
         } else {
-            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dtheta2);
+            const Vector3 rotation(dtheta[0], dtheta[1], dtheta[2]);
+            correction = quat::fromRotationVectorUnnormalised<S>(rotation, dot3(dtheta, dtheta));
         }
         state_.q = quat::multiply<S>(correction, state_.q);
-        // The low-passed specific force was expressed with the old estimate: turn it alike. For
-        // |δθ_i| < 2^-15 rad (nearly every step) to first order, f += δθ × f: the second-order term
-        // is below |δθ|²/2 < 1.4e-9 of |f|, under a float's rounding.
-        // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
-        Vector3& f = state_.accLowPass;
-        if (firstOrder) {
-            const Vector3 t = cross(dtheta, f);
-            for (int i = 0; i < 3; ++i) f(i) += t(i);
-        } else {
-            const Vector3 u = correction.template tail<3>();
-            Vector3 t = cross(u, f);
-            for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
-            const Vector3 ut = cross(u, t);
-            for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
-        }
+        turnLowPass(correction, firstOrder);
     }
     // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
     state_.q = quat::normalisedNearUnit<S>(state_.q);

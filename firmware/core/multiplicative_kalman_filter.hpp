@@ -150,6 +150,7 @@ private:
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
+    Scalar predictAttitude(const Vector3& gyr, Scalar dt);  // q ← q ⊗ exp((ω − b) Δt / 2); returns |θ|²
     void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt, Scalar theta2);
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
@@ -157,6 +158,7 @@ private:
     bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
                       const Vector3* fixedBiasDirection);
     void inject();
+    void turnLowPass(const Vector4& correction, bool firstOrder);
     bool stateFinite() const;
 
     SampleLimitsT<Scalar> limits_;  // the screening's limits, squared once (sample_checks.hpp)
