@@ -63,11 +63,20 @@ uint64_t AvrClock::cycles() const {
 
 uint64_t AvrClock::microseconds() const { return cycles() / (F_CPU / 1000000UL); }
 
-uint64_t AvrClock::nanoseconds() const { return cycles() * 1000u / (F_CPU / 1000000UL); }
+// At 16 MHz a cycle is 62.5 ns = 64 − 1 − 1/2: shifts and subtractions, not a 64-bit multiplication,
+// which is libgcc's __muldi3 (162 bytes on the AVR, used nowhere else; the ATmega328P's flash).
+static_assert(F_CPU == 16000000UL, "AvrClock::nanoseconds is written for 16 MHz (one cycle: 62.5 ns)");
+uint64_t AvrClock::nanoseconds() const {
+    const uint64_t count = cycles();
+    return (count << 6) - count - (count >> 1);
+}
 
+// On the low 32 bits of the count, compared by their difference (they wrap every 268 s: a wait of
+// up to 268,000 ms is exact): no 64-bit multiplication (libgcc's __umulsidi3, 78 bytes on the AVR).
 void AvrClock::delayMs(uint32_t ms) const {
-    const uint64_t end = cycles() + uint64_t(ms) * (F_CPU / 1000UL);
-    while (cycles() < end) {
+    const uint32_t start = uint32_t(cycles());
+    const uint32_t wait = ms * (F_CPU / 1000UL);
+    while (uint32_t(cycles()) - start < wait) {
     }
 }
 
