@@ -420,7 +420,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
     return MAV_RESULT_UNSUPPORTED;
 }
 
-void DeviceApplication::handleMessage(const ReceivedFrame& message) {
+[[gnu::noinline]] void DeviceApplication::handleMessage(const ReceivedFrame& message) {
     if (ParameterProtocol::handles(message.messageId)) {
         const uint8_t previousEstimator = settings_.estimator;
         const int changed = parameters_.handle(message, settings_, wired());
@@ -432,20 +432,18 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
     switch (uint16_t(message.messageId)) {
         case MAVLINK_MSG_ID_COMMAND_LONG:
         case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses COMMAND_INT's x, y, z (positions)
-            uint16_t command;
-            float param1, param2;
-            uint8_t target;
-            if (message.messageId == MAVLINK_MSG_ID_COMMAND_LONG) {
-                mavlink_command_long_t request;
-                decode(message, request);
-                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
-            } else {
-                mavlink_command_int_t request;
-                decode(message, request);
-                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
-            }
-            if (!outbox_.addressedToUs(target)) return;
-            sendCommandAck(command, handleCommand(command, param1, param2), message.systemId, message.componentId);
+            // What is read of either sits at the same offsets in both (asserted): one decode.
+            static_assert(offsetof(mavlink_command_long_t, param1) == offsetof(mavlink_command_int_t, param1) &&
+                              offsetof(mavlink_command_long_t, param2) == offsetof(mavlink_command_int_t, param2) &&
+                              offsetof(mavlink_command_long_t, command) == offsetof(mavlink_command_int_t, command) &&
+                              offsetof(mavlink_command_long_t, target_system) == offsetof(mavlink_command_int_t, target_system),
+                          "COMMAND_LONG and COMMAND_INT hold param1, param2, command and target_system alike");
+            mavlink_command_long_t request;
+            decode(message, request);  // a COMMAND_INT's fields beyond param2 (x, y, z, frame, ...) are not read
+            if (!outbox_.addressedToUs(request.target_system)) return;
+            const uint16_t command = request.command;
+            sendCommandAck(command, handleCommand(command, request.param1, request.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
