@@ -346,7 +346,9 @@ ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, u
         std::memcpy(base, &value, sizeof value);
         return ParameterSet::Ok;
     }
-    if (value != std::floor(value)) return ParameterSet::NotInteger;
+    // Whole: every integer parameter's range lies within int32's, where the round trip is exact
+    // (std::floor's libm routine is not needed on the AVR for it).
+    if (value != float(int32_t(value))) return ParameterSet::NotInteger;
     if (p.type == ParameterType::Uint16) {
         const uint16_t v = uint16_t(value);
         std::memcpy(base, &v, sizeof v);

@@ -47,6 +47,10 @@ RINGS      := -DSTRAPDOWN_UART_RX_SIZE=64 -DSTRAPDOWN_UART_TX_SIZE=64
 # Eigen's fixed-size expressions as loops, not unrolled: 762 B less flash (46,876 -> 46,114 B),
 # and the MEKF's update no slower (make bench-avr's 328P program: 94,049 -> 93,703 cycles).
 CHIP_DEFS  := -DEIGEN_UNROLLING_LIMIT=0
+# The application's objects (not the core's: OPT below) with X kept a plain pointer register, and
+# without the loop optimisations that trade code for speed (induction variables, hoisted
+# invariants): 228 B less flash (40,906 -> 40,678 B), on code that runs once per sample or message.
+APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
@@ -110,7 +114,7 @@ LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections
 # Link-time optimisation of everything but the estimator core: on the Mega it takes 70 bytes off
 # the deepest stack (a signed, refused PARAM_SET: 2212 instead of 2281 bytes) and 3 KB of flash;
 # the core stays out of it, where it made the AQUA-KF update 6 % slower (measured).
-OPT      ?= -flto
+OPT      ?= -flto $(APP_OPT)
 LDFLAGS  += $(CXXFLAGS) $(OPT)
 # MEASURE_ONLY=1: link even when the program does not fit (the linker's region sizes raised), only
 # to measure how far over it is; such an ELF must never be flashed or simulated.
