@@ -64,7 +64,9 @@ uint64_t AvrClock::cycles() const {
 uint64_t AvrClock::microseconds() const { return cycles() / (F_CPU / 1000000UL); }
 
 // At 16 MHz a cycle is 62.5 ns = 64 − 1 − 1/2: shifts and subtractions, not a 64-bit multiplication,
-// which is libgcc's __muldi3 (162 bytes on the AVR, used nowhere else; the ATmega328P's flash).
+// which is libgcc's __muldi3 (162 bytes on the AVR, used nowhere else; the ATmega328P's flash). An
+// odd count comes out half a nanosecond above its exact time rather than below: differences of two
+// readings (the estimator's execution time) are what is read of it.
 static_assert(F_CPU == 16000000UL, "AvrClock::nanoseconds is written for 16 MHz (one cycle: 62.5 ns)");
 uint64_t AvrClock::nanoseconds() const {
     const uint64_t count = cycles();
