@@ -7,6 +7,7 @@
 #include "app/firmware_version.hpp"
 #include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
+#include "app/sample_counts.hpp"
 #include "app/status_text.hpp"
 #include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "protocol/mavlink.hpp"
@@ -109,13 +110,6 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     if (interval == StreamSchedule::kEveryStep) return StreamSchedule::intervalOf(1e6f / settings_.sampleRateHz + 0.5f);
     return interval;
 }
-
-namespace {
-// A sensor's counts as floats: out of line, one copy of the three conversions for every sensor.
-[[gnu::noinline]] Vector3T<float> countsOf(const int16_t counts[3]) {
-    return Vector3T<float>(float(counts[0]), float(counts[1]), float(counts[2]));
-}
-}  // namespace
 
 // The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
 // frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its

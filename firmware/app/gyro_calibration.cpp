@@ -1,5 +1,7 @@
 #include "app/gyro_calibration.hpp"
 
+#include "app/sample_counts.hpp"
+
 namespace strapdown {
 
 void GyroCalibration::start() {
@@ -12,7 +14,8 @@ void GyroCalibration::start() {
 GyroCalibrationStep GyroCalibration::step(const RawImuSample& raw, const Vector3T<float>& gyroscope,
                                           const Vector3T<float>& accelerometer, float dt, float bias[3]) {
     if (startUs_ == 0) startUs_ = uint32_t(raw.timeUsec);
-    mean_.addSample(float(raw.gyroscope[0]), float(raw.gyroscope[1]), float(raw.gyroscope[2]));
+    const Vector3T<float> counts = countsOf(raw.gyroscope);
+    mean_.addSample(counts(0), counts(1), counts(2));
     stillness_.update(gyroscope, accelerometer, dt);
     if (uint32_t(raw.timeUsec) - startUs_ < kWindowUs) return GyroCalibrationStep::Running;
     running_ = false;

@@ -8,7 +8,8 @@ namespace strapdown {
 namespace {
 // The decimal digits of `number`, at least `minimum` of them (leading zeros), written backwards
 // ending before `end`; returns where they begin. One loop for the whole part and the fraction.
-char* digitsBefore(char* end, uint32_t number, int minimum) {
+// Out of line: its two calls were two copies.
+[[gnu::noinline]] char* digitsBefore(char* end, uint32_t number, int minimum) {
     do {
         *--end = char('0' + number % 10);
         number /= 10;

@@ -26,8 +26,10 @@ public:
     // for it (packFrame): `SD_MESSAGE(PARAM_VALUE)` gives the id and CRC extra.
     // The packing is out of line (sendPayload), one copy for every message type: only the frame's
     // size is the type's.
+    // Always inline: a copy of it out of line per type (link-time optimisation made one for
+    // PARAM_VALUE and one for AUTOPILOT_VERSION) was a second stack frame's set-up around the call.
     template <typename Payload>
-    void send(uint32_t messageId, uint8_t crcExtra, const Payload& payload) {
+    [[gnu::always_inline]] void send(uint32_t messageId, uint8_t crcExtra, const Payload& payload) {
         uint8_t frame[frameLength(sizeof(Payload))];
         sendPayload(frame, sizeof frame, messageId, crcExtra, &payload, sizeof payload);
     }

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "app/sample_counts.hpp"
 #include "core/compensation.hpp"
 #include "core/thermal_gyro_bias.hpp"
 #include "ports/imu.hpp"
@@ -23,7 +24,7 @@ public:
 
     static Vector3T<float> compensateGyroscope(const GyroscopeCalibration& gyroscope, const InUseSettings&,
                                                const RawImuSample& raw) {
-        return strapdown::compensateGyroscope<float>(gyroscope, Vector3T<float>(raw.gyroscope[0], raw.gyroscope[1], raw.gyroscope[2]));
+        return strapdown::compensateGyroscope<float>(gyroscope, countsOf(raw.gyroscope));
     }
     uint8_t observe(const InUseSettings&, MagnetometerCalibration&, const RawImuSample&, const Vector3T<float>&,
                     const Vector3T<float>&, const Vector3T<float>&, float) {
