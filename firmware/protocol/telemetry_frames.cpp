@@ -63,10 +63,11 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
     buffer[8] = uint8_t(messageId >> 8);
     buffer[9] = uint8_t(messageId >> 16);
     if (bytes != buffer + kFrameHeaderLength) std::memcpy(buffer + kFrameHeaderLength, bytes, n);  // else in place already
-    // CRC-16/MCRF4XX of everything after the start byte, then the message's CRC extra.
-    uint16_t crc = crc_calculate(buffer + 1, kFrameHeaderLength - 1);
-    crc_accumulate_buffer(&crc, reinterpret_cast<const char*>(buffer + kFrameHeaderLength), uint16_t(n));
-    crc_accumulate(crcExtra, &crc);
+    // CRC-16/MCRF4XX of everything after the start byte, then the message's CRC extra: the extra
+    // put where the CRC goes, so that one pass takes all of them (one copy of the CRC's step in the
+    // program, not three: on the AVR some 50 bytes); the CRC then overwrites it.
+    buffer[kFrameHeaderLength + n] = crcExtra;
+    const uint16_t crc = crc_calculate(buffer + 1, uint16_t(kFrameHeaderLength - 1 + n + 1));
     buffer[kFrameHeaderLength + n] = uint8_t(crc);
     buffer[kFrameHeaderLength + n + 1] = uint8_t(crc >> 8);
     if (!sign) return unsignedLength;
