@@ -7,6 +7,7 @@
 #include "app/firmware_version.hpp"
 #include "app/number_text.hpp"
 #include "app/parameter_table.hpp"
+#include "app/sample_counts.hpp"
 #include "app/status_text.hpp"
 #include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 #include "protocol/mavlink.hpp"
@@ -109,13 +110,6 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
     if (interval == StreamSchedule::kEveryStep) return StreamSchedule::intervalOf(1e6f / settings_.sampleRateHz + 0.5f);
     return interval;
 }
-
-namespace {
-// A sensor's counts as floats: out of line, one copy of the three conversions for every sensor.
-[[gnu::noinline]] Vector3T<float> countsOf(const int16_t counts[3]) {
-    return Vector3T<float>(float(counts[0]), float(counts[1]), float(counts[2]));
-}
-}  // namespace
 
 // The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
 // frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its
@@ -420,7 +414,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
     return MAV_RESULT_UNSUPPORTED;
 }
 
-void DeviceApplication::handleMessage(const ReceivedFrame& message) {
+[[gnu::noinline]] void DeviceApplication::handleMessage(const ReceivedFrame& message) {
     if (ParameterProtocol::handles(message.messageId)) {
         const uint8_t previousEstimator = settings_.estimator;
         const int changed = parameters_.handle(message, settings_, wired());
@@ -432,20 +426,18 @@ void DeviceApplication::handleMessage(const ReceivedFrame& message) {
     switch (uint16_t(message.messageId)) {
         case MAVLINK_MSG_ID_COMMAND_LONG:
         case MAVLINK_MSG_ID_COMMAND_INT: {  // the same commands; none of them uses COMMAND_INT's x, y, z (positions)
-            uint16_t command;
-            float param1, param2;
-            uint8_t target;
-            if (message.messageId == MAVLINK_MSG_ID_COMMAND_LONG) {
-                mavlink_command_long_t request;
-                decode(message, request);
-                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
-            } else {
-                mavlink_command_int_t request;
-                decode(message, request);
-                command = request.command, param1 = request.param1, param2 = request.param2, target = request.target_system;
-            }
-            if (!outbox_.addressedToUs(target)) return;
-            sendCommandAck(command, handleCommand(command, param1, param2), message.systemId, message.componentId);
+            // What is read of either sits at the same offsets in both (asserted): one decode.
+            static_assert(offsetof(mavlink_command_long_t, param1) == offsetof(mavlink_command_int_t, param1) &&
+                              offsetof(mavlink_command_long_t, param2) == offsetof(mavlink_command_int_t, param2) &&
+                              offsetof(mavlink_command_long_t, command) == offsetof(mavlink_command_int_t, command) &&
+                              offsetof(mavlink_command_long_t, target_system) == offsetof(mavlink_command_int_t, target_system),
+                          "COMMAND_LONG and COMMAND_INT hold param1, param2, command and target_system alike");
+            mavlink_command_long_t request;
+            decode(message, request);  // a COMMAND_INT's fields beyond param2 (x, y, z, frame, ...) are not read
+            if (!outbox_.addressedToUs(request.target_system)) return;
+            const uint16_t command = request.command;
+            sendCommandAck(command, handleCommand(command, request.param1, request.param2), message.systemId,
+                           message.componentId);
             sendReply();
             break;
         }
