@@ -260,15 +260,21 @@ template <typename S> inline S angle(const Vector4T<S>& q) {
 // Tait-Bryan angles (roll φ about x, pitch θ about y, yaw ψ about z), intrinsic z-y'-x'':
 // R(q) = Rz(ψ) Ry(θ) Rx(φ). With q = q_EB in ENU, ψ is measured counter-clockwise from east.
 // Returned as (roll, pitch, yaw) [rad]; pitch is clamped to ±π/2 at gimbal lock.
-template <typename S> inline Vector3T<S> toEulerZYX(const Vector4T<S>& q) {
-    const S w = q(0), x = q(1), y = q(2), z = q(3);
-    const S roll = std::atan2(S(2) * (w * x + y * z), S(1) - S(2) * (x * x + y * y));
-    S sinPitch = S(2) * (w * y - z * x);
+// roll = atan2(2(w x + y z), 1 − 2(x² + y²)) and yaw = atan2(2(w z + x y), 1 − 2(y² + z²)) have one
+// shape, atan2(2(w v_a + y v_{4−a}), 1 − 2(v_a² + y²)) with a = 1 (x) or 3 (z): one loop over the
+// two, one copy of the code (the AVR's flash), the same products and sums (× and + commute exactly).
+template <typename S> [[gnu::noinline]] inline Vector3T<S> toEulerZYX(const Vector4T<S>& q) {
+    const S* v = q.data();  // w, x, y, z
+    const S w = v[0], y = v[2];
+    Vector3T<S> angles;
+    for (int a = 1; a <= 3; a += 2) {
+        angles(a - 1) = std::atan2(S(2) * (w * v[a] + y * v[4 - a]), S(1) - S(2) * (v[a] * v[a] + y * y));
+    }
+    S sinPitch = S(2) * (w * y - v[3] * v[1]);
     if (sinPitch > S(1)) sinPitch = S(1);
     if (sinPitch < S(-1)) sinPitch = S(-1);
-    const S pitch = std::asin(sinPitch);
-    const S yaw = std::atan2(S(2) * (w * z + x * y), S(1) - S(2) * (y * y + z * z));
-    return Vector3T<S>(roll, pitch, yaw);
+    angles(1) = std::asin(sinPitch);
+    return angles;  // (roll, pitch, yaw)
 }
 
 // Inverse of toEulerZYX.

@@ -61,6 +61,23 @@ TEST_CASE("toRotationMatrix's loop over the cyclic (i, j, k) is its nine entries
     }
 }
 
+TEST_CASE("toEulerZYX's loop over roll and yaw is the written-out angles, bit for bit") {
+    Noise noise(11);
+    for (int n = 0; n < 2000; ++n) {
+        const Vec3 v = noise.vec(1.0);
+        Eigen::Vector4f q = Vec4(noise.vec(1.0)(0), v(0), v(1), v(2)).normalized().cast<float>();
+        if (n % 50 == 0) q = Eigen::Vector4f(0.5f, 0.5f, 0.5f, 0.5f);  // near gimbal lock: the clamp
+        const float w = q(0), x = q(1), y = q(2), z = q(3);
+        const float roll = std::atan2(2.0f * (w * x + y * z), 1.0f - 2.0f * (x * x + y * y));
+        float sinPitch = 2.0f * (w * y - z * x);
+        if (sinPitch > 1.0f) sinPitch = 1.0f;
+        if (sinPitch < -1.0f) sinPitch = -1.0f;
+        const float written[3] = {roll, std::asin(sinPitch), std::atan2(2.0f * (w * z + x * y), 1.0f - 2.0f * (y * y + z * z))};
+        const Eigen::Vector3f loop = quat::toEulerZYX<float>(q);
+        for (int k = 0; k < 3; ++k) CHECK(std::memcmp(&loop(k), &written[k], sizeof(float)) == 0);
+    }
+}
+
 TEST_CASE("a quarter turn about z takes body x (east) to north") {
     const Vec4 q = quat::fromAxisAngle<double>(Vec3::UnitZ(), kPi / 2);
     CHECK((quat::rotate<double>(q, Vec3::UnitX()) - Vec3::UnitY()).norm() < 1e-12);
