@@ -32,19 +32,30 @@ public:
     explicit FrameReceiver(uint8_t) {}
 
     bool parse(uint8_t byte, ReceivedFrame& frame) {
+        // One copy of the CRC step (X.25, MAVLink's crc_accumulate): it takes the bytes from the
+        // length to the payload's last, then, in place of the first CRC byte that arrives, the
+        // message's CRC extra — MAVLink's order; the CRC's two bytes are compared as they arrive.
+        uint8_t crcInput = byte;
+        bool known = false;
+        if (state_ == State::Crc0) {
+            mavlink_msg_entry_t entry;
+            known = findEntry(messageId(), entry) && length_ <= entry.max_msg_len;
+            crcInput = entry.crc_extra;  // findEntry leaves the last entry read when the id is not known
+        }
+        if (state_ >= State::Length && state_ <= State::Crc0) crc_accumulate(crcInput, &crc_);
         switch (state_) {
             case State::Idle:
-                if (byte == MAVLINK_STX) state_ = State::Length;
+                if (byte == MAVLINK_STX) {
+                    crc_init(&crc_);
+                    state_ = State::Length;
+                }
                 return false;
             case State::Length:
-                crc_init(&crc_);
-                crc_accumulate(byte, &crc_);
                 length_ = byte;
                 index_ = 0;
                 state_ = State::Header;
                 return false;
             case State::Header:  // incompat_flags, compat_flags, seq, sysid, compid, msgid (3)
-                crc_accumulate(byte, &crc_);
                 header_[index_++] = byte;
                 if (index_ == kHeaderBytes) {
                     if ((header_[0] & ~MAVLINK_IFLAG_SIGNED) != 0) {  // a feature this parser does not know
@@ -56,38 +67,28 @@ public:
                 }
                 return false;
             case State::Payload:
-                crc_accumulate(byte, &crc_);
                 if (index_ < kPayloadCapacity) payload_[index_] = byte;
                 if (++index_ == length_) state_ = State::Crc0;
                 return false;
             case State::Crc0:
-                crc0_ = byte;
+                crcLowGood_ = known && byte == uint8_t(crc_);
                 state_ = State::Crc1;
                 return false;
             case State::Crc1: {
-                const uint32_t id = uint32_t(header_[5]) | uint32_t(header_[6]) << 8 | uint32_t(header_[7]) << 16;
-                mavlink_msg_entry_t entry;
-                bool good = findEntry(id, entry) && length_ <= entry.max_msg_len;
-                if (good) {
-                    crc_accumulate(entry.crc_extra, &crc_);
-                    good = crc0_ == uint8_t(crc_) && byte == uint8_t(crc_ >> 8);
-                }
+                const bool good = crcLowGood_ && byte == uint8_t(crc_ >> 8);
                 signatureLeft_ = (header_[0] & MAVLINK_IFLAG_SIGNED) ? MAVLINK_SIGNATURE_BLOCK_LEN : 0;
                 state_ = signatureLeft_ ? State::Signature : State::Idle;
                 if (!good) {
                     state_ = State::Idle;
                     return false;
                 }
-                if (signatureLeft_) {
-                    pendingId_ = id;
-                    return false;
-                }
-                return deliver(id, frame);
+                if (signatureLeft_) return false;
+                return deliver(frame);
             }
             case State::Signature:
                 if (--signatureLeft_ == 0) {
                     state_ = State::Idle;
-                    return deliver(pendingId_, frame);
+                    return deliver(frame);
                 }
                 return false;
         }
@@ -107,8 +108,12 @@ private:
         return false;
     }
 
-    bool deliver(uint32_t id, ReceivedFrame& frame) const {
-        frame = ReceivedFrame{id, header_[3], header_[4], uint8_t(length_ < kPayloadCapacity ? length_ : kPayloadCapacity),
+    uint32_t messageId() const {
+        return uint32_t(header_[5]) | uint32_t(header_[6]) << 8 | uint32_t(header_[7]) << 16;
+    }
+
+    bool deliver(ReceivedFrame& frame) const {
+        frame = ReceivedFrame{messageId(), header_[3], header_[4], uint8_t(length_ < kPayloadCapacity ? length_ : kPayloadCapacity),
                               payload_};
         return true;
     }
@@ -125,10 +130,9 @@ private:
     State state_ = State::Idle;
     uint8_t length_ = 0;
     uint8_t index_ = 0;
-    uint8_t crc0_ = 0;
+    bool crcLowGood_ = false;  // the CRC's first byte matched (and the message is one this build handles)
     uint8_t signatureLeft_ = 0;
     uint16_t crc_ = 0;
-    uint32_t pendingId_ = 0;
     uint8_t header_[kHeaderBytes] = {};
     uint8_t payload_[kPayloadCapacity] = {};
 };
