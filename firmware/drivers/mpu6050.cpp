@@ -88,15 +88,12 @@ void Mpu6050::reinitialise() {
 
 bool Mpu6050::read(RawImuSample& sample) {
     if (model_ == InvensenseModel::None || model_ == InvensenseModel::Unknown) return false;
-    if (!configured_) {
-        // A re-initialisation failed half-way: the part may be asleep, or sampling with its reset
-        // ranges (not the ones the sensitivities say). No sample until one goes through.
-        if (++consecutiveFailures_ >= settings_.failuresBeforeReset) reinitialise();
-        return false;
-    }
+    // Not configured_: a re-initialisation failed half-way: the part may be asleep, or sampling
+    // with its reset ranges (not the ones the sensitivities say). No sample until one goes through;
+    // it counts as a failed read (one failure path, one copy of reinitialise()).
     uint8_t status = 0;
     uint8_t burst[14];
-    const bool ok = readRegisters(kIntStatus, &status, 1) == BusStatus::Ok;
+    const bool ok = configured_ && readRegisters(kIntStatus, &status, 1) == BusStatus::Ok;
     if (ok && !(status & kDataReady)) return false;  // no new sample yet
     if (!ok || readRegisters(kAccelXoutH, burst, sizeof burst) != BusStatus::Ok) {
         if (++consecutiveFailures_ >= settings_.failuresBeforeReset) reinitialise();
