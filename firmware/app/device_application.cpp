@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <initializer_list>
 
 #include "app/device_commands.hpp"
 #include "app/firmware_version.hpp"
@@ -33,9 +34,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
       parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
-    lastAcc_.setZero();
-    lastGyr_.setZero();
-    lastMag_.setZero();
+    for (Vector3T<float>* last : {&lastAcc_, &lastGyr_, &lastMag_}) last->setZero();  // a loop: one copy of the stores
     applySettings(settings_.estimator, StreamSchedule::kAll);
     applySigning();
     if (settings_.gyroBiasAtBoot) gyroCalibration_.start();
