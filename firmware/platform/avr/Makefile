@@ -54,17 +54,21 @@ APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
-# Measured on the ATmega2560 running the Uno's configuration (ESTIMATORS=mekf SIGNING=none OUT=...,
+# Measured on the ATmega2560 running the Uno's configuration (ESTIMATORS=mekf SIGNING=none EXTRAS=minimal
+# with the 328P's RINGS, CHIP_DEFS, APP_OPT and RATE_HZ, OUT=...,
 # then bench_avr.py's deepest_stack: a parameter list, refused sets, a save): 554 B, a UART
 # interrupt on top of a refused PARAM_SET's STATUSTEXT or of the MEKF's update (538 and 535 B
 # without it), when the receive interrupt was the compiler's (9 registers pushed). In assembly
 # (avr_uart_link.cpp, avr_clock.cpp: 5 pushes at most) it is 4 bytes less: 550 B (measured with
 # it: a 541 B peak, 538 B on the paths without an interrupt). It was 1441 B on unofit's branch
 # (cadfc94) and 754 B before the application's cuts of issue 14, read with the simulator's SP trace
-# corrected (a half-written SP is no reading: tests/avr/sim). The 328P's return addresses are 2
-# bytes, not 3, so its own is a little less: once its ELF runs, `STACK_RESERVE=0 make test-avr`
-# (the tests print the peak it measured, failing above the reserve) and write that figure here.
-STACK_RESERVE ?= 550
+# corrected (a half-written SP is no reading: tests/avr/sim). With the flash cuts of 2026-12-23
+# (estimator frames split out of line, handleMessage kept out of line, the APP_OPT flags, the
+# CHIP_DEFS given too) it measured 562 B on ca7f851 and 552 B twice on 3747dbf: the reserve is the
+# highest. The 328P's return addresses are 2 bytes, not 3, so its own is a little less: once its
+# ELF runs, `STACK_RESERVE=0 make test-avr` (the tests print the peak it measured, failing above
+# the reserve) and write that figure here.
+STACK_RESERVE ?= 562
 else
 ESTIMATORS ?= all
 # A transmit ring that holds a sample's default frames (ATTITUDE_QUATERNION, ATTITUDE, HIGHRES_IMU:
