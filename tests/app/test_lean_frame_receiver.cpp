@@ -93,3 +93,47 @@ TEST_CASE("a signed frame's signature is skipped and the frame taken") {
     CHECK(got[0].id == MAVLINK_MSG_ID_TIMESYNC);
     CHECK(feed(receiver, frameOf(MAVLINK_MSG_ID_TIMESYNC, MAVLINK_MSG_ID_TIMESYNC_CRC, &sync, sizeof sync)).size() == 1);
 }
+
+// A MAVLink 1 frame, as MAVLink 1.0 defines it: 0xFE, length, seq, sysid, compid, an 8-bit msgid,
+// the payload, then X.25 over the bytes after the STX and the message's CRC extra.
+std::vector<uint8_t> version1FrameOf(uint8_t id, uint8_t crcExtra, const void* payload, uint8_t length) {
+    std::vector<uint8_t> frame = {MAVLINK_STX_MAVLINK1, length, 42, 7, 9, id};
+    const uint8_t* bytes = static_cast<const uint8_t*>(payload);
+    for (uint8_t i = 0; i < length; ++i) frame.push_back(bytes[i]);
+    uint16_t crc = crc_calculate(frame.data() + 1, uint16_t(frame.size() - 1));
+    crc_accumulate(crcExtra, &crc);
+    frame.push_back(uint8_t(crc));
+    frame.push_back(uint8_t(crc >> 8));
+    return frame;
+}
+
+TEST_CASE("a MAVLink 1 frame is taken as MAVLink 2's (what pymavlink sends before it has heard MAVLink 2)") {
+    FrameReceiver receiver(0);
+    mavlink_param_set_t set{};
+    set.target_system = 1;
+    std::memcpy(set.param_id, "MEKF_ACC_NOISE", 14);
+    set.param_value = 1000.0f;
+    set.param_type = MAV_PARAM_TYPE_REAL32;
+    // After a MAVLink 2 frame whose id has an upper byte (SETUP_SIGNING, 256): the MAVLink 1 id is
+    // its 8 bits alone.
+    mavlink_setup_signing_t setup{};
+    std::vector<uint8_t> bytes = frameOf(MAVLINK_MSG_ID_SETUP_SIGNING, MAVLINK_MSG_ID_SETUP_SIGNING_CRC, &setup, sizeof setup);
+    const std::vector<uint8_t> version1 =
+        version1FrameOf(MAVLINK_MSG_ID_PARAM_SET, MAVLINK_MSG_ID_PARAM_SET_CRC, &set, MAVLINK_MSG_ID_PARAM_SET_LEN);
+    bytes.insert(bytes.end(), version1.begin(), version1.end());
+    const auto got = feed(receiver, bytes);
+    REQUIRE(got.size() == 2);
+    CHECK(got[0].id == MAVLINK_MSG_ID_SETUP_SIGNING);
+    CHECK(got[1].id == MAVLINK_MSG_ID_PARAM_SET);
+    CHECK(got[1].system == 7);
+    CHECK(got[1].component == 9);
+    const ReceivedFrame view{got[1].id, 7, 9, uint8_t(got[1].payload.size()), got[1].payload.data()};
+    mavlink_param_set_t decoded;
+    decode(view, decoded);
+    CHECK(std::memcmp(&decoded, &set, sizeof set) == 0);
+
+    std::vector<uint8_t> corrupted = version1;
+    corrupted[8] ^= 0x01;  // a payload bit: the CRC no longer matches
+    CHECK(feed(receiver, corrupted).empty());
+    CHECK(feed(receiver, version1).size() == 1);  // the next one is taken
+}

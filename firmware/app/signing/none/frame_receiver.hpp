@@ -5,7 +5,9 @@
 // the whole frame with the message's CRC extra (mavgen's table of the messages the build receives,
 // MAVLINK_MESSAGE_CRCS, which on the AVR receive_crcs.py cuts to those the application handles;
 // kept with the constant data: flash on the AVR); a signed frame's signature is skipped, as MAVLink's parser does without signing.
-// MAVLink 1 frames are ignored (the board speaks MAVLink 2, as its hosts do).
+// MAVLink 1 frames are taken too: the board answers in MAVLink 2, but a ground station may speak 1
+// until it has heard 2 (pymavlink's mavutil does, unless MAVLINK20 is set), and MAVLink's own parser,
+// on the boards that sign, takes both.
 #pragma once
 
 #include <cstddef>
@@ -45,19 +47,24 @@ public:
         if (state_ >= State::Length && state_ <= State::Crc0) crc_accumulate(crcInput, &crc_);
         switch (state_) {
             case State::Idle:
-                if (byte == MAVLINK_STX) {
+                if (byte == MAVLINK_STX || byte == MAVLINK_STX_MAVLINK1) {
                     crc_init(&crc_);
+                    // MAVLink 1's header (seq, sysid, compid, an 8-bit msgid) is MAVLink 2's without
+                    // the flags before it and the id's upper bytes after it: it is read into the
+                    // same places, the others left zero.
+                    headerStart_ = byte == MAVLINK_STX ? 0 : 2;
                     state_ = State::Length;
                 }
                 return false;
             case State::Length:
                 length_ = byte;
-                index_ = 0;
+                for (uint8_t& field : header_) field = 0;
+                index_ = headerStart_;
                 state_ = State::Header;
                 return false;
             case State::Header:  // incompat_flags, compat_flags, seq, sysid, compid, msgid (3)
                 header_[index_++] = byte;
-                if (index_ == kHeaderBytes) {
+                if (index_ == (headerStart_ == 0 ? kHeaderBytes : kHeaderBytes - 2)) {
                     if ((header_[0] & ~MAVLINK_IFLAG_SIGNED) != 0) {  // a feature this parser does not know
                         state_ = State::Idle;
                         return false;
@@ -130,6 +137,7 @@ private:
     State state_ = State::Idle;
     uint8_t length_ = 0;
     uint8_t index_ = 0;
+    uint8_t headerStart_ = 0;  // where the frame's header begins in header_: 0 (MAVLink 2) or 2 (MAVLink 1)
     bool crcLowGood_ = false;  // the CRC's first byte matched (and the message is one this build handles)
     uint8_t signatureLeft_ = 0;
     uint16_t crc_ = 0;
