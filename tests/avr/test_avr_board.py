@@ -5,7 +5,9 @@ The host app talks to it as to a board on USB (record, params, calibrate gyro), 
 native float estimator's on the same samples, settings saved over the link survive a restart in
 the emulated EEPROM, the stack keeps its margin on the deepest paths, the watchdog reboots it and a
 missing IMU is reported. Every test runs once per chip; a chip whose board firmware is over its
-budgets (the Makefile's one-line reason) is skipped with that reason, never silently. Skipped, with
+budgets (the Makefile's one-line reason) is skipped with that reason, never silently, except that
+one over its flash budget alone runs in simavr with its flash enlarged (avr_sim.board_elf: a
+warning says so), the budget test skipping with the reason. Skipped, with
 the reason, without avr-gcc or simavr (`make test-avr`)."""
 
 import math
@@ -17,8 +19,8 @@ import pytest
 
 from strapdown import _core
 
-from avr_sim import (BOARD_MCUS, F_CPU, PtyBoard, board_elf, decode, dialect_stream_request, makefile_value, run_stdout,
-                     sizes, strapdown)
+from avr_sim import (BOARD_MCUS, F_CPU, PtyBoard, board_elf, decode, dialect_stream_request, makefile_value,
+                     over_flash_budget, run_stdout, sizes, strapdown)
 
 ACC_SENSITIVITY = 9.80665 / 4096  # ±8 g (Mpu6050Settings default), MPU-6050 register map 4.17
 GYR_SENSITIVITY = math.radians(1 / 32.8)  # ±1000 °/s, register map 4.19
@@ -119,8 +121,12 @@ def test_firmware_fits_its_chip_with_stack_to_spare(board, run):
     _, info, _ = run
     print(f"{board.mcu}: flash {flash} B of {board.flash_budget} (bootloader kept), static RAM {ram} B of "
           f"{board.ram_size}, {board.estimators}")
-    assert flash <= board.flash_budget
     check_stack(board, info, "streaming")
+    over = over_flash_budget(board.elf)
+    if over:
+        pytest.skip(f"{board.mcu}: the board firmware does not fit its flash yet: {over} (its other tests ran on it "
+                    f"in simavr with the flash enlarged; make -f firmware/platform/avr/Makefile MCU={board.mcu} says so)")
+    assert flash <= board.flash_budget
 
 
 def test_boot_streams_and_estimator_rate(board, run):

@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import pytest
@@ -52,6 +53,13 @@ def makefile_value(variable, mcu=MCU, **variables):
 # (Makefile); a chip the application does not fit yet is skipped with the build's one-line reason.
 BOARD_MCUS = ("atmega2560", "atmega328p")
 _over_budget = {}
+# A board firmware over its flash budget alone (static RAM with the stack reserve fits) still runs
+# its functional tests, on the program the link measured (strapdown-board.unchecked.elf) in the
+# simulated chip with its flash enlarged (avr-board-sim --flash-bytes: the chip's own core,
+# registers, RAM, EEPROM and vectors, only more flash), so that its code is tested before it fits;
+# the test of the budgets skips with the reason, and a warning in the summary says which chip ran so.
+ENLARGED_FLASH_BYTES = 65536
+_enlarged_flash = {}  # ELF path -> why it is over its flash budget
 
 
 def board_elf(mcu=MCU):
@@ -62,6 +70,14 @@ def board_elf(mcu=MCU):
     build("board-if-fits", mcu)
     build("sim", mcu)
     reason = BUILD / mcu / "over-budget.txt"
+    unchecked = BUILD / mcu / "strapdown-board.unchecked.elf"
+    if reason.exists() and reason.read_text().startswith("flash ") and "static RAM" not in reason.read_text() \
+            and unchecked.exists():
+        why = reason.read_text().strip()
+        _enlarged_flash[str(unchecked)] = why
+        warnings.warn(f"{mcu}: the board firmware is over its flash budget ({why}): its tests run in simavr with "
+                      f"the chip's flash enlarged to {ENLARGED_FLASH_BYTES} B; the budget test skips")
+        return unchecked
     if reason.exists():
         _over_budget[mcu] = (f"{mcu}: the board firmware does not fit yet: {reason.read_text().strip()} "
                              f"(make -f firmware/platform/avr/Makefile MCU={mcu} says so; nothing to run)")
@@ -91,9 +107,15 @@ def sizes(elf):
     return text + data, data + bss
 
 
+def over_flash_budget(elf):
+    """Why `elf` (from board_elf) is over its flash budget, or None when it fits."""
+    return _enlarged_flash.get(str(elf))
+
+
 def sim_args(elf, mcu=MCU, seconds=10.0, extra=()):
+    enlarged = ["--flash-bytes", str(ENLARGED_FLASH_BYTES)] if over_flash_budget(elf) else []
     return [str(SIM), "--firmware", str(elf), "--mcu", mcu, "--seconds", str(seconds),
-            "--stack-from", hex(symbol(elf, "_end")), *extra]
+            "--stack-from", hex(symbol(elf, "_end")), *enlarged, *extra]
 
 
 def dialect_stream_request(system=1):

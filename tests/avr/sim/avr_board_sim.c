@@ -400,7 +400,7 @@ static void usage(const char *message) {
             "avr-board-sim: %s\n"
             "usage: avr-board-sim --firmware ELF [--mcu atmega2560|atmega1284p|atmega328p] [--seconds S] [--fast]\n"
             "       [--pty LINK | --stdout] [--eeprom FILE] [--csv RAW.csv] [--still S] [--served-log FILE]\n"
-            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ]\n",
+            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ] [--flash-bytes N]\n",
             message);
     exit(2);
 }
@@ -411,6 +411,7 @@ int main(int argc, char **argv) {
     int fast = 0, to_stdout = 0, no_imu = 0;
     unsigned long stack_from = 0;
     unsigned long marker_skip = 0;
+    unsigned long flash_bytes = 0;
     double gyro_offset[3] = {0, 0, 0};
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
@@ -427,6 +428,7 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--served-log")) served = argv[++i];
         else if (!strcmp(a, "--stack-from")) stack_from = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--marker-skip")) marker_skip = strtoul(argv[++i], NULL, 0);
+        else if (!strcmp(a, "--flash-bytes")) flash_bytes = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--still")) still = atof(argv[++i]);
         else if (!strcmp(a, "--gyro-offset")) {
             if (sscanf(argv[++i], "%lf,%lf,%lf", &gyro_offset[0], &gyro_offset[1], &gyro_offset[2]) != 3)
@@ -457,6 +459,16 @@ int main(int argc, char **argv) {
     if (!avr) {
         fprintf(stderr, "avr-board-sim: simavr does not know the MCU %s\n", mcu);
         return 2;
+    }
+    /* --flash-bytes: the chip with more flash than it has, everything else its own (core, registers,
+       RAM, EEPROM, interrupt vectors). Only for the functional tests of a program that is over its
+       flash budget (tests/support/avr_sim.py: a warning in the test summary says so), never to measure
+       the budget; at most 64 KB, so that return addresses stay two bytes as on every chip up to
+       128 KB. */
+    if (flash_bytes) {
+        if (flash_bytes <= avr->flashend + 1UL || flash_bytes > 65536UL)
+            usage("--flash-bytes wants more than the chip's flash and at most 65536");
+        avr->flashend = flash_bytes - 1;
     }
     avr_init(avr);
     avr->frequency = 16000000;  /* the Arduino boards' crystal */
