@@ -2,7 +2,6 @@
 
 #include <cstddef>
 #include <cstring>
-#include <initializer_list>
 
 #include "app/device_commands.hpp"
 #include "app/firmware_version.hpp"
@@ -33,8 +32,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      parameters_(outbox_, config.radioLinks), receiver_(config.channel), lastOutput_{}, lastRaw_{} {
-    for (Vector3T<float>* last : {&lastAcc_, &lastGyr_, &lastMag_}) last->setZero();  // a loop: one copy of the stores
+      parameters_(outbox_, config.radioLinks), receiver_(config.channel), state_() {
     applySettings(settings_.estimator, StreamSchedule::kAll);
     applySigning();
     if (settings_.gyroBiasAtBoot) gyroCalibration_.start();
@@ -81,7 +79,7 @@ void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     }
     const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
-        refusedSigningSetups_.increment();
+        state_.refusedSigningSetups.increment();
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing key refused: only over USB serial"));
         return;
     }
@@ -112,39 +110,39 @@ int64_t DeviceApplication::messageIntervalUs(uint32_t messageId) const {
 
 // The estimator's update is the deepest stack path of the smallest board (the ATmega328P), and this
 // frame lies under it: the raw vectors are scoped to the compensation, and the estimator writes its
-// quaternion and bias straight into lastOutput_, not into locals.
+// quaternion and bias straight into state_.lastOutput, not into locals.
 void DeviceApplication::processSample(const RawImuSample& raw) {
-    lastAcc_ = compensateAccelerometer<float>(settings_.calibration.accelerometer, countsOf(raw.accelerometer));
-    lastGyr_ = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
-    lastMag_ = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
+    state_.lastAcc = compensateAccelerometer<float>(settings_.calibration.accelerometer, countsOf(raw.accelerometer));
+    state_.lastGyr = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
+    state_.lastMag = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
     const float dt =
-        haveSample_ ? float(uint32_t(raw.timeUsec) - uint32_t(lastRaw_.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
+        state_.haveSample ? float(uint32_t(raw.timeUsec) - uint32_t(state_.lastRaw.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
-    const uint16_t flags = estimators_.update(settings_.estimator, lastGyr_, lastAcc_, raw.hasMagnetometer ? &lastMag_ : nullptr,
-                                              dt, lastOutput_.quaternion, lastOutput_.gyroscopeBias);
-    lastExecutionTimeUs_ = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
+    const uint16_t flags = estimators_.update(settings_.estimator, state_.lastGyr, state_.lastAcc, raw.hasMagnetometer ? &state_.lastMag : nullptr,
+                                              dt, state_.lastOutput.quaternion, state_.lastOutput.gyroscopeBias);
+    state_.lastExecutionTimeUs = float(uint32_t(clock_.nanoseconds()) - start) * 1e-3f;
 
-    lastOutput_.flags = flags;
-    lastOutput_.estimator = EstimatorBank::resolve(settings_.estimator);
+    state_.lastOutput.flags = flags;
+    state_.lastOutput.estimator = EstimatorBank::resolve(settings_.estimator);
     if (gyroCalibration_.running()) {
         float gyroBias[3];
-        const GyroCalibrationStep result = gyroCalibration_.step(raw, lastGyr_, lastAcc_, dt, gyroBias);
+        const GyroCalibrationStep result = gyroCalibration_.step(raw, state_.lastGyr, state_.lastAcc, dt, gyroBias);
         if (result != GyroCalibrationStep::Running) finishGyroCalibration(result, gyroBias);
     }
-    if (const uint8_t events = inUse_.observe(settings_.inUse, settings_.calibration.magnetometer, raw, lastGyr_, lastAcc_,
-                                              lastMag_, dt))
+    if (const uint8_t events = inUse_.observe(settings_.inUse, settings_.calibration.magnetometer, raw, state_.lastGyr, state_.lastAcc,
+                                              state_.lastMag, dt))
         reportInUseCalibration(events);
-    lastRaw_ = raw;
-    haveSample_ = true;
-    ++samples_;
+    state_.lastRaw = raw;
+    state_.haveSample = true;
+    ++state_.samples;
 }
 
 bool DeviceApplication::step() {
     if (DeviceSigning::enabled(settings_)) signing_.advance(settings_, clock_.microseconds());
-    if (!settingsReported_) {
-        settingsReported_ = true;
+    if (!state_.settingsReported) {
+        state_.settingsReported = true;
         const bool bad = settingsLoad_ == SettingsLoad::Corrupt || settingsLoad_ == SettingsLoad::OtherVersion;
         outbox_.statusText(bad ? MAV_SEVERITY_WARNING : MAV_SEVERITY_INFO, describe(settingsLoad_));
     }
@@ -164,9 +162,9 @@ bool DeviceApplication::step() {
 // STATUSTEXT at once and again every 10 s, so one connecting later still reads it.
 void DeviceApplication::warnWhileImuUnhealthy(uint32_t now) {
     if (imu_.healthy()) return;
-    if (imuWarned_ && now - imuWarnedUs_ < 10000000u) return;
-    imuWarned_ = true;
-    imuWarnedUs_ = now;
+    if (state_.imuWarned && now - state_.imuWarnedUs < 10000000u) return;
+    state_.imuWarned = true;
+    state_.imuWarnedUs = now;
     outbox_.statusText(MAV_SEVERITY_CRITICAL, SD_TEXT("IMU not answering: check wiring, power, address"));
 }
 
@@ -174,7 +172,7 @@ void DeviceApplication::warnWhileImuUnhealthy(uint32_t now) {
 // A stream is asked whether it is due only when it could be sent (its schedule then moves on).
 void DeviceApplication::publishDue(uint32_t now, bool sampled) {
     for (uint8_t id = 0; id < kStreamCount; ++id) {
-        if (id >= kStreamAttitudeQuaternion && !haveSample_) return;
+        if (id >= kStreamAttitudeQuaternion && !state_.haveSample) return;
         if (streams_.due(StreamId(id), now, sampled)) publish(StreamId(id));
     }
 }
@@ -184,7 +182,7 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 // A loop, not Eigen's three unrolled subtractions: each is a libgcc call with its registers loaded.
 [[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const {
     Vector3T<float> rate;
-    for (int axis = 0; axis < 3; ++axis) rate[axis] = lastGyr_[axis] - lastOutput_.gyroscopeBias[axis];
+    for (int axis = 0; axis < 3; ++axis) rate[axis] = state_.lastGyr[axis] - state_.lastOutput.gyroscopeBias[axis];
     return rate;
 }
 
@@ -193,7 +191,7 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 // packing only, not under publishDue's whole pass — which on the ATmega328P was its deepest path.
 [[gnu::noinline]] void DeviceApplication::publish(StreamId stream) {
     uint8_t frame[kTelemetryFrameLength];
-    const bool initialised = (lastOutput_.flags & kFlagInitialized) != 0;
+    const bool initialised = (state_.lastOutput.flags & kFlagInitialized) != 0;
     size_t length = 0;
     switch (stream) {
         case kStreamHeartbeat:
@@ -201,38 +199,38 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
             break;
         case kStreamSysStatus: {
             // Load: the estimator's share of one sample period, per mille.
-            const float load = lastExecutionTimeUs_ / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
-            length = outbox_.frames().sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), lastRaw_.hasMagnetometer, 0,
+            const float load = state_.lastExecutionTimeUs / (config_.nominalSamplePeriod * 1e6f) * 1000.0f;
+            length = outbox_.frames().sysStatus(uint16_t(load > 1000.0f ? 1000.0f : load), imu_.healthy(), state_.lastRaw.hasMagnetometer, 0,
                                        rejectedSignatures(), outbox_.bytesDropped(), outbox_.link().packetsLost(), frame,
                                        sizeof frame);
             break;
         }
         case kStreamAttitudeQuaternion:
-            if (initialised) length = outbox_.frames().attitudeQuaternion(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitudeQuaternion(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamAttitude:
-            if (initialised) length = outbox_.frames().attitude(lastRaw_.timeUsec, lastOutput_.quaternion, angularRate(), frame, sizeof frame);
+            if (initialised) length = outbox_.frames().attitude(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, angularRate(), frame, sizeof frame);
             break;
         case kStreamHighresImu:
-            length = outbox_.frames().highresImu(lastRaw_.timeUsec, lastAcc_, lastGyr_, lastMag_, lastRaw_.hasMagnetometer, frame,
-                                        sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            length = outbox_.frames().highresImu(state_.lastRaw.timeUsec, state_.lastAcc, state_.lastGyr, state_.lastMag, state_.lastRaw.hasMagnetometer, frame,
+                                        sizeof frame, state_.lastRaw.hasTemperature, state_.lastRaw.temperature);
             break;
         case kStreamRawImu:
-            length = outbox_.frames().rawImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
-                                    frame, sizeof frame, lastRaw_.hasTemperature, lastRaw_.temperature);
+            length = outbox_.frames().rawImu(state_.lastRaw.timeUsec, state_.lastRaw.accelerometer, state_.lastRaw.gyroscope, state_.lastRaw.magnetometer,
+                                    frame, sizeof frame, state_.lastRaw.hasTemperature, state_.lastRaw.temperature);
             break;
         case kStreamScaledImu: {
             if (!DeviceExtras::kScaledImu) break;
             // The nominal calibration (BoardDefaults) is the counts times the sensitivity, per axis.
             const BoardDefaults& nominal = config_.defaults;
-            length = outbox_.frames().scaledImu(lastRaw_.timeUsec, lastRaw_.accelerometer, lastRaw_.gyroscope, lastRaw_.magnetometer,
+            length = outbox_.frames().scaledImu(state_.lastRaw.timeUsec, state_.lastRaw.accelerometer, state_.lastRaw.gyroscope, state_.lastRaw.magnetometer,
                                        nominal.accelerometerSensitivity, nominal.gyroscopeSensitivity,
-                                       nominal.magnetometerSensitivity, frame, sizeof frame, lastRaw_.hasTemperature,
-                                       lastRaw_.temperature);
+                                       nominal.magnetometerSensitivity, frame, sizeof frame, state_.lastRaw.hasTemperature,
+                                       state_.lastRaw.temperature);
             break;
         }
         case kStreamEstimatorStatus:
-            length = outbox_.frames().estimatorStatus(lastRaw_.timeUsec, lastOutput_, lastExecutionTimeUs_, frame, sizeof frame);
+            length = outbox_.frames().estimatorStatus(state_.lastRaw.timeUsec, state_.lastOutput, state_.lastExecutionTimeUs, frame, sizeof frame);
             break;
         default:
             break;
@@ -305,15 +303,15 @@ void DeviceApplication::handleFileTransfer(const ReceivedFrame& message) {
 // A command's answer goes after its COMMAND_ACK, as the command protocol has it ("ACK the command,
 // then emit the message"): handleCommand notes it, sendReply sends it.
 void DeviceApplication::sendReply() {
-    const DeviceAction reply = reply_;
-    reply_ = DeviceAction::None;
+    const DeviceAction reply = state_.reply;
+    state_.reply = DeviceAction::None;
     switch (reply) {
         case DeviceAction::SendVersion: sendVersion(); break;
         case DeviceAction::SendProtocolVersion:
             if (DeviceExtras::kProtocolVersion) sendProtocolVersion();
             break;
         case DeviceAction::SendMessageInterval:
-            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(replyMessageId_.get());
+            if (DeviceExtras::kMessageIntervalReply) sendMessageInterval(state_.replyMessageId.get());
             break;
         default: break;
     }
@@ -393,8 +391,8 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::SendVersion:
         case DeviceAction::SendProtocolVersion:
         case DeviceAction::SendMessageInterval:  // 0 ("not available") for a message the board does not send
-            reply_ = wanted.action;
-            replyMessageId_.set(uint32_t(param1));
+            state_.reply = wanted.action;
+            state_.replyMessageId.set(uint32_t(param1));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::SendStream: {
             const int stream = StreamSchedule::find(uint32_t(param1));
@@ -407,7 +405,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
             outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("estimator reset"));
             return MAV_RESULT_ACCEPTED;
         case DeviceAction::Reboot:
-            rebootRequested_ = true;
+            state_.rebootRequested = true;
             return MAV_RESULT_ACCEPTED;
     }
     return MAV_RESULT_UNSUPPORTED;

@@ -83,6 +83,7 @@ struct DeviceConfig {
 
 // A number a build keeps only with a feature (the signing, an extra's reply); without it, an
 // empty byte that reads 0 (the ATmega328P's RAM: 3 bytes each).
+// No initialiser: it lives in DeviceApplication's value-initialised block (zero).
 template <bool kKept>
 struct KeptNumber {
     uint32_t get() const { return value_; }
@@ -90,7 +91,7 @@ struct KeptNumber {
     void increment() { ++value_; }
 
 private:
-    uint32_t value_ = 0;
+    uint32_t value_;
 };
 template <>
 struct KeptNumber<false> {
@@ -119,15 +120,15 @@ public:
 
     const DeviceSettings& settings() const { return settings_; }
     SettingsLoad settingsLoad() const { return settingsLoad_; }
-    bool rebootRequested() const { return rebootRequested_; }  // the platform restarts the application
+    bool rebootRequested() const { return state_.rebootRequested; }  // the platform restarts the application
     bool gyroCalibrating() const { return gyroCalibration_.running(); }
 
-    uint32_t samplesProcessed() const { return samples_; }
+    uint32_t samplesProcessed() const { return state_.samples; }
     uint32_t bytesDropped() const { return outbox_.bytesDropped(); }  // the link refused them (congestion)
     // Unsigned, forged or replayed frames, and signing keys offered over a radio.
-    uint32_t rejectedSignatures() const { return signing_.refusedFrames() + refusedSigningSetups_.get(); }
+    uint32_t rejectedSignatures() const { return signing_.refusedFrames() + state_.refusedSigningSetups.get(); }
     bool signing() const { return DeviceSigning::enabled(settings_); }
-    float lastExecutionTimeUs() const { return lastExecutionTimeUs_; }
+    float lastExecutionTimeUs() const { return state_.lastExecutionTimeUs; }
 
 private:
     void handleIncoming();
@@ -179,10 +180,6 @@ private:
     Storage* storage_;
     DeviceSettings settings_;
     SettingsLoad settingsLoad_;
-    bool settingsReported_ = false;
-    uint32_t imuWarnedUs_ = 0;      // when the last "IMU not answering" STATUSTEXT went out
-    bool imuWarned_ = false;        // one has gone out (they are 10 s apart at least)
-    bool rebootRequested_ = false;
     Outbox outbox_;
     ParameterProtocol parameters_;
     DeviceSigning signing_;
@@ -191,15 +188,24 @@ private:
     GyroCalibration gyroCalibration_;
     InUseCalibration inUse_;  // gyroscope b(T), hard iron learnt in use (issue 18)
     EstimatorBank estimators_;
-    EstimatorOutput lastOutput_;  // of the sample lastRaw_ (its time), which took lastExecutionTimeUs_
-    RawImuSample lastRaw_;
-    Vector3T<float> lastAcc_, lastGyr_, lastMag_;
-    uint32_t samples_ = 0;
-    float lastExecutionTimeUs_ = 0.0f;
-    bool haveSample_ = false;
-    KeptNumber<DeviceSigning::kAvailable> refusedSigningSetups_;  // only a build with signing refuses a key
-    DeviceAction reply_ = DeviceAction::None;
-    KeptNumber<DeviceExtras::kMessageIntervalReply> replyMessageId_;  // of SendMessageInterval
+    // What starts at zero, false or none, in one block: value-initialised (state_()), it is one
+    // loop that clears it, not a store per member (on the AVR, 4 bytes of code per byte cleared).
+    // No initialiser of its own in here: one would be a second store after the clearing.
+    struct ZeroAtStart {
+        bool settingsReported;
+        uint32_t imuWarnedUs;  // when the last "IMU not answering" STATUSTEXT went out
+        bool imuWarned;        // one has gone out (they are 10 s apart at least)
+        bool rebootRequested;
+        EstimatorOutput lastOutput;  // of the sample lastRaw (its time), which took lastExecutionTimeUs
+        RawImuSample lastRaw;
+        Vector3T<float> lastAcc, lastGyr, lastMag;
+        uint32_t samples;
+        float lastExecutionTimeUs;
+        bool haveSample;
+        KeptNumber<DeviceSigning::kAvailable> refusedSigningSetups;  // only a build with signing refuses a key
+        DeviceAction reply;  // DeviceAction::None, 0
+        KeptNumber<DeviceExtras::kMessageIntervalReply> replyMessageId;  // of SendMessageInterval
+    } state_;
 };
 
 }  // namespace strapdown
