@@ -338,12 +338,9 @@ uint8_t DeviceApplication::setMessageIntervalCommand(float messageId, float inte
     // µs; −1 off; 0 back to the stored rate (SR_*); at or below the sample period: every estimator step.
     const int stream = StreamSchedule::find(uint32_t(messageId));
     if (stream < 0) return MAV_RESULT_DENIED;
-    int32_t us = StreamSchedule::intervalOf(intervalUs);
-    if (intervalUs == 0.0f) {
-        us = StreamSchedule::intervalOf(settings_.streamIntervalUs[stream]);
-    } else if (us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) {
-        us = StreamSchedule::kEveryStep;
-    }
+    // One conversion: of the stored rate for 0, else of the interval asked for.
+    int32_t us = StreamSchedule::intervalOf(intervalUs == 0.0f ? settings_.streamIntervalUs[stream] : intervalUs);
+    if (intervalUs != 0.0f && us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) us = StreamSchedule::kEveryStep;
     setMessageInterval(uint32_t(messageId), us);
     return MAV_RESULT_ACCEPTED;
 }

@@ -19,7 +19,9 @@ int32_t StreamSchedule::clampInterval(int64_t intervalUs) {
     return int32_t(intervalUs > kLongest ? kLongest : intervalUs);
 }
 
-int32_t StreamSchedule::intervalOf(float intervalUs) {
+// Out of line: the settings' loop and the commands take it, and inlined each was a copy of its two
+// float comparisons and its conversion (libgcc calls on the AVR).
+[[gnu::noinline]] int32_t StreamSchedule::intervalOf(float intervalUs) {
     if (intervalUs < 0.0f) return int32_t(kOff);
     // 2^31 and above: the longest interval (every float below 2^31 converts exactly as it did in 64 bits).
     return intervalUs >= 2147483648.0f ? int32_t(0x7FFFFFFF) : int32_t(intervalUs);
