@@ -77,6 +77,9 @@ size_t packFrame(uint8_t* buffer, size_t capacity, uint8_t systemId, uint8_t com
 
 // Returns the frame of a message of this file's telemetry: the payload struct `p` of MAVLink
 // message NAME, which fits a buffer of kTelemetryFrameLength (what the application gives them).
+// The id and CRC extra of MAVLink message NAME, for pack().
+#define SD_MESSAGE_ID(NAME) MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC
+
 #define SD_PACK(NAME, p)                                                                                         \
     static_assert(sizeof(p) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload"); \
     return pack(buffer, capacity, MAVLINK_MSG_ID_##NAME, MAVLINK_MSG_ID_##NAME##_CRC, &(p), sizeof(p))
@@ -132,46 +135,71 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
     SD_PACK(HEARTBEAT, *p);
 }
 
-size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
-                                           uint8_t* buffer, size_t capacity) const {
-    const Vector4T<float> q = toNedFrd<float>(quaternion);
-    const Vector3T<float> w = toFrd<float>(rate);
-    SD_PAYLOAD(mavlink_attitude_quaternion_t, p);  // repr_offset_q: none (zeros)
-    p->time_boot_ms = millisecondsOf(timeUsec);
-    // q1..q4 and the three rates follow one another in mavgen's layout: copied as two blocks.
+namespace {
+// A vector in the board's FLU axes as the three floats of a payload in FRD (toFrd: y and z
+// negated), written bytewise at `field`: one copy for the rates and the bias, no Eigen temporary.
+[[gnu::noinline]] void putFrd(uint8_t* field, const Vector3T<float>& flu) {
+    for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
+        const float v = axis == 0 ? flu(axis) : -flu(axis);
+        std::memcpy(field, &v, sizeof v);
+    }
+}
+}  // namespace
+
+// ATTITUDE_QUATERNION and ATTITUDE alike: time_boot_ms, then the attitude (q1..q4, or roll, pitch
+// and yaw) and the three rates, contiguous in both (asserted), the rest zero. One copy for both
+// (they were two of the same steps), written where the frame holds the payload by memcpy at
+// mavgen's offsets, so in place on every target (no field is written through a misaligned struct).
+[[gnu::noinline]] size_t TelemetryFrames::attitudeFrame(bool asQuaternion, uint64_t timeUsec, const Vector4T<float>& quaternion,
+                                                      const Vector3T<float>& rate, uint8_t* buffer, size_t capacity) const {
+    static_assert(offsetof(mavlink_attitude_quaternion_t, time_boot_ms) == 0 && offsetof(mavlink_attitude_t, time_boot_ms) == 0 &&
+                      offsetof(mavlink_attitude_quaternion_t, q1) == 4 && offsetof(mavlink_attitude_t, roll) == 4,
+                  "ATTITUDE_QUATERNION and ATTITUDE start with time_boot_ms, then the attitude");
     static_assert(offsetof(mavlink_attitude_quaternion_t, q4) - offsetof(mavlink_attitude_quaternion_t, q1) == 3 * sizeof(float) &&
+                      offsetof(mavlink_attitude_quaternion_t, rollspeed) == offsetof(mavlink_attitude_quaternion_t, q4) + sizeof(float) &&
                       offsetof(mavlink_attitude_quaternion_t, yawspeed) - offsetof(mavlink_attitude_quaternion_t, rollspeed) ==
                           2 * sizeof(float),
                   "ATTITUDE_QUATERNION's quaternion and rates are contiguous");
-    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
-    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, q1), q.data(), 4 * sizeof(float));
-    std::memcpy(payload + offsetof(mavlink_attitude_quaternion_t, rollspeed), w.data(), 3 * sizeof(float));
-    SD_PACK(ATTITUDE_QUATERNION, *p);
+    static_assert(offsetof(mavlink_attitude_t, yaw) - offsetof(mavlink_attitude_t, roll) == 2 * sizeof(float) &&
+                      offsetof(mavlink_attitude_t, rollspeed) == offsetof(mavlink_attitude_t, yaw) + sizeof(float) &&
+                      offsetof(mavlink_attitude_t, yawspeed) - offsetof(mavlink_attitude_t, rollspeed) == 2 * sizeof(float),
+                  "ATTITUDE's angles and rates are contiguous");
+    static_assert(sizeof(mavlink_attitude_quaternion_t) <= kLargestTelemetryPayload, "a telemetry payload larger than kLargestTelemetryPayload");
+    const size_t length = asQuaternion ? sizeof(mavlink_attitude_quaternion_t) : sizeof(mavlink_attitude_t);
+    if (capacity < frameLength(length)) return 0;
+    uint8_t* const payload = buffer + kFrameHeaderLength;
+    std::memset(payload, 0, length);  // repr_offset_q: none (zeros)
+    const uint32_t timeBootMs = millisecondsOf(timeUsec);
+    std::memcpy(payload, &timeBootMs, sizeof timeBootMs);
+    Vector4T<float> attitude = toNedFrd<float>(quaternion);
+    size_t attitudeBytes = 4 * sizeof(float);
+    if (!asQuaternion) {  // roll, pitch, yaw
+        const Vector3T<float> euler = quat::toEulerZYX<float>(attitude);
+        std::memcpy(attitude.data(), euler.data(), 3 * sizeof(float));
+        attitudeBytes = 3 * sizeof(float);
+    }
+    std::memcpy(payload + 4, attitude.data(), attitudeBytes);
+    putFrd(payload + 4 + attitudeBytes, rate);
+    return asQuaternion ? pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE_QUATERNION), payload, length)
+                        : pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE), payload, length);
+}
+
+size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
+                                           uint8_t* buffer, size_t capacity) const {
+    return attitudeFrame(true, timeUsec, quaternion, rate, buffer, capacity);
 }
 
 size_t TelemetryFrames::attitude(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
                                  uint8_t* buffer, size_t capacity) const {
-    const Vector3T<float> euler = quat::toEulerZYX<float>(toNedFrd<float>(quaternion));  // roll, pitch, yaw
-    const Vector3T<float> w = toFrd<float>(rate);
-    SD_PAYLOAD(mavlink_attitude_t, p);
-    p->time_boot_ms = millisecondsOf(timeUsec);
-    // roll, pitch, yaw and the three rates follow one another in mavgen's layout: copied as two blocks.
-    static_assert(offsetof(mavlink_attitude_t, yaw) - offsetof(mavlink_attitude_t, roll) == 2 * sizeof(float) &&
-                      offsetof(mavlink_attitude_t, yawspeed) - offsetof(mavlink_attitude_t, rollspeed) == 2 * sizeof(float),
-                  "ATTITUDE's angles and rates are contiguous");
-    uint8_t* const payload = reinterpret_cast<uint8_t*>(&*p);
-    std::memcpy(payload + offsetof(mavlink_attitude_t, roll), euler.data(), 3 * sizeof(float));
-    std::memcpy(payload + offsetof(mavlink_attitude_t, rollspeed), w.data(), 3 * sizeof(float));
-    SD_PACK(ATTITUDE, *p);
+    return attitudeFrame(false, timeUsec, quaternion, rate, buffer, capacity);
 }
 
 size_t TelemetryFrames::estimatorStatus(uint64_t timeUsec, const EstimatorOutput& s, float executionTimeUs, uint8_t* buffer,
                                         size_t capacity) const {
-    const Vector3T<float> b = toFrd<float>(s.gyroscopeBias);
     SD_PAYLOAD(mavlink_strapdown_estimator_status_t, p);
     p->time_usec = timeUsec;
-    std::memcpy(reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_strapdown_estimator_status_t, gyro_bias), b.data(),
-                sizeof p->gyro_bias);
+    static_assert(sizeof p->gyro_bias == 3 * sizeof(float), "STRAPDOWN_ESTIMATOR_STATUS's gyro_bias: x, y, z");
+    putFrd(reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_strapdown_estimator_status_t, gyro_bias), s.gyroscopeBias);
     p->execution_time = executionTimeUs;
     p->flags = s.flags;
     p->estimator = s.estimator;
@@ -196,17 +224,15 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
     static_assert(offsetof(mavlink_highres_imu_t, zmag) - offsetof(mavlink_highres_imu_t, xacc) == 8 * sizeof(float),
                   "HIGHRES_IMU's nine fields follow one another");
     p->time_usec = timeUsec;
-    // The nine fields in a loop (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
-    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01),
-    // written where the frame holds them.
-    uint8_t* field = reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_highres_imu_t, xacc);
-    const Vector3T<float>* const vectors[3] = {&acc, &gyr, &mag};
-    for (int sensor = 0; sensor < 3; ++sensor)
-        for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
-            float v = axis == 0 ? (*vectors[sensor])(axis) : -(*vectors[sensor])(axis);
-            if (sensor == 2) v *= 0.01f;
-            std::memcpy(field, &v, sizeof v);
-        }
+    // The nine fields (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
+    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01: scaled
+    // before the negation, the same float, since rounding is symmetric), written where the frame holds them.
+    uint8_t* const field = reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_highres_imu_t, xacc);
+    putFrd(field, acc);
+    putFrd(field + 3 * sizeof(float), gyr);
+    Vector3T<float> gauss;
+    for (int axis = 0; axis < 3; ++axis) gauss(axis) = mag(axis) * 0.01f;
+    putFrd(field + 6 * sizeof(float), gauss);
     p->temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one.
@@ -334,5 +360,6 @@ size_t TelemetryFrames::timesync(int64_t tc1, int64_t ts1, uint8_t* buffer, size
 }
 
 #undef SD_PACK
+#undef SD_MESSAGE_ID
 
 }  // namespace strapdown
