@@ -206,11 +206,15 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
             break;
         }
         case kStreamAttitudeQuaternion:
-            if (initialised) length = outbox_.frames().attitudeQuaternion(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, angularRate(), frame, sizeof frame);
+        case kStreamAttitude: {  // the same inputs: one rate, one call
+            if (!initialised) break;
+            const Vector3T<float> rate = angularRate();
+            const TelemetryFrames& frames = outbox_.frames();
+            length = stream == kStreamAttitude
+                         ? frames.attitude(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, rate, frame, sizeof frame)
+                         : frames.attitudeQuaternion(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, rate, frame, sizeof frame);
             break;
-        case kStreamAttitude:
-            if (initialised) length = outbox_.frames().attitude(state_.lastRaw.timeUsec, state_.lastOutput.quaternion, angularRate(), frame, sizeof frame);
-            break;
+        }
         case kStreamHighresImu:
             length = outbox_.frames().highresImu(state_.lastRaw.timeUsec, state_.lastAcc, state_.lastGyr, state_.lastMag, state_.lastRaw.hasMagnetometer, frame,
                                         sizeof frame, state_.lastRaw.hasTemperature, state_.lastRaw.temperature);
