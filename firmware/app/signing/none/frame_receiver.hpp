@@ -127,14 +127,18 @@ private:
                        sizeof(mavlink_timesync_t) <= kPayloadCapacity),
                   "the payload kept holds every field the application reads");
 
+    // Only the state starts with a value: each of the others is written before it is read in a
+    // frame (the length and the CRC at its start, the header before the id is read, the CRC's
+    // first byte before its second, the payload up to the length delivered), so initialisers
+    // would be stores at boot for nothing (on the AVR, 4 bytes of code per byte).
     State state_ = State::Idle;
-    uint8_t length_ = 0;
-    uint8_t index_ = 0;
-    bool crcLowGood_ = false;  // the CRC's first byte matched (and the message is one this build handles)
-    uint8_t signatureLeft_ = 0;
-    uint16_t crc_ = 0;
-    uint8_t header_[kHeaderBytes] = {};
-    uint8_t payload_[kPayloadCapacity] = {};
+    uint8_t length_;
+    uint8_t index_;
+    bool crcLowGood_;  // the CRC's first byte matched (and the message is one this build handles)
+    uint8_t signatureLeft_;
+    uint16_t crc_;
+    uint8_t header_[kHeaderBytes];
+    uint8_t payload_[kPayloadCapacity];
 };
 
 }  // namespace strapdown
