@@ -3,7 +3,6 @@
 #include <cstddef>
 #include <cstring>
 
-#include "app/number_text.hpp"
 #include "protocol/telemetry_frames.hpp"
 
 namespace strapdown {
@@ -46,8 +45,8 @@ void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool 
             const char* part = static_cast<const char*>(text) + offset;
             if (readOnly)
                 readOnlyTextCopy(chunk, reinterpret_cast<const ReadOnlyText*>(part), kChunk);
-            else
-                copyPadded(chunk, part, kChunk);
+            else  // up to the NUL: the chunk is zero already (the memset above), so no padding
+                for (size_t i = 0; i < kChunk && part[i] != '\0'; ++i) chunk[i] = part[i];
         }
         sendPayload(frame, sizeof frame, SD_MESSAGE(STATUSTEXT), payload, sizeof(mavlink_statustext_t));
         if (id == 0 || offset + kChunk > length) break;  // this chunk held the end (or a NUL after it)
