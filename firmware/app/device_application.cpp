@@ -144,7 +144,7 @@ bool DeviceApplication::step() {
     if (!state_.settingsReported) {
         state_.settingsReported = true;
         const bool bad = settingsLoad_ == SettingsLoad::Corrupt || settingsLoad_ == SettingsLoad::OtherVersion;
-        outbox_.statusText(bad ? MAV_SEVERITY_WARNING : MAV_SEVERITY_INFO, describe(settingsLoad_));
+        reportSettingsLoad(bad ? MAV_SEVERITY_WARNING : MAV_SEVERITY_INFO, settingsLoad_);
     }
     handleIncoming();
     parameters_.continueList(settings_);
@@ -155,6 +155,12 @@ bool DeviceApplication::step() {
     warnWhileImuUnhealthy(now);
     publishDue(now, sampled);
     return sampled;
+}
+
+// Out of line: the boot's report and MAV_CMD_PREFLIGHT_STORAGE's load share it, and with it one
+// inlined copy of describe()'s choice of text, not two.
+[[gnu::noinline]] void DeviceApplication::reportSettingsLoad(uint8_t severity, SettingsLoad result) {
+    outbox_.statusText(severity, describe(result));
 }
 
 // SYS_STATUS carries the IMU's health bit, but a user watching a console or a ground station's
@@ -358,7 +364,7 @@ uint8_t DeviceApplication::handleCommand(uint16_t command, float param1, float p
         case DeviceAction::LoadSettings: {
             const uint8_t previousEstimator = settings_.estimator;
             const SettingsLoad result = loadSettings(storage_, settings_);
-            outbox_.statusText(result == SettingsLoad::Loaded ? MAV_SEVERITY_INFO : MAV_SEVERITY_WARNING, describe(result));
+            reportSettingsLoad(result == SettingsLoad::Loaded ? MAV_SEVERITY_INFO : MAV_SEVERITY_WARNING, result);
             applySettings(previousEstimator, StreamSchedule::kAll);
             return result == SettingsLoad::Loaded ? MAV_RESULT_ACCEPTED : MAV_RESULT_FAILED;
         }

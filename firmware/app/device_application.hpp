@@ -143,6 +143,7 @@ private:
     void publish(StreamId stream);                     // one stream's frame, now
     Vector3T<float> angularRate() const;  // rad/s, board frame, of the last sample: bias removed
     void warnWhileImuUnhealthy(uint32_t nowUs);       // a STATUSTEXT now and every 10 s while it is
+    void reportSettingsLoad(uint8_t severity, SettingsLoad result);  // a STATUSTEXT of what a load found
     void sendCommandAck(uint16_t command, uint8_t result, uint8_t system, uint8_t component);
     void sendTimesync(int64_t nowNs, int64_t theirs);
     void sendVersion();  // AUTOPILOT_VERSION and a STATUSTEXT naming the firmware, board and IMU
