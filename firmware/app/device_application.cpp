@@ -348,9 +348,13 @@ uint8_t DeviceApplication::setMessageIntervalCommand(float messageId, float inte
     // µs; −1 off; 0 back to the stored rate (SR_*); at or below the sample period: every estimator step.
     const int stream = StreamSchedule::find(uint32_t(messageId));
     if (stream < 0) return MAV_RESULT_DENIED;
-    // One conversion: of the stored rate for 0, else of the interval asked for.
-    int32_t us = StreamSchedule::intervalOf(intervalUs == 0.0f ? settings_.streamIntervalUs[stream] : intervalUs);
-    if (intervalUs != 0.0f && us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) us = StreamSchedule::kEveryStep;
+    // One conversion: of the stored rate for 0, else of the interval asked for. `intervalUs == 0.0f`
+    // as its bits (+0 or −0), an integer test, not a libgcc float comparison.
+    uint32_t bits;
+    std::memcpy(&bits, &intervalUs, sizeof bits);
+    const bool storedRate = (bits << 1) == 0;
+    int32_t us = StreamSchedule::intervalOf(storedRate ? settings_.streamIntervalUs[stream] : intervalUs);
+    if (!storedRate && us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) us = StreamSchedule::kEveryStep;
     setMessageInterval(uint32_t(messageId), us);
     return MAV_RESULT_ACCEPTED;
 }
