@@ -208,10 +208,21 @@ size_t TelemetryFrames::estimatorStatus(uint64_t timeUsec, const EstimatorOutput
 
 namespace {
 // RAW_IMU/SCALED_IMU temperature: cdegC, where 0 means "not provided" (so 0.00 °C is sent as 0.01).
+// The tests on the float's bits, not libgcc comparisons (a call each on the AVR): NaN is an
+// exponent of all ones with a mantissa not zero; the half away from zero is ±0.5 with c's sign
+// (c + −0.5 is c − 0.5 exactly; for −0 it gives −0.5 where c >= 0 gave 0.5: both truncate to 0).
 int16_t centidegrees(bool hasTemperature, float celsius) {
-    if (!hasTemperature || !(celsius == celsius)) return 0;
+    uint32_t bits;
+    std::memcpy(&bits, &celsius, sizeof bits);
+    if (!hasTemperature || (bits & 0x7FFFFFFFu) > 0x7F800000u) return 0;  // none, or NaN
     const float c = celsius * 100.0f;
-    const float r = c >= 0.0f ? c + 0.5f : c - 0.5f;
+    std::memcpy(&bits, &c, sizeof bits);
+    float half = 0.5f;
+    uint32_t halfBits;
+    std::memcpy(&halfBits, &half, sizeof halfBits);
+    halfBits |= bits & 0x80000000u;
+    std::memcpy(&half, &halfBits, sizeof half);
+    const float r = c + half;
     const int16_t v = int16_t(r > 32767.0f ? 32767.0f : (r < -32767.0f ? -32767.0f : r));
     return v == 0 ? int16_t(1) : v;
 }
