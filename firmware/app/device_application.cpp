@@ -186,7 +186,8 @@ void DeviceApplication::publishDue(uint32_t now, bool sampled) {
 // The last sample's rate with the estimated bias removed: from the two kept, not a third vector
 // (the same subtraction of the same floats, so the same value, now or when it was computed).
 // A loop, not Eigen's three unrolled subtractions: each is a libgcc call with its registers loaded.
-[[gnu::noinline]] Vector3T<float> DeviceApplication::angularRate() const {
+// Inlined: its one caller is publish(), for the two attitude streams.
+Vector3T<float> DeviceApplication::angularRate() const {
     Vector3T<float> rate;
     for (int axis = 0; axis < 3; ++axis) rate[axis] = state_.lastGyr[axis] - state_.lastOutput.gyroscopeBias[axis];
     return rate;
