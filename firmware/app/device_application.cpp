@@ -70,13 +70,17 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
 void DeviceApplication::applySigning() { signing_.apply(settings_, outbox_.channel(), clock_.microseconds()); }
 
 void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
-    mavlink_setup_signing_t setup;
-    decode(message, setup);
-    if (!outbox_.addressedToUs(setup.target_system)) return;
     if (!DeviceSigning::kAvailable) {
+        // Refused for its target alone: that byte read from the payload (0 if MAVLink 2 dropped it
+        // as a trailing zero, as decode() has it), not the 42-byte struct on handleMessage's stack.
+        constexpr size_t kTarget = offsetof(mavlink_setup_signing_t, target_system);
+        if (!outbox_.addressedToUs(message.length > kTarget ? message.payload[kTarget] : 0)) return;
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("signing: not in this build (USB serial only)"));
         return;
     }
+    mavlink_setup_signing_t setup;
+    decode(message, setup);
+    if (!outbox_.addressedToUs(setup.target_system)) return;
     const SigningSetup result = DeviceSigning::setup(setup, wired(), settings_);
     if (result == SigningSetup::Refused) {
         state_.refusedSigningSetups.increment();
