@@ -6,11 +6,10 @@
 
 namespace strapdown {
 
+// The next times due are not set: each is written when its stream's `scheduled_` bit is set (in
+// due()), before it is read, and every bit starts clear.
 StreamSchedule::StreamSchedule() {
-    for (Stream& stream : streams_) {
-        stream.intervalUs = int32_t(kOff);
-        stream.nextDueUs = 0;
-    }
+    for (Stream& stream : streams_) stream.intervalUs = int32_t(kOff);
 }
 
 int32_t StreamSchedule::clampInterval(int64_t intervalUs) {
