@@ -15,7 +15,7 @@ void Outbox::send(const uint8_t* frame, size_t length) {
 
 void Outbox::sendPayload(uint8_t* frame, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
                          size_t length) {
-    send(frame, packFrame(frame, capacity, systemId(), componentId(), channel(), messageId, crcExtra, payload, length));
+    send(frame, frames_.pack(frame, capacity, messageId, crcExtra, payload, length));
 }
 
 void Outbox::statusText(uint8_t severity, const void* text, size_t length, bool readOnly) {

@@ -112,14 +112,16 @@ public:
     size_t fileTransferNak(uint8_t targetSystem, uint8_t targetComponent, const uint8_t request[12], uint8_t* buffer,
                            size_t capacity) const;
 
+    // packFrame with this device's system, component and channel: out of line, so that each frame
+    // passes six arguments, not nine (on the AVR, some 12 bytes less per frame); the outbox's
+    // other messages (STATUSTEXT, PARAM_VALUE, ...) are packed by it too.
+    size_t pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
+                size_t length) const;
+
 private:
     // ATTITUDE_QUATERNION (`asQuaternion`) or ATTITUDE: the steps the two share, in one copy.
     size_t attitudeFrame(bool asQuaternion, uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
                          uint8_t* buffer, size_t capacity) const;
-    // packFrame with this device's system, component and channel: out of line, so that each frame
-    // passes six arguments, not nine (on the AVR, some 12 bytes less per frame).
-    size_t pack(uint8_t* buffer, size_t capacity, uint32_t messageId, uint8_t crcExtra, const void* payload,
-                size_t length) const;
 
     uint8_t systemId_;
     uint8_t componentId_;
