@@ -67,7 +67,11 @@ void DeviceApplication::reportInUseCalibration(uint8_t events) {
     }
 }
 
-void DeviceApplication::applySigning() { signing_.apply(settings_, outbox_.channel(), clock_.microseconds()); }
+// Only where the build signs: elsewhere apply() does nothing, and the clock's virtual call for its
+// argument would still be made.
+void DeviceApplication::applySigning() {
+    if (DeviceSigning::kAvailable) signing_.apply(settings_, outbox_.channel(), clock_.microseconds());
+}
 
 void DeviceApplication::handleSetupSigning(const ReceivedFrame& message) {
     if (!DeviceSigning::kAvailable) {
