@@ -2,7 +2,7 @@
 
 #include <avr/interrupt.h>
 #include <avr/io.h>
-#include <util/atomic.h>
+#include <util/delay.h>
 
 namespace {
 volatile uint32_t g_timer1Overflows = 0;  // 65536 cycles each (4.096 ms at 16 MHz)
@@ -48,38 +48,63 @@ void AvrClock::begin() {
     TIMSK1 = _BV(TOIE1);    // overflow interrupt
 }
 
-uint64_t AvrClock::cycles() const {
-    uint32_t high;
-    uint16_t low;
-    ATOMIC_BLOCK(ATOMIC_RESTORESTATE) {
-        low = TCNT1;
-        high = g_timer1Overflows;
+namespace {
+// The cycle count times 2^16, read atomically: its eight bytes are 0, 0, Timer1 (TCNT1L, TCNT1H),
+// then the four of the overflow count. Placed so, the count needs no left shift: every 64-bit shift
+// is a libgcc routine on the AVR, even by 16 (__ashldi3, 50 bytes, and the compiler's code around
+// it: 116 bytes for cycles() in C), while the right shifts below (__lshrdi3) move whole bytes before
+// bits. In assembly because avr-gcc puts a 64-bit value together from its halves through a stack
+// frame. The result is returned where the avr-gcc ABI returns a uint64_t: r18 (lowest) to r25.
+[[gnu::naked, gnu::noinline]] uint64_t cyclesTimes65536() {
+    asm volatile(
+        "in r26, __SREG__\n\t"
+        "cli\n\t"
+        "lds r20, %[timerLow]\n\t"   // the low byte first: it latches the high one (datasheet, "Accessing 16-bit Registers")
+        "lds r21, %[timerLow]+1\n\t"
+        "lds r22, %[overflows]\n\t"
+        "lds r23, %[overflows]+1\n\t"
+        "lds r24, %[overflows]+2\n\t"
+        "lds r25, %[overflows]+3\n\t"
         // An overflow that happened after interrupts were masked is still pending in TOV1: if the
-        // counter already wrapped, count it here (the ISR will count it once interrupts return).
-        if ((TIFR1 & _BV(TOV1)) && low < 0x8000u) ++high;
-    }
-    return (uint64_t(high) << 16) | low;
+        // counter already wrapped (below half), count it here (the ISR counts it once interrupts return).
+        "sbis %[flags], %[overflowFlag]\n\t"
+        "rjmp 1f\n\t"
+        "sbrc r21, 7\n\t"
+        "rjmp 1f\n\t"
+        "subi r22, 0xFF\n\t"
+        "sbci r23, 0xFF\n\t"
+        "sbci r24, 0xFF\n\t"
+        "sbci r25, 0xFF\n"
+        "1:\n\t"
+        "out __SREG__, r26\n\t"
+        "ldi r18, 0\n\t"
+        "ldi r19, 0\n\t"
+        "ret\n\t" ::[timerLow] "i"(&TCNT1L),
+        [overflows] "i"(&g_timer1Overflows), [flags] "I"(_SFR_IO_ADDR(TIFR1)), [overflowFlag] "I"(TOV1));
 }
+}  // namespace
 
-uint64_t AvrClock::microseconds() const { return cycles() / (F_CPU / 1000000UL); }
+uint64_t AvrClock::cycles() const { return cyclesTimes65536() >> 16; }
+
+static_assert(F_CPU == 16000000UL, "AvrClock's microseconds and nanoseconds are written for 16 MHz (one cycle: 62.5 ns)");
+uint64_t AvrClock::microseconds() const { return cyclesTimes65536() >> 20; }  // 16 cycles a microsecond
 
 // At 16 MHz a cycle is 62.5 ns = 64 − 1 − 1/2: shifts and subtractions, not a 64-bit multiplication,
 // which is libgcc's __muldi3 (162 bytes on the AVR, used nowhere else; the ATmega328P's flash). An
 // odd count comes out half a nanosecond above its exact time rather than below: differences of two
 // readings (the estimator's execution time) are what is read of it.
-static_assert(F_CPU == 16000000UL, "AvrClock::nanoseconds is written for 16 MHz (one cycle: 62.5 ns)");
 uint64_t AvrClock::nanoseconds() const {
-    const uint64_t count = cycles();
-    return (count << 6) - count - (count >> 1);
+    const uint64_t times64 = cyclesTimes65536() >> 10;
+    const uint64_t count = times64 >> 6;
+    return times64 - count - (count >> 1);
 }
 
-// On the low 32 bits of the count, compared by their difference (they wrap every 268 s: a wait of
-// up to 268,000 ms is exact): no 64-bit multiplication (libgcc's __umulsidi3, 78 bytes on the AVR).
+// A millisecond at a time in avr-libc's cycle-counted loop (_delay_ms, inlined: a few instructions)
+// rather than by reading the clock (148 bytes with the 64-bit reads): interrupts that come during
+// the wait add their time, so it lasts at least `ms`, which is what every caller asks (a sensor's
+// reset and start-up times, a frame's time to leave the transmit ring).
 void AvrClock::delayMs(uint32_t ms) const {
-    const uint32_t start = uint32_t(cycles());
-    const uint32_t wait = ms * (F_CPU / 1000UL);
-    while (uint32_t(cycles()) - start < wait) {
-    }
+    for (; ms != 0; --ms) _delay_ms(1);
 }
 
 }  // namespace strapdown

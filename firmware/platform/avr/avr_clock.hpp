@@ -18,7 +18,7 @@ public:
     uint64_t cycles() const;  // CPU cycles since begin()
     uint64_t microseconds() const override;
     uint64_t nanoseconds() const override;
-    void delayMs(uint32_t ms) const;  // busy wait on the clock
+    void delayMs(uint32_t ms) const;  // busy wait of at least `ms` (interrupts lengthen it)
 };
 
 }  // namespace strapdown
