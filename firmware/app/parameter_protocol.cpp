@@ -67,10 +67,13 @@ void ParameterProtocol::continueList(const DeviceSettings& settings) {
 }
 
 void ParameterProtocol::sendParameter(const DeviceSettings& settings, size_t index) {
-    const ParameterInfo info = parameterInfo(index);
+    sendParameter(settings, index, parameterInfo(index));
+}
+
+void ParameterProtocol::sendParameter(const DeviceSettings& settings, size_t index, const ParameterInfo& info) {
     mavlink_param_value_t value{};
     std::memcpy(value.param_id, info.name, sizeof value.param_id);  // NUL-padded in the table (kParameterNameCapacity)
-    value.param_value = encodeParameter(settings, index);
+    value.param_value = encodeParameter(settings, info);
     value.param_type = mavParameterType(info.type);
     value.param_count = uint16_t(parameterCount());
     value.param_index = uint16_t(index);
@@ -94,13 +97,14 @@ int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSe
         reportUnknownParameter(id);
         return -1;
     }
+    const ParameterInfo info = parameterInfo(size_t(index));  // one walk of the table for the set, its refusal and its answer
     const uint8_t previousEstimator = settings.estimator;
     const RadioSettings previousRadio = settings.radio;
     // In the sender's type and encoding (REAL32 from MAVProxy, INT32 bytewise from MAVSDK and QGC),
     // converted to the parameter's own before the checks (parameter_table.hpp).
     float requested = set.param_value;
     const ParameterSet result = decodeWireValue(set.param_value, set.param_type, requested)
-                                    ? setParameter(settings, size_t(index), requested, 0)
+                                    ? setParameter(settings, info, requested)
                                     : ParameterSet::WrongType;
     if (kHasRadioParameters && result == ParameterSet::Ok && readOnlyCompare(id, reinterpret_cast<const char*>(SD_TEXT("LNK_RADIO")), 16) == 0 &&
         (radioLinks_ & (1u << unsigned(requested))) == 0) {
@@ -108,22 +112,22 @@ int ParameterProtocol::handleParameterSet(const ReceivedFrame& message, DeviceSe
         outbox_.statusText(MAV_SEVERITY_WARNING, unsigned(requested) == unsigned(RadioLink::BluetoothSpp)
                                                      ? SD_TEXT("LNK_RADIO 2 refused: chip has no Classic Bluetooth")
                                                      : SD_TEXT("LNK_RADIO refused: this chip has no such radio"));
-        sendParameter(settings, size_t(index));
+        sendParameter(settings, size_t(index), info);
         return -1;
     }
     if (result == ParameterSet::Ok && !EstimatorBank::supports(settings.estimator)) {
         settings.estimator = previousEstimator;  // valid, but not in this build (estimator_bank.hpp)
         outbox_.statusText(MAV_SEVERITY_WARNING, SD_TEXT("SD_ESTIMATOR refused: not in this build"));
-        sendParameter(settings, size_t(index));
+        sendParameter(settings, size_t(index), info);
         return -1;
     }
     if (result != ParameterSet::Ok) {
         // "<name> <value> refused: <reason>", then the unchanged value, as the protocol asks.
         StatusText text;
-        parameterRefusedText(text, id, requested, result, parameterInfo(size_t(index)));
+        parameterRefusedText(text, id, requested, result, info);
         outbox_.statusText(MAV_SEVERITY_WARNING, text);
     }
-    sendParameter(settings, size_t(index));
+    sendParameter(settings, size_t(index), info);
     return result == ParameterSet::Ok ? index : -1;
 }
 

@@ -11,6 +11,7 @@
 
 #include "app/device_settings.hpp"
 #include "app/outbox.hpp"
+#include "app/parameter_table.hpp"
 #include "protocol/mavlink.hpp"
 #include "protocol/received_frame.hpp"
 
@@ -33,6 +34,7 @@ public:
 
 private:
     int handleParameterSet(const ReceivedFrame& message, DeviceSettings& settings);
+    void sendParameter(const DeviceSettings& settings, size_t index, const ParameterInfo& info);  // info: parameterInfo(index)
     void handleStringParameter(const ReceivedFrame& message, DeviceSettings& settings, bool wired);
     void sendStringParameter(const DeviceSettings& settings, size_t index, bool ack, uint8_t result);
     void reportUnknownParameter(const char* id);

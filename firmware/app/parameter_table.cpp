@@ -57,6 +57,31 @@ constexpr ParameterInfo kDefinitions[] = {
 
 constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
 
+constexpr size_t heldSize(ParameterType type) {
+    return type == ParameterType::Real32 || type == ParameterType::Uint32 ? 4 : type == ParameterType::Uint16 ? 2 : 1;
+}
+// What the code below relies on, checked over the definitions:
+//  * an integer parameter's range lies within 0 .. 2^31 − 1 and within its held type: so a value
+//    that passed the range check converts to uint32_t exactly when it is whole (setParameter's
+//    whole-number check and store, without std::floor's libm routine), fits the member it is
+//    stored in, and its INT32 wire encoding is its bytes zero-extended (encodeParameter);
+//  * a name is ASCII (bit 7 marks its last character in the table) and not empty.
+constexpr float kTwoToThe31 = 2147483648.0f;  // above int32's range, exact in float
+constexpr bool validDefinition(const ParameterInfo& p) {
+    if (p.name[0] == '\0') return false;
+    for (size_t k = 0; k < kParameterNameCapacity && p.name[k] != '\0'; ++k)
+        if (uint8_t(p.name[k]) >= 0x80) return false;
+    if (p.type == ParameterType::Real32) return true;
+    const bool fitsHeldType = p.type == ParameterType::Uint32 || p.maximum <= (p.type == ParameterType::Uint8 ? 255.0f : 65535.0f);
+    return 0.0f <= p.minimum && p.minimum <= p.maximum && p.maximum < kTwoToThe31 && fitsHeldType;
+}
+constexpr bool validDefinitions() {
+    for (const ParameterInfo& p : kDefinitions)
+        if (!validDefinition(p)) return false;
+    return true;
+}
+static_assert(validDefinitions(), "an integer parameter's range lies in 0 .. 2^31 - 1 and its held type's; names are ASCII");
+
 // The table the program keeps (read_only_data.hpp: in flash on the AVR), built from kDefinitions by
 // the compiler: the parameters one after the other, each
 //   a header byte: ParameterType in bits 0-1, bit 2 "a range index follows" (else the previous
@@ -64,13 +89,15 @@ constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
 //     one: previous offset + its size), bits 4-7 how many leading characters its name shares with
 //     the previous parameter's (front coding: CAL_ACC_MIS01 after CAL_ACC_MIS00 is "1");
 //   the range index (one byte) and the offset (two, little-endian) when the header says so;
-//   the rest of the name and a NUL;
+//   the rest of the name, at least one character (a name is ASCII: its last character is marked
+//   by bit 7, kLastCharacter, not followed by a NUL);
 // then the distinct ranges (most parameters share one) and the checkpoints (below). The Uno's 72
-// parameters take 551 bytes, its 22 ranges 176 and 9 checkpoints 18: 745 bytes of flash instead of
+// parameters take 479 bytes, its 22 ranges 176 and 9 checkpoints 18: 673 bytes of flash instead of
 // 1,544 (19 bytes a parameter, its name in a fixed 16). A parameter is decoded by walking from the
 // checkpoint before it; a name is found by walking the whole table (a PARAM_SET or a
 // PARAM_REQUEST_READ by name, as the fixed table was searched).
 constexpr uint8_t kTypeBits = 0x03, kRangeFollows = 0x04, kOffsetFollows = 0x08;
+constexpr uint8_t kLastCharacter = 0x80;
 constexpr unsigned kPrefixShift = 4;
 constexpr size_t kMaximumPrefix = 15;
 // Every 8th parameter is written whole (its full name, range and offset) and its place is kept, so
@@ -80,9 +107,6 @@ constexpr size_t kCheckpointEvery = 8;
 constexpr size_t kCheckpointCount = (kCount + kCheckpointEvery - 1) / kCheckpointEvery;
 constexpr bool checkpoint(size_t i) { return i % kCheckpointEvery == 0; }
 
-constexpr size_t heldSize(ParameterType type) {
-    return type == ParameterType::Real32 || type == ParameterType::Uint32 ? 4 : type == ParameterType::Uint16 ? 2 : 1;
-}
 constexpr size_t nameLength(const char* name) {
     size_t n = 0;
     while (n < kParameterNameCapacity - 1 && name[n] != '\0') ++n;
@@ -96,7 +120,8 @@ constexpr size_t sharedPrefix(size_t i) {
     const char* a = kDefinitions[i - 1].name;
     const char* b = kDefinitions[i].name;
     size_t n = 0;
-    while (n < kMaximumPrefix && n < nameLength(b) && a[n] == b[n]) ++n;
+    // At least the last character stays: it carries the end mark (a name may be the start of the one before).
+    while (n < kMaximumPrefix && n + 1 < nameLength(b) && a[n] == b[n]) ++n;
     return n;
 }
 constexpr bool rangeFollows(size_t i) { return checkpoint(i) || !sameRange(kDefinitions[i - 1], kDefinitions[i]); }
@@ -104,7 +129,7 @@ constexpr bool offsetFollows(size_t i) {
     return checkpoint(i) || kDefinitions[i].offset != kDefinitions[i - 1].offset + heldSize(kDefinitions[i - 1].type);
 }
 constexpr size_t entrySize(size_t i) {
-    return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(kDefinitions[i].name) - sharedPrefix(i) + 1;
+    return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(kDefinitions[i].name) - sharedPrefix(i);
 }
 constexpr size_t tableSize() {
     size_t n = 0;
@@ -152,8 +177,9 @@ constexpr ParameterTable buildTable() {
             table.entries[at++] = uint8_t(definition.offset & 0xFF);
             table.entries[at++] = uint8_t(definition.offset >> 8);
         }
-        for (size_t k = prefix; k < nameLength(definition.name); ++k) table.entries[at++] = uint8_t(definition.name[k]);
-        table.entries[at++] = 0;
+        const size_t length = nameLength(definition.name);
+        for (size_t k = prefix; k < length; ++k)
+            table.entries[at++] = uint8_t(uint8_t(definition.name[k]) | (k + 1 == length ? kLastCharacter : 0));
     }
     return table;
 }
@@ -179,7 +205,11 @@ public:
             info.offset = uint16_t(info.offset + heldSize(previousType));
         }
         size_t k = header >> kPrefixShift;
-        for (uint8_t c = read_(at_++); c != 0; c = read_(at_++)) info.name[k++] = char(c);
+        for (bool last = false; !last;) {
+            const uint8_t c = read_(at_++);
+            info.name[k++] = char(c & ~kLastCharacter);
+            last = (c & kLastCharacter) != 0;
+        }
         info.name[k] = '\0';
     }
     ParameterInfo info{};
@@ -281,14 +311,29 @@ int streamOfParameter(size_t index) {
     return int((offset - first) / sizeof(float));
 }
 
-float encodeParameter(const DeviceSettings& settings, size_t index) {
-    const float value = getParameter(settings, index);
-    if (parameterInfo(index).type == ParameterType::Real32) return value;
-    const int32_t integer = int32_t(value);  // every integer parameter's range fits an INT32
+// An integer parameter's value: its member's bytes, zero-extended (a little-endian board, as every
+// one here is: the low bytes come first).
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "integer parameters are read and written by their low bytes");
+namespace {
+uint32_t heldInteger(const DeviceSettings& settings, const ParameterInfo& p) {
+    uint32_t value = 0;
+    std::memcpy(&value, reinterpret_cast<const uint8_t*>(&settings) + p.offset, heldSize(p.type));
+    return value;
+}
+}  // namespace
+
+float encodeParameter(const DeviceSettings& settings, const ParameterInfo& p) {
+    // REAL32: the float's bytes; INT32: the integer's, zero-extended, which is its int32 (validDefinition).
     float wire;
-    std::memcpy(&wire, &integer, sizeof wire);
+    if (p.type == ParameterType::Real32)
+        std::memcpy(&wire, reinterpret_cast<const uint8_t*>(&settings) + p.offset, sizeof wire);
+    else {
+        const uint32_t integer = heldInteger(settings, p);
+        std::memcpy(&wire, &integer, sizeof wire);
+    }
     return wire;
 }
+float encodeParameter(const DeviceSettings& settings, size_t index) { return encodeParameter(settings, parameterInfo(index)); }
 
 bool decodeWireValue(float wireValue, uint8_t mavType, float& value) {
     if (mavType == kMavReal32) {
@@ -313,32 +358,14 @@ bool decodeWireValue(float wireValue, uint8_t mavType, float& value) {
 
 float getParameter(const DeviceSettings& settings, size_t index) {
     const ParameterInfo p = parameterInfo(index);
-    const uint8_t* base = reinterpret_cast<const uint8_t*>(&settings) + p.offset;
-    switch (p.type) {
-        case ParameterType::Real32: {
-            float v;
-            std::memcpy(&v, base, sizeof v);
-            return v;
-        }
-        case ParameterType::Uint16: {
-            uint16_t v;
-            std::memcpy(&v, base, sizeof v);
-            return float(v);
-        }
-        case ParameterType::Uint32: {
-            uint32_t v;
-            std::memcpy(&v, base, sizeof v);
-            return float(v);
-        }
-        case ParameterType::Uint8:
-        default: return float(*base);
-    }
+    const float encoded = encodeParameter(settings, p);
+    if (p.type == ParameterType::Real32) return encoded;
+    uint32_t integer;
+    std::memcpy(&integer, &encoded, sizeof integer);
+    return float(integer);
 }
 
-ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType) {
-    if (index >= kCount) return ParameterSet::UnknownName;
-    const ParameterInfo p = parameterInfo(index);
-    if (mavType != 0 && mavType != mavParameterType(p.type)) return ParameterSet::WrongType;
+ParameterSet setParameter(DeviceSettings& settings, const ParameterInfo& p, float value) {
     if (!std::isfinite(value)) return ParameterSet::NotFinite;
     if (value < p.minimum || value > p.maximum) return ParameterSet::OutOfRange;
     uint8_t* base = reinterpret_cast<uint8_t*>(&settings) + p.offset;
@@ -346,19 +373,20 @@ ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, u
         std::memcpy(base, &value, sizeof value);
         return ParameterSet::Ok;
     }
-    // Whole: every integer parameter's range lies within int32's, where the round trip is exact
-    // (std::floor's libm routine is not needed on the AVR for it).
-    if (value != float(int32_t(value))) return ParameterSet::NotInteger;
-    if (p.type == ParameterType::Uint16) {
-        const uint16_t v = uint16_t(value);
-        std::memcpy(base, &v, sizeof v);
-    } else if (p.type == ParameterType::Uint32) {
-        const uint32_t v = uint32_t(value);
-        std::memcpy(base, &v, sizeof v);
-    } else {
-        *base = uint8_t(value);  // bool members are one byte holding 0 or 1
-    }
+    // In range, an integer parameter's value lies in 0 .. 2^31 − 1 (validDefinition): it converts to
+    // uint32_t, exactly when whole (std::floor's libm routine is not needed on the AVR for it), and
+    // its low bytes are the member's (bool members are one byte holding 0 or 1).
+    const uint32_t whole = uint32_t(value);
+    if (float(whole) != value) return ParameterSet::NotInteger;
+    std::memcpy(base, &whole, heldSize(p.type));
     return ParameterSet::Ok;
+}
+
+ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType) {
+    if (index >= kCount) return ParameterSet::UnknownName;
+    const ParameterInfo p = parameterInfo(index);
+    if (mavType != 0 && mavType != mavParameterType(p.type)) return ParameterSet::WrongType;
+    return setParameter(settings, p, value);
 }
 
 }  // namespace strapdown

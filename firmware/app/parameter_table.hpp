@@ -40,10 +40,13 @@ int findParameter(const char* name);
 // Index of the parameter held at `offset` in DeviceSettings (offsetof), or −1.
 int findParameterAt(size_t offset);
 float getParameter(const DeviceSettings& settings, size_t index);  // the value (an integer's, as a float)
-// PARAM_VALUE.param_value: the value in the parameter's wire encoding (bytewise for integers).
+// PARAM_VALUE.param_value: the value in the parameter's wire encoding (bytewise for integers);
+// `info` is parameterInfo()'s for the parameter (one walk of the table for a PARAM_VALUE).
 float encodeParameter(const DeviceSettings& settings, size_t index);
+float encodeParameter(const DeviceSettings& settings, const ParameterInfo& info);
 // Validates and sets the value; 0 for `mavType` takes `value` as it is.
 ParameterSet setParameter(DeviceSettings& settings, size_t index, float value, uint8_t mavType);
+ParameterSet setParameter(DeviceSettings& settings, const ParameterInfo& info, float value);
 // The number PARAM_SET's param_value and param_type stand for (the sender's encoding, above);
 // false for a type no parameter here can take (64-bit, custom).
 bool decodeWireValue(float wireValue, uint8_t mavType, float& value);

@@ -34,22 +34,22 @@ void unknownParameterText(StatusText& text, const char* id) {
     appendText(text, sizeof text, id);
 }
 
+// The reason chosen first and the line written once: a switch with the writing in each case was
+// compiled to three copies of its start.
 void parameterRefusedText(StatusText& text, const char* id, float value, ParameterSet result, const ParameterInfo& info) {
+    const bool outOfRange = result != ParameterSet::WrongType && result != ParameterSet::NotFinite && result != ParameterSet::NotInteger;
     text[0] = '\0';
     appendText(text, sizeof text, id);
     appendReadOnly(text, sizeof text, SD_TEXT(" "));
     appendNumber(text, sizeof text, value);
-    switch (result) {
-        case ParameterSet::WrongType: appendReadOnly(text, sizeof text, SD_TEXT(": wrong type")); break;
-        case ParameterSet::NotFinite: appendReadOnly(text, sizeof text, SD_TEXT(": not a number")); break;
-        case ParameterSet::NotInteger: appendReadOnly(text, sizeof text, SD_TEXT(": not an integer")); break;
-        default:
-            appendReadOnly(text, sizeof text, SD_TEXT(" not in "));
-            appendNumber(text, sizeof text, info.minimum);
-            appendReadOnly(text, sizeof text, SD_TEXT(".."));
-            appendNumber(text, sizeof text, info.maximum);
-            break;
-    }
+    appendReadOnly(text, sizeof text, result == ParameterSet::WrongType    ? SD_TEXT(": wrong type")
+                                      : result == ParameterSet::NotFinite  ? SD_TEXT(": not a number")
+                                      : result == ParameterSet::NotInteger ? SD_TEXT(": not an integer")
+                                                                           : SD_TEXT(" not in "));
+    if (!outOfRange) return;
+    appendNumber(text, sizeof text, info.minimum);
+    appendReadOnly(text, sizeof text, SD_TEXT(".."));
+    appendNumber(text, sizeof text, info.maximum);
 }
 
 void stringParameterRefusedText(StatusText& text, const char* id, StringSet result) {
