@@ -259,12 +259,6 @@ constexpr bool decodesToDefinitions() {
 }
 static_assert(decodesToDefinitions(), "the parameter table decodes to kDefinitions");
 
-ParameterRange storedRange(uint8_t index) {
-    ParameterRange range;
-    readOnlyCopy(&range, &kTable.ranges[index], sizeof range);
-    return range;
-}
-
 }  // namespace
 
 size_t parameterCount() { return kCount; }
@@ -274,9 +268,11 @@ ParameterInfo parameterInfo(size_t index) {
     readOnlyCopy(&from, &kTable.checkpoints[index / kCheckpointEvery], sizeof from);
     TableWalk walk{StoredTable{}, from};
     for (size_t i = index - index % kCheckpointEvery; i <= index; ++i) walk.next();
-    const ParameterRange range = storedRange(walk.range);
-    walk.info.minimum = range.minimum;
-    walk.info.maximum = range.maximum;
+    // The range straight into the result: its minimum and maximum lie there as in ParameterRange.
+    static_assert(offsetof(ParameterInfo, maximum) == offsetof(ParameterInfo, minimum) + sizeof(float) &&
+                      sizeof(ParameterRange) == 2 * sizeof(float),
+                  "ParameterInfo's minimum and maximum are laid out as a ParameterRange");
+    readOnlyCopy(&walk.info.minimum, &kTable.ranges[walk.range], sizeof(ParameterRange));
     return walk.info;
 }
 
