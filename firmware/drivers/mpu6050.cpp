@@ -17,25 +17,21 @@ constexpr uint8_t kClockPllGyroX = 0x01, kDeviceReset = 0x80;
 Mpu6050::Mpu6050(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings)
     : bus_(bus), clock_(clock), settings_(settings) {}
 
-BusStatus Mpu6050::readRegisters(uint8_t reg, uint8_t* data, size_t length) {
+// One loop of attempts for both kinds of transaction: a read of `length` registers from `reg` into
+// `data`, or (`write`) the byte `*data` written to `reg` (on the AVR, two loops were 190 bytes).
+[[gnu::noinline]] BusStatus Mpu6050::transfer(uint8_t reg, uint8_t* data, size_t length, bool write) {
     BusStatus status = BusStatus::Error;
     for (uint8_t attempt = 0; attempt < settings_.retries; ++attempt) {
-        status = bus_.read(settings_.address, reg, data, length);
+        status = write ? bus_.write(settings_.address, reg, *data) : bus_.read(settings_.address, reg, data, length);
         if (status == BusStatus::Ok) return status;
         ++busErrors_;
     }
     return status;
 }
 
-BusStatus Mpu6050::writeRegister(uint8_t reg, uint8_t value) {
-    BusStatus status = BusStatus::Error;
-    for (uint8_t attempt = 0; attempt < settings_.retries; ++attempt) {
-        status = bus_.write(settings_.address, reg, value);
-        if (status == BusStatus::Ok) return status;
-        ++busErrors_;
-    }
-    return status;
-}
+BusStatus Mpu6050::readRegisters(uint8_t reg, uint8_t* data, size_t length) { return transfer(reg, data, length, false); }
+
+BusStatus Mpu6050::writeRegister(uint8_t reg, uint8_t value) { return transfer(reg, &value, 1, true); }
 
 InvensenseModel Mpu6050::begin() {
     uint8_t id = 0;
@@ -70,9 +66,13 @@ bool Mpu6050::configure() {
         if (writeRegister(kUserCtrl, kI2cIfDis) != BusStatus::Ok) return false;
     }
     const uint16_t rate = settings_.sampleRateHz < 4 ? 4 : (settings_.sampleRateHz > 1000 ? 1000 : settings_.sampleRateHz);
+    // 1000 / rate (4 .. 250) by counting subtractions: once per configuration, and the 16-bit
+    // division's libgcc routine was linked into the AVR's image for this line alone.
+    uint8_t rateDivider = 0;
+    for (uint16_t left = 1000; left >= rate; left = uint16_t(left - rate)) ++rateDivider;
     const bool ok = writeRegister(kPwrMgmt1, kClockPllGyroX) == BusStatus::Ok &&  // awake, PLL clock
                     writeRegister(kConfig, uint8_t(settings_.lowPass & 0x07)) == BusStatus::Ok &&
-                    writeRegister(kSmplrtDiv, uint8_t(1000 / rate - 1)) == BusStatus::Ok &&
+                    writeRegister(kSmplrtDiv, uint8_t(rateDivider - 1)) == BusStatus::Ok &&
                     writeRegister(kGyroConfig, uint8_t((settings_.gyroRange & 0x03) << 3)) == BusStatus::Ok &&
                     writeRegister(kAccelConfig, uint8_t((settings_.accelRange & 0x03) << 3)) == BusStatus::Ok &&
                     writeRegister(kIntEnable, kDataReady) == BusStatus::Ok;

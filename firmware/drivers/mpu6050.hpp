@@ -48,6 +48,7 @@ public:
     float gyroscopeSensitivity() const;      // (rad/s)/LSB for the configured range
 
 private:
+    BusStatus transfer(uint8_t reg, uint8_t* data, size_t length, bool write);
     BusStatus readRegisters(uint8_t reg, uint8_t* data, size_t length);
     BusStatus writeRegister(uint8_t reg, uint8_t value);
     bool configure();
