@@ -17,13 +17,12 @@ namespace {
     } while (number != 0 || minimum > 0);
     return end;
 }
-}  // namespace
 
-// Written backwards from the end of a buffer (the fraction, the point, the whole part, the sign),
-// so that neither part needs a second buffer to reverse its digits: one digit loop, not three.
-size_t formatNumber(char* out, size_t capacity, float value) {
-    char buffer[24];
-    char* const end = buffer + sizeof buffer;
+// Written backwards ending before `end` (the fraction, the point, the whole part, the sign), so
+// that neither part needs a second buffer to reverse its digits: one digit loop, not three. Returns
+// where the number begins; it takes at most kNumberCharacters.
+constexpr size_t kNumberCharacters = 18;  // "-999999999.999999"
+char* numberBefore(char* end, float value) {
     char* begin = end;
     const bool negative = value < 0;
     if (negative) value = -value;
@@ -49,6 +48,14 @@ size_t formatNumber(char* out, size_t capacity, float value) {
         begin = digitsBefore(begin, whole, 1);
     }
     if (negative) *--begin = '-';
+    return begin;
+}
+}  // namespace
+
+size_t formatNumber(char* out, size_t capacity, float value) {
+    char buffer[kNumberCharacters];
+    char* const end = buffer + sizeof buffer;
+    const char* begin = numberBefore(end, value);
     const size_t n = size_t(end - begin);
     const size_t length = n < capacity - 1 ? n : capacity - 1;
     std::memcpy(out, begin, length);
@@ -74,10 +81,12 @@ void appendReadOnly(char* text, size_t capacity, const ReadOnlyText* part) {
     text[capacity - 1] = '\0';
 }
 
+// Formatted into a buffer that ends with the zero, and appended from where the number begins: no
+// copy of it into a second buffer first.
 void appendNumber(char* text, size_t capacity, float value) {
-    char number[24];
-    formatNumber(number, sizeof number, value);
-    appendText(text, capacity, number);
+    char buffer[kNumberCharacters + 1];
+    buffer[kNumberCharacters] = '\0';
+    appendText(text, capacity, numberBefore(buffer + kNumberCharacters, value));
 }
 
 }  // namespace strapdown
