@@ -10,7 +10,7 @@
 
 namespace strapdown {
 
-class AvrClock : public Clock {
+class AvrClock final : public Clock {
 public:
     // Starts Timer1 (normal mode, no prescaler) and its overflow interrupt; interrupts must be
     // enabled by the caller (sei) for the count to extend past 16 bits.

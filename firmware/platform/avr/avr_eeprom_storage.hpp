@@ -10,7 +10,7 @@
 
 namespace strapdown {
 
-class AvrEepromStorage : public Storage {
+class AvrEepromStorage final : public Storage {
 public:
     size_t capacity() const override;
     bool read(size_t offset, uint8_t* data, size_t length) override;

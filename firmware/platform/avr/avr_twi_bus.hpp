@@ -11,7 +11,7 @@
 
 namespace strapdown {
 
-class AvrTwiBus : public RegisterBus {
+class AvrTwiBus final : public RegisterBus {
 public:
     explicit AvrTwiBus(const AvrClock& clock) : clock_(clock) {}
     // SCL frequency; 400 kHz is the MPU-6050's fast mode (Product Specification rev 3.4, I2C timing).

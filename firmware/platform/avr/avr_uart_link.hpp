@@ -11,7 +11,7 @@
 
 namespace strapdown {
 
-class AvrUartLink : public Link {
+class AvrUartLink final : public Link {
 public:
     // Returns the baud rate actually set: the nearest the 16 MHz clock gives in double-speed mode
     // (U2X0), or `fallbackBaud` if that is more than 1.5 % off the request (the datasheet's
