@@ -32,9 +32,14 @@ DeviceSettings::DeviceSettings() {
 [[gnu::noinline]] uint32_t crc32(const uint8_t* data, size_t length, uint32_t crc) {
     // CRC-32 (IEEE 802.3, reflected 0xEDB88320), bitwise: no table, for the smallest boards.
     crc = ~crc;
-    for (size_t i = 0; i < length; ++i) {
-        crc ^= data[i];
-        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    for (const uint8_t* const end = data + length; data != end; ++data) {
+        crc ^= *data;
+        for (uint8_t bit = 0; bit < 8; ++bit) {
+            // A branch on the low byte's bit, not a mask of 0 − (crc & 1): 32-bit masks on the AVR.
+            const bool low = uint8_t(crc) & 1u;
+            crc >>= 1;
+            if (low) crc ^= 0xEDB88320u;
+        }
     }
     return ~crc;
 }
