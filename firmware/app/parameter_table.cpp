@@ -307,26 +307,15 @@ int streamOfParameter(size_t index) {
     return int((offset - first) / sizeof(float));
 }
 
-// An integer parameter's value: its member's bytes, zero-extended (a little-endian board, as every
-// one here is: the low bytes come first).
+// A parameter's member, as the four bytes of the wire's param_value: a float's own, an integer's
+// zero-extended (a little-endian board, as every one here is: the low bytes come first), which is
+// its INT32 (validDefinition). One copy of the member's bytes for every type.
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "integer parameters are read and written by their low bytes");
-namespace {
-uint32_t heldInteger(const DeviceSettings& settings, const ParameterInfo& p) {
-    uint32_t value = 0;
-    std::memcpy(&value, reinterpret_cast<const uint8_t*>(&settings) + p.offset, heldSize(p.type));
-    return value;
-}
-}  // namespace
-
 float encodeParameter(const DeviceSettings& settings, const ParameterInfo& p) {
-    // REAL32: the float's bytes; INT32: the integer's, zero-extended, which is its int32 (validDefinition).
+    uint32_t bits = 0;
+    std::memcpy(&bits, reinterpret_cast<const uint8_t*>(&settings) + p.offset, heldSize(p.type));
     float wire;
-    if (p.type == ParameterType::Real32)
-        std::memcpy(&wire, reinterpret_cast<const uint8_t*>(&settings) + p.offset, sizeof wire);
-    else {
-        const uint32_t integer = heldInteger(settings, p);
-        std::memcpy(&wire, &integer, sizeof wire);
-    }
+    std::memcpy(&wire, &bits, sizeof wire);
     return wire;
 }
 float encodeParameter(const DeviceSettings& settings, size_t index) { return encodeParameter(settings, parameterInfo(index)); }
@@ -364,17 +353,17 @@ float getParameter(const DeviceSettings& settings, size_t index) {
 ParameterSet setParameter(DeviceSettings& settings, const ParameterInfo& p, float value) {
     if (!std::isfinite(value)) return ParameterSet::NotFinite;
     if (value < p.minimum || value > p.maximum) return ParameterSet::OutOfRange;
-    uint8_t* base = reinterpret_cast<uint8_t*>(&settings) + p.offset;
+    uint32_t bits;  // the member's bytes to be, as encodeParameter reads them
     if (p.type == ParameterType::Real32) {
-        std::memcpy(base, &value, sizeof value);
-        return ParameterSet::Ok;
+        std::memcpy(&bits, &value, sizeof bits);
+    } else {
+        // In range, an integer parameter's value lies in 0 .. 2^31 − 1 (validDefinition): it converts
+        // to uint32_t, exactly when whole (std::floor's libm routine is not needed on the AVR for it),
+        // and its low bytes are the member's (bool members are one byte holding 0 or 1).
+        bits = uint32_t(value);
+        if (float(bits) != value) return ParameterSet::NotInteger;
     }
-    // In range, an integer parameter's value lies in 0 .. 2^31 − 1 (validDefinition): it converts to
-    // uint32_t, exactly when whole (std::floor's libm routine is not needed on the AVR for it), and
-    // its low bytes are the member's (bool members are one byte holding 0 or 1).
-    const uint32_t whole = uint32_t(value);
-    if (float(whole) != value) return ParameterSet::NotInteger;
-    std::memcpy(base, &whole, heldSize(p.type));
+    std::memcpy(reinterpret_cast<uint8_t*>(&settings) + p.offset, &bits, heldSize(p.type));
     return ParameterSet::Ok;
 }
 
