@@ -8,15 +8,19 @@ constexpr uint8_t kPowerDown = 0x00, kFuseRom = 0x0F, kContinuous2Bits16 = 0x16,
 constexpr uint8_t kDataReady = 0x01, kOverflow = 0x08;
 constexpr uint8_t kMpuIntPinCfg = 0x37, kMpuUserCtrl = 0x6A, kBypassEnable = 0x02;
 
-// The adjusted value H·((ASA − 128)/256 + 1) = H·(ASA + 128)/256, rounded half away from zero and
-// clamped to 16 bits, from the exact product `scaled` = H·(ASA + 128) (|H| ≤ 2¹⁵, ASA + 128 ≤ 383:
-// below 2²⁴). In float, H times the factor is that product over 256, exact, and so is ±0.5 on it:
-// the float form (the datasheet's formula, tests/drivers/test_ak8963.cpp) gives the same integer,
-// without the AVR's float multiplications and rounding code.
-int16_t adjusted(int32_t scaled) {
-    const int32_t magnitude = ((scaled < 0 ? -scaled : scaled) + 128) >> 8;
-    const int32_t rounded = scaled < 0 ? -magnitude : magnitude;
-    return int16_t(rounded > 32767 ? 32767 : (rounded < -32768 ? -32768 : rounded));
+// The adjusted value ±H·((ASA − 128)/256 + 1) = ±H·(ASA + 128)/256 (− when `negate`: the board's
+// z is −z_mag), rounded half away from zero and clamped to 16 bits: from the exact product of the
+// magnitudes |H|·(ASA + 128) (|H| ≤ 2¹⁵, ASA + 128 ≤ 383: below 2²⁴), plus 128, over 256, with the
+// sign put back. In float, H times the factor is that product over 256, exact, and so is ±0.5 on
+// it: the float form (the datasheet's formula, tests/drivers/test_ak8963.cpp) gives the same
+// integer, without the AVR's float multiplications and rounding code.
+int16_t adjusted(int16_t raw, uint8_t asa, bool negate) {
+    const bool negative = (raw < 0) != negate;
+    const uint16_t magnitude = raw < 0 ? uint16_t(-int32_t(raw)) : uint16_t(raw);
+    uint32_t rounded = (uint32_t(magnitude) * uint16_t(asa + 128u) + 128u) >> 8;
+    const uint32_t limit = negative ? 32768u : 32767u;
+    if (rounded > limit) rounded = limit;
+    return int16_t(negative ? -int32_t(rounded) : int32_t(rounded));
 }
 }  // namespace
 
@@ -53,11 +57,11 @@ bool Ak8963::read(int16_t board[3]) {
         ++overflows_;
         return false;
     }
-    int32_t m[3];
-    for (int i = 0; i < 3; ++i) m[i] = int32_t(int16_t(uint16_t(data[2 * i + 1]) << 8 | data[2 * i])) * int32_t(asa_[i] + 128);
-    board[0] = adjusted(m[1]);
-    board[1] = adjusted(m[0]);
-    board[2] = adjusted(-m[2]);
+    // Board axes from the magnetometer's: x_board = y_mag, y_board = x_mag, z_board = −z_mag.
+    for (int i = 0; i < 3; ++i) {
+        const int axis = i == 0 ? 1 : (i == 1 ? 0 : 2);
+        board[i] = adjusted(int16_t(uint16_t(data[2 * axis + 1]) << 8 | data[2 * axis]), asa_[axis], i == 2);
+    }
     return true;
 }
 
