@@ -52,15 +52,15 @@ SettingsLoad loadSettings(Storage* storage, DeviceSettings& settings) {
         return SettingsLoad::Empty;
     if (header.magic != kMagic) return SettingsLoad::Empty;
     if (header.version != kSettingsVersion || header.size != sizeof(DeviceSettings)) return SettingsLoad::OtherVersion;
-    // The CRC over the stored payload first, read in small pieces, then the payload straight into
-    // `settings`: no second DeviceSettings (~370-450 bytes) on the stack of a load, which on the
-    // ATmega328P was its deepest path (937 bytes against 776 for any other, measured in simavr).
+    // The CRC over the stored payload first, read a byte at a time (once, at boot: a few hundred
+    // reads), then the payload straight into `settings`: no second DeviceSettings (~370-450 bytes)
+    // on the stack of a load, which on the ATmega328P was its deepest path (937 bytes against 776
+    // for any other, measured in simavr), nor a buffer of pieces and their lengths.
     uint32_t crc = 0;
-    uint8_t piece[32];
-    for (size_t offset = 0; offset < sizeof settings; offset += sizeof piece) {
-        const size_t n = sizeof settings - offset < sizeof piece ? sizeof settings - offset : sizeof piece;
-        if (!storage->read(sizeof header + offset, piece, n)) return SettingsLoad::Corrupt;
-        crc = crc32(piece, n, crc);
+    for (size_t offset = sizeof header; offset < sizeof header + sizeof settings; ++offset) {
+        uint8_t byte;
+        if (!storage->read(offset, &byte, 1)) return SettingsLoad::Corrupt;
+        crc = crc32(&byte, 1, crc);
     }
     if (crc != header.crc) return SettingsLoad::Corrupt;
     // The bytes just checked; a storage that fails to read them again a moment later is not one
