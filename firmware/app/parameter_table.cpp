@@ -92,7 +92,7 @@ static_assert(validDefinitions(), "an integer parameter's range lies in 0 .. 2^3
 //   the rest of the name, at least one character (a name is ASCII: its last character is marked
 //   by bit 7, kLastCharacter, not followed by a NUL);
 // then the distinct ranges (most parameters share one) and the checkpoints (below). The Uno's 72
-// parameters take 479 bytes, its 22 ranges 176 and 9 checkpoints 18: 673 bytes of flash instead of
+// parameters take 429 bytes, its 22 ranges 176 and 5 checkpoints 10: 615 bytes of flash instead of
 // 1,544 (19 bytes a parameter, its name in a fixed 16). A parameter is decoded by walking from the
 // checkpoint before it; a name is found by walking the whole table (a PARAM_SET or a
 // PARAM_REQUEST_READ by name, as the fixed table was searched).
@@ -100,10 +100,11 @@ constexpr uint8_t kTypeBits = 0x03, kRangeFollows = 0x04, kOffsetFollows = 0x08;
 constexpr uint8_t kLastCharacter = 0x80;
 constexpr unsigned kPrefixShift = 4;
 constexpr size_t kMaximumPrefix = 15;
-// Every 8th parameter is written whole (its full name, range and offset) and its place is kept, so
-// that a parameter is decoded from the nearest such one before it: at most 8 entries of walking
-// (~1,500 cycles on the AVR), not the whole table, for each PARAM_VALUE of a list.
-constexpr size_t kCheckpointEvery = 8;
+// Every 16th parameter is written whole (its full name, range and offset) and its place is kept, so
+// that a parameter is decoded from the nearest such one before it: at most 16 entries of walking
+// (~3,000 cycles on the AVR, 0.2 ms), not the whole table, for each PARAM_VALUE of a list. Every
+// 8th was 58 bytes more of the Uno's flash (a checkpoint costs its whole name) for half the walk.
+constexpr size_t kCheckpointEvery = 16;
 constexpr size_t kCheckpointCount = (kCount + kCheckpointEvery - 1) / kCheckpointEvery;
 constexpr bool checkpoint(size_t i) { return i % kCheckpointEvery == 0; }
 
@@ -155,7 +156,7 @@ struct ParameterRange {
 struct ParameterTable {
     uint8_t entries[tableSize()];
     ParameterRange ranges[kRangeCount];
-    uint16_t checkpoints[kCheckpointCount];  // where in `entries` parameters 0, 8, 16, ... start
+    uint16_t checkpoints[kCheckpointCount];  // where in `entries` parameters 0, 16, 32, ... start
 };
 
 constexpr ParameterTable buildTable() {
