@@ -195,19 +195,19 @@ public:
     // From the start of the table, or from the checkpoint at `at` (a parameter written whole).
     constexpr explicit TableWalkT(Read read, size_t at = 0) : read_(read), at_(at) {}
     constexpr void next() {
-        const uint8_t header = read_(at_++);
+        const uint8_t header = take();
         const ParameterType previousType = info.type;
         info.type = ParameterType(header & kTypeBits);
-        if (header & kRangeFollows) range = read_(at_++);
+        if (header & kRangeFollows) range = take();
         if (header & kOffsetFollows) {
-            info.offset = uint16_t(read_(at_) | uint16_t(read_(at_ + 1)) << 8);
-            at_ += 2;
+            const uint8_t low = take();
+            info.offset = uint16_t(low | uint16_t(take()) << 8);
         } else {
             info.offset = uint16_t(info.offset + heldSize(previousType));
         }
         size_t k = header >> kPrefixShift;
         for (bool last = false; !last;) {
-            const uint8_t c = read_(at_++);
+            const uint8_t c = take();
             info.name[k++] = char(c & ~kLastCharacter);
             last = (c & kLastCharacter) != 0;
         }
@@ -217,13 +217,16 @@ public:
     uint8_t range = 0;  // the index of the decoded parameter's range
 
 private:
+    // The next byte of the table. Out of line: each read with its step was a copy of the
+    // member's load and store (the AVR keeps the walk in memory across the calls).
+    [[gnu::noinline]] constexpr uint8_t take() { return read_(at_++); }
+
     Read read_;
     size_t at_;
 };
 
 struct StoredTable {
-    // Out of line: one copy of the read for the five in next().
-    [[gnu::noinline]] uint8_t operator()(size_t at) const { return readOnlyByte(&kTable.entries[at]); }
+    uint8_t operator()(size_t at) const { return readOnlyByte(&kTable.entries[at]); }
 };
 using TableWalk = TableWalkT<StoredTable>;
 
