@@ -26,7 +26,8 @@ public:
     // The ASA factor of `axis` (0 x, 1 y, 2 z, magnetometer axes): (ASA − 128)/256 + 1.
     float adjustment(int axis) const { return float(asa_[axis] + 128) / 256.0f; }
 
-    // A new, valid sample in board axes (raw counts after the ASA correction); false otherwise.
+    // A new, valid sample in board axes (raw counts after the ASA correction); false otherwise, with
+    // `board` untouched (Mpu9250 reads into the field it holds).
     bool read(int16_t board[3]);
     uint32_t overflows() const { return overflows_; }
 

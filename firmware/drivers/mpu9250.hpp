@@ -36,9 +36,8 @@ public:
             magnetometerPresent_ = magnetometer_.begin();
             haveField_ = false;
         }
-        int16_t field[3];
-        if (magnetometerPresent_ && magnetometer_.read(field)) {
-            for (int i = 0; i < 3; ++i) lastField_[i] = field[i];
+        // Ak8963::read writes the field only when it returns true: straight into the one held.
+        if (magnetometerPresent_ && magnetometer_.read(lastField_)) {
             haveField_ = true;
             lastFieldUs_ = uint32_t(sample.timeUsec);
             samplesWithoutField_ = 0;
