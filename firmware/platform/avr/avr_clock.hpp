@@ -10,7 +10,7 @@
 
 namespace strapdown {
 
-class AvrClock : public Clock {
+class AvrClock final : public Clock {
 public:
     // Starts Timer1 (normal mode, no prescaler) and its overflow interrupt; interrupts must be
     // enabled by the caller (sei) for the count to extend past 16 bits.
@@ -18,7 +18,7 @@ public:
     uint64_t cycles() const;  // CPU cycles since begin()
     uint64_t microseconds() const override;
     uint64_t nanoseconds() const override;
-    void delayMs(uint32_t ms) const;  // busy wait on the clock
+    void delayMs(uint32_t ms) const;  // busy wait of at least `ms` (interrupts lengthen it)
 };
 
 }  // namespace strapdown
