@@ -51,6 +51,14 @@ CHIP_DEFS  := -DEIGEN_UNROLLING_LIMIT=0
 # without the loop optimisations that trade code for speed (induction variables, hoisted
 # invariants): 228 B less flash (40,906 -> 40,678 B), on code that runs once per sample or message.
 APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
+# The core's objects (the estimators) with X a plain pointer register too, invariants not hoisted
+# out of loops, wide (32-bit) values not split into their bytes' registers and loops not given
+# canonical induction variables, but with the tree loop optimisations APP_OPT turns off (without
+# them the core is 666 B larger): 488 B less flash (36,768 -> 36,280 B), and the 328P's MEKF update
+# faster (make bench-avr's program: 92,700 -> 92,325 cycles). The Mega's core keeps the defaults
+# (its MEKF has ~3,800 cycles to spare). platformio.ini's [uno328] gives every file APP_OPT,
+# the core too (it has no per-file flags).
+CORE_OPT   := -mstrict-X -fno-move-loop-invariants -fno-split-wide-types -fno-tree-loop-ivcanon
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
@@ -127,7 +135,7 @@ ifeq ($(MEASURE_ONLY),1)
 LDFLAGS  += $(RAISED_REGIONS)
 OUT      := build/avr/$(MCU)-measure-only
 endif
-$(OUT)/obj/firmware/core/%.o: OPT :=
+$(OUT)/obj/firmware/core/%.o: OPT := $(CORE_OPT)
 
 # The I²C IMU drivers a board may choose between (arduino_avr_board.cpp): the MPU-6050 (6D), and the
 # MPU-9250 as the MPU-6050's registers plus its AK8963 magnetometer (9D). What the board does not
