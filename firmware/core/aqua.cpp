@@ -97,15 +97,6 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     return AquaStatus::Ok;
 }
 
-// q / |q|, element by element: Eigen's q / sqrt(q.squaredNorm()) comes with out-of-line expression
-// templates at -Os (AVR: ~250 bytes).
-template <typename S> Vector4T<S> normalised(const Vector4T<S>& q) {
-    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
-    Vector4T<S> unit;
-    for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
-    return unit;
-}
-
 // The Jacobians, apart from the attitude: only aqua9D's and aqua6D's Jacobian overloads (the
 // tests, the host) call them, so a build that only takes attitudes (the MEKF's initialisation)
 // links none of this.
@@ -149,7 +140,7 @@ void aquaJacobians(const Vector3T<S>& acc, const Vector3T<S>* mag, const AquaFac
     }
     const S accScale = f.accelerometer.squaredNorm();
     const Vector4T<S> qAcc = f.accelerometer / std::sqrt(accScale);
-    const Vector4T<S> qMag = normalised<S>(Vector4T<S>(f.h0, S(0), S(0), f.h3));
+    const Vector4T<S> qMag = quat::normalised<S>(Vector4T<S>(f.h0, S(0), S(0), f.h3));
     const Matrix3T<S> rAcc = quat::toRotationMatrix<S>(qAcc);
     const Vector3T<S> l = f.levelledField / accScale;  // R(q_acc) m (eq. 26)
     const Matrix42T<S> dqMagdl = headingQuaternionJacobian<S>(l(0), l(1));
@@ -171,7 +162,7 @@ template <typename S> Vector4T<S> accelerometerQuaternion(const Vector3T<S>& a) 
     if (aquaSolve<S>(a, squaredNorm3(a), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid) {
         return Vector4T<S>::Constant(std::numeric_limits<S>::quiet_NaN());
     }
-    return normalised<S>(solution.q);
+    return quat::normalised<S>(solution.q);
 }
 
 template <typename S> Matrix43T<S> accelerometerQuaternionJacobian(const Vector3T<S>& a) {
@@ -200,7 +191,7 @@ template <typename S> Matrix43T<S> accelerometerQuaternionJacobian(const Vector3
 template <typename S> Vector4T<S> headingQuaternion(S lx, S ly) {
     S h0, h3;
     headingFactor<S>(lx, ly, std::sqrt(lx * lx + ly * ly), h0, h3);
-    return normalised<S>(Vector4T<S>(h0, S(0), S(0), h3));
+    return quat::normalised<S>(Vector4T<S>(h0, S(0), S(0), h3));
 }
 
 template <typename S> Matrix42T<S> headingQuaternionJacobian(S lx, S ly) {
@@ -243,7 +234,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q) 
     AquaSolutionT<S> solution;
     if (aquaSolve<S>(acc, squaredNorm3(acc), nullptr, solution, nullptr) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
-    q = normalised<S>(solution.q);
+    q = quat::normalised<S>(solution.q);
     return AquaStatus::Ok;
 }
 
@@ -252,7 +243,7 @@ template <typename S> AquaStatus aqua6D(const Vector3T<S>& acc, Vector4T<S>& q, 
     AquaFactorsT<S> factors;
     if (aquaSolve<S>(acc, squaredNorm3(acc), nullptr, solution, &factors) == AquaStatus::AccelerometerInvalid)
         return AquaStatus::AccelerometerInvalid;
-    q = normalised<S>(solution.q);
+    q = quat::normalised<S>(solution.q);
     if (dqdAcc) aquaJacobians<S>(acc, nullptr, factors, dqdAcc, nullptr);
     return AquaStatus::Ok;
 }
@@ -261,7 +252,7 @@ template <typename S> AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S
     // The attitude is aquaUnnormalised's, normalised: one implementation of the algorithm.
     AquaSolutionT<S> solution;
     const AquaStatus status = aquaSolve<S>(acc, squaredNorm3(acc), &mag, solution, nullptr);
-    if (status != AquaStatus::AccelerometerInvalid) q = normalised<S>(solution.q);
+    if (status != AquaStatus::AccelerometerInvalid) q = quat::normalised<S>(solution.q);
     return status;
 }
 
@@ -272,7 +263,7 @@ AquaStatus aqua9D(const Vector3T<S>& acc, const Vector3T<S>& mag, Vector4T<S>& q
     AquaFactorsT<S> factors;
     const AquaStatus status = aquaSolve<S>(acc, squaredNorm3(acc), &mag, solution, &factors);
     if (status == AquaStatus::AccelerometerInvalid) return status;
-    q = normalised<S>(solution.q);
+    q = quat::normalised<S>(solution.q);
     if (dqdAcc != nullptr || dqdMag != nullptr)
         aquaJacobians<S>(acc, status == AquaStatus::Ok ? &mag : nullptr, factors, dqdAcc, dqdMag);
     return status;
@@ -282,7 +273,7 @@ template <typename S> bool aquaAttitude(const Vector3T<S>& acc, const Vector3T<S
     // 9D when the field gives a heading, else the accelerometer factor alone (aquaSolve returns it).
     AquaSolutionT<S> solution;
     if (aquaSolve<S>(acc, squaredNorm3(acc), mag, solution, nullptr) == AquaStatus::AccelerometerInvalid) return false;
-    q = normalised<S>(solution.q);
+    q = quat::normalised<S>(solution.q);
     return true;
 }
 

@@ -43,14 +43,6 @@ template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>&
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
 template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
 
-// q / |q| in place, as AQUA normalises its attitude (aqua.cpp): √(Σ q_i²), then q_i / |q|.
-template <typename S> void normalise(Vector4T<S>& q) {
-    S norm2 = q(0) * q(0);  // summed in the order q_0² + q_1² + q_2² + q_3², as a loop
-    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
-    const S norm = std::sqrt(norm2);
-    for (int i = 0; i < 4; ++i) q(i) /= norm;
-}
-
 // AQUA's attitude from one sample (aqua.hpp, aquaAttitude: Valenti, Dryanovski & Xiao 2015,
 // q = q_mag ⊗ q_acc, eq. 25, 26, 35, 36), composed of the filter's own rotation-matrix and
 // quaternion code rather than AQUA's scaled solution (aquaSolve): the same factors and branches,
@@ -68,9 +60,7 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
     q = Vector4T<S>(std::sqrt(acc2) + az, ay, -acc(0), S(0));  // q_acc'(a') = |a| s q_acc (eq. 25)
     if (mag != nullptr) {
         const Vector3T<S> m((*mag)(0), upperBranch ? (*mag)(1) : -(*mag)(1), upperBranch ? (*mag)(2) : -(*mag)(2));
-        Vector4T<S> unitAcc = q;
-        normalise(unitAcc);
-        const Matrix3T<S> R = quat::toRotationMatrix<S>(unitAcc);
+        const Matrix3T<S> R = quat::toRotationMatrix<S>(quat::normalised<S>(q));
         const S lx = rowTimes(R, 0, m), ly = rowTimes(R, 1, m);  // the levelled field's horizontal part (eq. 26)
         const S horizontal2 = lx * lx + ly * ly;
         const S ratio = aquaMinimumHorizontalFieldRatio<S>();
@@ -83,7 +73,7 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
         }
     }
     if (!upperBranch) q = Vector4T<S>(-q(1), q(0), q(3), -q(2));  // ⊗ e_x
-    normalise(q);
+    q = quat::normalised<S>(q);
     return true;
 }
 

@@ -212,14 +212,31 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
     return fromAxisAngle<S>(theta / angle, angle);
 }
 
+// |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site of each float
+// operation on a core without an FPU (Eigen's squaredNorm() sums in an order of its own).
+template <typename S> [[gnu::always_inline]] inline S squaredNorm4(const Vector4T<S>& q) {
+    S norm2 = q(0) * q(0);
+    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
+    return norm2;
+}
+
+// q / |q|: √|q|², then q_i / |q|, element by element (Eigen's q.normalized() comes with
+// out-of-line expression templates at -Os, AVR: ~250 bytes). The one exact normalisation of the
+// core: AQUA's attitudes (aqua.cpp) and the MEKF's initial one.
+template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) {
+    const S norm = std::sqrt(squaredNorm4(q));
+    Vector4T<S> unit;
+    for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
+    return unit;
+}
+
 // q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
 // square root or a division: (1 + e)^(−1/2) = 1 − e/2 + 3e²/8 − …, |e| < 1e-5 leaves < 4e-16;
 // anything farther from unit takes the square root.
 // For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
 // quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    S n2 = q(0) * q(0);  // |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site each on a core without an FPU
-    for (int i = 1; i < 4; ++i) n2 += q(i) * q(i);
+    const S n2 = squaredNorm4(q);
     const S e = n2 - S(1);
     S scale;
     if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {

@@ -225,3 +225,22 @@ TEST_CASE("sameBits is a == b for values neither NaN nor zero, for float by the 
             CHECK(sameBits(double(a), double(b)) == (a == b));
         }
 }
+
+// quat::normalised, the core's one exact normalisation (AQUA's attitudes, the MEKF's first one),
+// against the written-out q / √(q_0² + q_1² + q_2² + q_3²): the same operations, bit for bit.
+template <typename S> static void checkNormalisedIsWrittenOut(uint32_t seed) {
+    Noise noise(seed);
+    for (int i = 0; i < 1000; ++i) {
+        const Vec3 v = noise.vec(3.0);
+        const Vector4T<S> q(S(noise.vec(2.0)(0)), S(v(0)), S(v(1)), S(v(2)));
+        const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+        const Vector4T<S> unit = quat::normalised<S>(q);
+        for (int k = 0; k < 4; ++k) CHECK(unit(k) == q(k) / norm);
+        CHECK(quat::squaredNorm4<S>(q) == q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
+    }
+}
+
+TEST_CASE("quat::normalised is q / |q| written out, bit for bit") {
+    checkNormalisedIsWrittenOut<float>(5);
+    checkNormalisedIsWrittenOut<double>(6);
+}
