@@ -113,10 +113,10 @@ void GyroBiasEstimator::reset() {
 bool GyroBiasEstimator::addSample(float x, float y, float z) {
     // Finite by the exponent's bits (sample_checks.hpp), not std::isfinite's software comparisons
     // (AVR: an unordered test and a comparison with the largest float per value): the same answer.
-    if (!isFiniteValue(x) || !isFiniteValue(y) || !isFiniteValue(z)) return false;
-    sum_[0] += x;
-    sum_[1] += y;
-    sum_[2] += z;
+    const float sample[3] = {x, y, z};
+    for (int i = 0; i < 3; ++i)
+        if (!isFiniteValue(sample[i])) return false;
+    for (int i = 0; i < 3; ++i) sum_[i] += sample[i];
     ++count_;
     return true;
 }
