@@ -16,8 +16,7 @@ namespace strapdown {
 // weighting off), as both filters derive it from their parameters.
 template <typename Parameters, typename S>
 S inverseDeviationScaleSquared(const Parameters& p) {
-    const S scale = S(p.accelerationDeviationScale);
-    return p.accelerationDeviationScale > 0.0f ? S(1) / (scale * scale) : S(0);
+    return inverseSquareOrZero<S>(p.accelerationDeviationScale);
 }
 
 // Screens the accelerometer and magnetometer of one step: sets `accOk`, adds the flags and returns

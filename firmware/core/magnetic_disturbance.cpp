@@ -1,5 +1,7 @@
 #include "core/magnetic_disturbance.hpp"
 
+#include "core/sample_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -24,9 +26,10 @@ template <typename S> void MagneticDisturbanceT<S>::setParameters(const Magnetic
 
 template <typename S>
 void MagneticDisturbanceT<S>::set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant) {
-    inverseNormScaleSquared_ = normDeviationScale > 0.0f ? S(1) / (S(normDeviationScale) * S(normDeviationScale)) : S(0);
-    inverseDipScaleSquared_ = dipDeviationScale > 0.0f ? S(1) / (S(dipDeviationScale) * S(dipDeviationScale)) : S(0);
-    enabled_ = inverseNormScaleSquared_ > S(0) || inverseDipScaleSquared_ > S(0);
+    inverseNormScaleSquared_ = inverseSquareOrZero<S>(normDeviationScale);
+    inverseDipScaleSquared_ = inverseSquareOrZero<S>(dipDeviationScale);
+    // Either > 0, by the bits (neither is NaN: 1/x² of a positive x, or 0).
+    enabled_ = positiveValue(inverseNormScaleSquared_) || positiveValue(inverseDipScaleSquared_);
     timeConstant_ = referenceTimeConstant > 0.0f ? S(referenceTimeConstant) : S(1);
     alphaDt_ = S(-1);
 }

@@ -90,6 +90,11 @@ template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum
 // a multiplication and a store (about 20 bytes less each). The same product.
 template <typename S> [[gnu::noinline]] void setSquare(S& out, const float& x) { out = S(x) * S(x); }
 
+// 1/x² of a deviation scale x that soft-weights a correction, 0 (the weighting off) for x ≤ 0:
+// out of line, one copy for the filters' and the magnetic disturbance's scales (AVR: a division's
+// and a comparison's call sites each). Set with the parameters, never on a step's path.
+template <typename S> [[gnu::noinline]] S inverseSquareOrZero(float x) { return x > 0.0f ? S(1) / (S(x) * S(x)) : S(0); }
+
 // The screening's limits (screenFieldSamples, screenMotionSamples in estimator_common.hpp) as it
 // compares them, with |v|²: squared once, when the parameters are set, instead of two
 // multiplications per vector and step (the same products: the same decisions). Set from any
