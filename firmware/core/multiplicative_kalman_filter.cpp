@@ -30,12 +30,13 @@ template <typename S> S dot3(const S* a, const S* b, int stride = 1) {
     return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
 }
 
-// a × b, as a loop over the cyclic (i, j, k).
-template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
+// a × b, as a loop over the cyclic (i, j, k); the vectors read in place (a quaternion's vector part,
+// δx's δθ) rather than copied into Vector3 temporaries.
+template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     Vector3T<S> r;
     for (int i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
-        r(i) = a(j) * b(k) - a(k) * b(j);
+        r(i) = a[j] * b[k] - a[k] * b[j];
     }
     return r;
 }
@@ -228,13 +229,13 @@ template <typename S>
     // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
     Vector3& f = state_.accLowPass;
     if (firstOrder) {
-        const Vector3 t = cross(Vector3(state_.dx.template head<3>()), f);
+        const Vector3 t = cross(state_.dx.data(), f.data());
         for (int i = 0; i < 3; ++i) f(i) += t(i);
     } else {
-        const Vector3 u = correction.template tail<3>();
-        Vector3 t = cross(u, f);
+        const S* u = correction.data() + 1;
+        Vector3 t = cross(u, f.data());
         for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
-        const Vector3 ut = cross(u, t);
+        const Vector3 ut = cross(u, t.data());
         for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
     }
 }
