@@ -195,21 +195,30 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 // left out: |θ|⁸/10321920 and |θ|⁸/185794560), without the sin, cos, square root and four
 // divisions of the exact form, which a longer θ takes: the result is unit to rounding either way.
 // `angle2` = |θ|², which the caller has already.
+// The vector part in one loop for both forms, θ_i k (series) or (θ_i / |θ|) sin(|θ|/2) (exact, as
+// fromAxisAngle(θ / |θ|, |θ|)): one call site of its product (and division) on a core without an
+// FPU, the same operations.
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
     // angle2 ≥ 0 (or NaN): |angle2| < limit is angle2 < limit, a bit test rather than a soft-float comparison
-    if (magnitudeBelow(angle2, S(1e-2))) {
-        S c, k;
+    const bool series = magnitudeBelow(angle2, S(1e-2));
+    Vector4T<S> q;
+    S factor, angle = S(0);  // k, or sin(|θ|/2) with |θ| = angle
+    if (series) {
         if (magnitudeBelow(angle2, S(1e-4))) {
-            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
-            k = S(0.5) - angle2 * (S(1) / S(48));
+            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+            factor = S(0.5) - angle2 * (S(1) / S(48));
         } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
-            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
-            k = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
+            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
+            factor = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
         }
-        return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
+    } else {
+        angle = std::sqrt(angle2);
+        const S halfAngle = angle / S(2);
+        q(0) = std::cos(halfAngle);
+        factor = std::sin(halfAngle);
     }
-    const S angle = std::sqrt(angle2);
-    return fromAxisAngle<S>(theta / angle, angle);
+    for (int i = 0; i < 3; ++i) q(1 + i) = (series ? theta(i) : theta(i) / angle) * factor;
+    return q;
 }
 
 // |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site of each float

@@ -244,3 +244,23 @@ TEST_CASE("quat::normalised is q / |q| written out, bit for bit") {
     checkNormalisedIsWrittenOut<float>(5);
     checkNormalisedIsWrittenOut<double>(6);
 }
+
+// Beyond the series (|θ|² ≥ 1e-2) fromRotationVectorUnnormalised is fromAxisAngle(θ / |θ|, |θ|),
+// bit for bit (its loop takes the same operations).
+template <typename S> static void checkExactRotationIsAxisAngle(uint32_t seed) {
+    Noise noise(seed);
+    for (int i = 0; i < 1000; ++i) {
+        const Vector3T<S> theta = noise.vec(1.0).cast<S>();
+        const S angle2 = squaredNorm3(theta);
+        if (angle2 < S(1e-2)) continue;
+        const S angle = std::sqrt(angle2);
+        const Vector4T<S> expected = quat::fromAxisAngle<S>(theta / angle, angle);
+        const Vector4T<S> got = quat::fromRotationVectorUnnormalised<S>(theta, angle2);
+        for (int k = 0; k < 4; ++k) CHECK(got(k) == expected(k));
+    }
+}
+
+TEST_CASE("fromRotationVectorUnnormalised beyond its series is fromAxisAngle, bit for bit") {
+    checkExactRotationIsAxisAngle<float>(7);
+    checkExactRotationIsAxisAngle<double>(8);
+}
