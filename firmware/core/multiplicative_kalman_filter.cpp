@@ -503,8 +503,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
             correction(0) = S(1);
             for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta[i]);
         } else {
-            const Vector3 rotation(dtheta[0], dtheta[1], dtheta[2]);
-            correction = quat::fromRotationVectorUnnormalised<S>(rotation, dot3(dtheta, dtheta));
+            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dot3(dtheta, dtheta));
         }
         state_.q = quat::multiply<S>(correction, state_.q);
         turnLowPass(correction, firstOrder);

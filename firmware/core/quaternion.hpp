@@ -197,8 +197,8 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 // `angle2` = |θ|², which the caller has already.
 // The vector part in one loop for both forms, θ_i k (series) or (θ_i / |θ|) sin(|θ|/2) (exact, as
 // fromAxisAngle(θ / |θ|, |θ|)): one call site of its product (and division) on a core without an
-// FPU, the same operations.
-template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
+// FPU, the same operations. θ read through a pointer: the MEKF's δθ is the head of its error state.
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const S* theta, S angle2) {
     // angle2 ≥ 0 (or NaN): |angle2| < limit is angle2 < limit, a bit test rather than a soft-float comparison
     const bool series = magnitudeBelow(angle2, S(1e-2));
     Vector4T<S> q;
@@ -217,8 +217,11 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
         q(0) = std::cos(halfAngle);
         factor = std::sin(halfAngle);
     }
-    for (int i = 0; i < 3; ++i) q(1 + i) = (series ? theta(i) : theta(i) / angle) * factor;
+    for (int i = 0; i < 3; ++i) q(1 + i) = (series ? theta[i] : theta[i] / angle) * factor;
     return q;
+}
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
+    return fromRotationVectorUnnormalised<S>(theta.data(), angle2);
 }
 
 // |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site of each float
