@@ -53,10 +53,10 @@ S MagneticDisturbanceT<S>::update(const Vector3& up, S up2, const Vector3& mag, 
 }
 
 template <typename S>
-S MagneticDisturbanceT<S>::updateUnitUp(const Vector3& unitUp, const Vector3& mag, S magNorm, S dt, bool& disturbed) {
+S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S dt, bool& disturbed) {
     disturbed = false;
     if (!enabled_) return S(1);
-    return weigh(magNorm, -mag.dot(unitUp) / magNorm, dt, disturbed);
+    return weigh(magNorm, -fieldAlongUp / magNorm, dt, disturbed);
 }
 
 template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, bool& disturbed) {

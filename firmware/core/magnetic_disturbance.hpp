@@ -46,8 +46,10 @@ public:
     Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
     // The same with |up|² = up2 and |m|² = mag2 given (a filter that has them spares two squared norms).
     Scalar update(const Vector3& up, Scalar up2, const Vector3& mag, Scalar mag2, Scalar dt, bool& disturbed);
-    // The same for a unit `up` and a known |m| = magNorm [µT] (no square root here).
-    Scalar updateUnitUp(const Vector3& unitUp, const Vector3& mag, Scalar magNorm, Scalar dt, bool& disturbed);
+    // The same for a unit `up` given as the field's component along it, m · û [µT], and a known
+    // |m| = magNorm [µT] (no square root here; the caller forms m · û as it holds û: the MEKF's is a
+    // row of its rotation matrix).
+    Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
     Scalar normReference() const { return normReference_; }  // µT

@@ -458,8 +458,8 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 
 template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
-    // The field's horizontal part in the earth frame, (R m)_x and (R m)_y; its vertical part is
-    // not needed here (the dip is taken below from R's last row).
+    // The field in the earth frame, R m: its horizontal part (R m)_x, (R m)_y here, its vertical part
+    // (R m)_z = m · up for the dip below.
     const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
     const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
@@ -467,8 +467,8 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
-    // R's last row is the estimate's up in the body frame, a unit vector.
-    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R(2, 0), R(2, 1), R(2, 2)), mag, std::sqrt(mag2), dt, disturbed);
+    // R's last row is the estimate's up in the body frame, a unit vector: m · up is (R m)_z.
+    const S factor = magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|

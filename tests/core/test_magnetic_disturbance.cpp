@@ -90,7 +90,7 @@ TEST_CASE("the weighting for a unit up and a known |m| is the general one's") {
         const Vec3 up = Vec3(0.1 * n(rng), 0.1 * n(rng), 1.0).normalized();
         const Vec3 mag = earthField() + Vec3(n(rng), n(rng), n(rng)) * (i % 10 == 0 ? 20.0 : 0.5);
         bool a = false, b = false;
-        const double fa = general.update(up, mag, 0.01, a), fb = unit.updateUnitUp(up, mag, mag.norm(), 0.01, b);
+        const double fa = general.update(up, mag, 0.01, a), fb = unit.updateUnitUp(mag.dot(up), mag.norm(), 0.01, b);
         REQUIRE(fa == doctest::Approx(fb).epsilon(1e-9));  // |up| is 1 to rounding, amplified where d is large
         REQUIRE(a == b);
     }
