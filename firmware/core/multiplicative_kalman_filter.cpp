@@ -24,12 +24,8 @@ constexpr float kGyroscopeScaleFactorError = 0.0015f;
 
 // Element by element rather than Eigen's small expressions: at -Os those are not all inlined, and
 // each call costs more than a float operation's worth of moves on a core without an FPU; one
-// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small.
-// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix).
-template <typename S> S dot3(const S* a, const S* b, int stride = 1) {
-    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
-}
-
+// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small (dot3:
+// quaternion.hpp).
 // a × b, as a loop over the cyclic (i, j, k); the vectors read in place (a quaternion's vector part,
 // δx's δθ) rather than copied into Vector3 temporaries.
 template <typename S> Vector3T<S> cross(const S* a, const S* b) {

@@ -73,7 +73,12 @@ inline double half(double x) { return x * 0.5; }
 // |v|² of three values, summed left to right (as the MEKF's dot products): one fixed order on every
 // build (Eigen's squaredNorm() sums in an order that depends on its vectorisation), without the
 // out-of-line expression templates that come with Eigen's at -Os (AVR: ~450 bytes).
-template <typename S> inline S squaredNorm3(const S* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
+// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix), summed left to
+// right; |v|² is v · v, the same products and sums: one copy of the code for both.
+template <typename S> [[gnu::noinline]] S dot3(const S* a, const S* b, int stride = 1) {
+    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
+}
+template <typename S> inline S squaredNorm3(const S* v) { return dot3(v, v); }
 template <typename S> inline S squaredNorm3(const Vector3T<S>& v) { return squaredNorm3(v.data()); }
 
 namespace quat {
