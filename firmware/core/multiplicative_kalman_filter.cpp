@@ -238,18 +238,11 @@ template <typename S>
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
-    // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
-    // P's upper triangle column by column through one pointer (column-major: rows 0…j of column
-    // j, then 5 − j to skip to the next): no (i, j) index products on the AVR.
-    for (int i = 0; i < 4; ++i)
-        if (!isFiniteValue(state_.q(i))) return false;
-    for (int i = 0; i < 3; ++i)
-        if (!isFiniteValue(state_.b(i))) return false;
-    const S* p = state_.P.data();
-    for (int j = 0; j < 6; p += 5 - j, ++j)
-        for (int i = 0; i <= j; ++i, ++p)
-            if (!isFiniteValue(*p)) return false;
-    return true;
+    // (58 software-float subtractions and comparisons on a core without an FPU). The whole of P
+    // (symmetric: its lower triangle holds the upper's bits, so the same answer) through the one
+    // loop that screens the samples, rather than a walk of its upper triangle of its own (AVR: ~100
+    // B of flash for 15 bit tests, ~200 cycles).
+    return allFiniteValues(state_.q) && allFiniteValues(state_.b) && allFiniteValues(state_.P);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {

@@ -47,17 +47,19 @@ template <typename S> inline bool notNegativeValue(S x) {
     return bits >= 0 || bits == decltype(bits)(uint64_t(1) << (8 * sizeof(S) - 1));  // −0 = sign bit alone
 }
 
-// Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
-// coefficient from itself: a software subtraction per entry on the cores without an FPU).
-template <typename M> inline bool allFiniteValues(const M& m) {
-    for (int i = 0; i < int(m.size()); ++i)
-        if (!isFiniteValue(m.data()[i])) return false;
+// `count` values finite, by the bit test (Eigen's allFinite subtracts each coefficient from itself:
+// a software subtraction per entry on the cores without an FPU). Out of line: one copy of the loop
+// for every vector and matrix screened.
+template <typename S> [[gnu::noinline]] bool allFiniteValues(const S* values, int count) {
+    for (int i = 0; i < count; ++i)
+        if (!isFiniteValue(values[i])) return false;
     return true;
 }
 
-template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
-    return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
-}
+// Every coefficient of a vector or matrix finite.
+template <typename M> inline bool allFiniteValues(const M& m) { return allFiniteValues(m.data(), int(m.size())); }
+
+template <typename S> inline bool allFinite3(const Vector3T<S>& v) { return allFiniteValues(v.data(), 3); }
 
 // Finite, and minimum² ≤ |v|² ≤ maximum² for limits already squared; `norm2` receives |v|² when v
 // is finite (for a caller that needs it too).
