@@ -14,10 +14,12 @@ constexpr MagneticDisturbanceParameters kDisturbanceDefaults{};
 template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT() {
     set(kDisturbanceDefaults.normDeviationScale, kDisturbanceDefaults.dipDeviationScale,
         kDisturbanceDefaults.referenceTimeConstant);
+    reset();
 }
 
 template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters) {
     setParameters(parameters);
+    reset();
 }
 
 template <typename S> void MagneticDisturbanceT<S>::setParameters(const MagneticDisturbanceParameters& p) {

@@ -58,15 +58,16 @@ public:
 private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
 
-    Scalar inverseNormScaleSquared_ = Scalar(0);
-    Scalar inverseDipScaleSquared_ = Scalar(0);
-    bool enabled_ = false;  // either scale set (from the parameters once, not compared per sample)
-    Scalar timeConstant_ = Scalar(1);
-    Scalar normReference_ = Scalar(0);
-    Scalar sinDipReference_ = Scalar(0);
-    Scalar alphaDt_ = Scalar(-1);  // the Δt alpha_ was computed for
-    Scalar alpha_ = Scalar(0);     // 1 − exp(−Δt/τ_ref)
-    bool referenceValid_ = false;
+    // Set by set() (the settings) and reset() (the reference), which both constructors call.
+    Scalar inverseNormScaleSquared_;
+    Scalar inverseDipScaleSquared_;
+    bool enabled_;  // either scale set (from the parameters once, not compared per sample)
+    Scalar timeConstant_;
+    Scalar normReference_;
+    Scalar sinDipReference_;
+    Scalar alphaDt_;             // the Δt alpha_ was computed for
+    Scalar alpha_ = Scalar(0);   // 1 − exp(−Δt/τ_ref), formed before its first use (alphaDt_ is −1 until then)
+    bool referenceValid_;
 };
 
 extern template class MagneticDisturbanceT<float>;

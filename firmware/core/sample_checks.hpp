@@ -101,11 +101,14 @@ template <typename S> [[gnu::noinline]] S inverseSquareOrZero(float x) { return 
 // compares them, with |v|²: squared once, when the parameters are set, instead of two
 // multiplications per vector and step (the same products: the same decisions). Set from any
 // estimator parameter struct that names the limits.
+// Not initialised by the default constructor: the filters that hold one set it first thing in
+// their constructors (setParameters), and zeros stored before that would be code for nothing
+// (AVR: ~50 B of flash).
 template <typename S> struct SampleLimitsT {
-    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
-    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
-    S maximumAngularRate2 = S(0);
-    float maximumTimeStep = 0.0f;
+    S minimumAcceleration2, maximumAcceleration2;
+    S minimumMagneticField2, maximumMagneticField2;
+    S maximumAngularRate2;
+    float maximumTimeStep;
 
     SampleLimitsT() = default;
     template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
