@@ -53,14 +53,16 @@ CHIP_DEFS  := -DEIGEN_UNROLLING_LIMIT=0
 APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
 # The core's objects (the estimators) with X a plain pointer register too, invariants not hoisted
 # out of loops, wide (32-bit) values not split into their bytes' registers, loops not given
-# canonical induction variables, less inlining and no partial-redundancy elimination, but with the
-# tree loop optimisations APP_OPT turns off (without them the core is 666 B larger): 538 B less
-# flash (36,768 -> 36,280 B with the first four, 35,448 -> 35,388 B with the last two), and the
-# 328P's MEKF update no slower (make bench-avr's program: 92,700 -> 92,325 cycles with the first
-# four, 92,914 -> 92,878 with the last two). The Mega's core keeps the defaults (its MEKF has
+# canonical induction variables, less inlining, no partial-redundancy elimination and no
+# dominator-tree optimisations (jump threading: duplicated paths), but with the tree loop
+# optimisations APP_OPT turns off (without them the core is 666 B larger): 616 B less flash
+# (36,768 -> 36,280 B with the first four, 35,448 -> 35,310 B with the last three), and the 328P's
+# MEKF update no slower (make bench-avr's program: 92,700 -> 92,325 cycles with the first four,
+# 92,914 -> 92,829 with the last three). The Mega's core keeps the defaults (its MEKF has
 # ~3,400 cycles to spare). platformio.ini's [uno328] gives every file APP_OPT, the core too (it has
 # no per-file flags).
-CORE_OPT   := -mstrict-X -fno-move-loop-invariants -fno-split-wide-types -fno-tree-loop-ivcanon -finline-limit=20 -fno-tree-pre
+CORE_OPT   := -mstrict-X -fno-move-loop-invariants -fno-split-wide-types -fno-tree-loop-ivcanon -finline-limit=20 -fno-tree-pre \
+              -fno-tree-dominator-opts
 RATE_HZ    ?= 25
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
