@@ -1,5 +1,7 @@
 #include "core/magnetic_disturbance.hpp"
 
+#include "core/sample_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -12,10 +14,12 @@ constexpr MagneticDisturbanceParameters kDisturbanceDefaults{};
 template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT() {
     set(kDisturbanceDefaults.normDeviationScale, kDisturbanceDefaults.dipDeviationScale,
         kDisturbanceDefaults.referenceTimeConstant);
+    reset();
 }
 
 template <typename S> MagneticDisturbanceT<S>::MagneticDisturbanceT(const MagneticDisturbanceParameters& parameters) {
     setParameters(parameters);
+    reset();
 }
 
 template <typename S> void MagneticDisturbanceT<S>::setParameters(const MagneticDisturbanceParameters& p) {
@@ -24,9 +28,10 @@ template <typename S> void MagneticDisturbanceT<S>::setParameters(const Magnetic
 
 template <typename S>
 void MagneticDisturbanceT<S>::set(float normDeviationScale, float dipDeviationScale, float referenceTimeConstant) {
-    inverseNormScaleSquared_ = normDeviationScale > 0.0f ? S(1) / (S(normDeviationScale) * S(normDeviationScale)) : S(0);
-    inverseDipScaleSquared_ = dipDeviationScale > 0.0f ? S(1) / (S(dipDeviationScale) * S(dipDeviationScale)) : S(0);
-    enabled_ = inverseNormScaleSquared_ > S(0) || inverseDipScaleSquared_ > S(0);
+    inverseNormScaleSquared_ = inverseSquareOrZero<S>(normDeviationScale);
+    inverseDipScaleSquared_ = inverseSquareOrZero<S>(dipDeviationScale);
+    // Either > 0, by the bits (neither is NaN: 1/x² of a positive x, or 0).
+    enabled_ = positiveValue(inverseNormScaleSquared_) || positiveValue(inverseDipScaleSquared_);
     timeConstant_ = referenceTimeConstant > 0.0f ? S(referenceTimeConstant) : S(1);
     alphaDt_ = S(-1);
 }
@@ -50,10 +55,10 @@ S MagneticDisturbanceT<S>::update(const Vector3& up, S up2, const Vector3& mag, 
 }
 
 template <typename S>
-S MagneticDisturbanceT<S>::updateUnitUp(const Vector3& unitUp, const Vector3& mag, S magNorm, S dt, bool& disturbed) {
+S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S dt, bool& disturbed) {
     disturbed = false;
     if (!enabled_) return S(1);
-    return weigh(magNorm, -mag.dot(unitUp) / magNorm, dt, disturbed);
+    return weigh(magNorm, -fieldAlongUp / magNorm, dt, disturbed);
 }
 
 template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, bool& disturbed) {

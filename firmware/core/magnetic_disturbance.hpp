@@ -46,8 +46,10 @@ public:
     Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
     // The same with |up|² = up2 and |m|² = mag2 given (a filter that has them spares two squared norms).
     Scalar update(const Vector3& up, Scalar up2, const Vector3& mag, Scalar mag2, Scalar dt, bool& disturbed);
-    // The same for a unit `up` and a known |m| = magNorm [µT] (no square root here).
-    Scalar updateUnitUp(const Vector3& unitUp, const Vector3& mag, Scalar magNorm, Scalar dt, bool& disturbed);
+    // The same for a unit `up` given as the field's component along it, m · û [µT], and a known
+    // |m| = magNorm [µT] (no square root here; the caller forms m · û as it holds û: the MEKF's is a
+    // row of its rotation matrix).
+    Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
     Scalar normReference() const { return normReference_; }  // µT
@@ -56,15 +58,16 @@ public:
 private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
 
-    Scalar inverseNormScaleSquared_ = Scalar(0);
-    Scalar inverseDipScaleSquared_ = Scalar(0);
-    bool enabled_ = false;  // either scale set (from the parameters once, not compared per sample)
-    Scalar timeConstant_ = Scalar(1);
-    Scalar normReference_ = Scalar(0);
-    Scalar sinDipReference_ = Scalar(0);
-    Scalar alphaDt_ = Scalar(-1);  // the Δt alpha_ was computed for
-    Scalar alpha_ = Scalar(0);     // 1 − exp(−Δt/τ_ref)
-    bool referenceValid_ = false;
+    // Set by set() (the settings) and reset() (the reference), which both constructors call.
+    Scalar inverseNormScaleSquared_;
+    Scalar inverseDipScaleSquared_;
+    bool enabled_;  // either scale set (from the parameters once, not compared per sample)
+    Scalar timeConstant_;
+    Scalar normReference_;
+    Scalar sinDipReference_;
+    Scalar alphaDt_;             // the Δt alpha_ was computed for
+    Scalar alpha_ = Scalar(0);   // 1 − exp(−Δt/τ_ref), formed before its first use (alphaDt_ is −1 until then)
+    bool referenceValid_;
 };
 
 extern template class MagneticDisturbanceT<float>;

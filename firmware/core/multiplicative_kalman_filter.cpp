@@ -24,32 +24,21 @@ constexpr float kGyroscopeScaleFactorError = 0.0015f;
 
 // Element by element rather than Eigen's small expressions: at -Os those are not all inlined, and
 // each call costs more than a float operation's worth of moves on a core without an FPU; one
-// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small.
-// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix).
-template <typename S> S dot3(const S* a, const S* b, int stride = 1) {
-    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
-}
-
-// a × b, as a loop over the cyclic (i, j, k).
-template <typename S> Vector3T<S> cross(const Vector3T<S>& a, const Vector3T<S>& b) {
+// shared function (or a loop) rather than unrolled copies keeps the AVR's flash small (dot3:
+// quaternion.hpp).
+// a × b, as a loop over the cyclic (i, j, k); the vectors read in place (a quaternion's vector part,
+// δx's δθ) rather than copied into Vector3 temporaries.
+template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     Vector3T<S> r;
     for (int i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
-        r(i) = a(j) * b(k) - a(k) * b(j);
+        r(i) = a[j] * b[k] - a[k] * b[j];
     }
     return r;
 }
 
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
 template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
-
-// q / |q| in place, as AQUA normalises its attitude (aqua.cpp): √(Σ q_i²), then q_i / |q|.
-template <typename S> void normalise(Vector4T<S>& q) {
-    S norm2 = q(0) * q(0);  // summed in the order q_0² + q_1² + q_2² + q_3², as a loop
-    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
-    const S norm = std::sqrt(norm2);
-    for (int i = 0; i < 4; ++i) q(i) /= norm;
-}
 
 // AQUA's attitude from one sample (aqua.hpp, aquaAttitude: Valenti, Dryanovski & Xiao 2015,
 // q = q_mag ⊗ q_acc, eq. 25, 26, 35, 36), composed of the filter's own rotation-matrix and
@@ -68,9 +57,7 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
     q = Vector4T<S>(std::sqrt(acc2) + az, ay, -acc(0), S(0));  // q_acc'(a') = |a| s q_acc (eq. 25)
     if (mag != nullptr) {
         const Vector3T<S> m((*mag)(0), upperBranch ? (*mag)(1) : -(*mag)(1), upperBranch ? (*mag)(2) : -(*mag)(2));
-        Vector4T<S> unitAcc = q;
-        normalise(unitAcc);
-        const Matrix3T<S> R = quat::toRotationMatrix<S>(unitAcc);
+        const Matrix3T<S> R = quat::toRotationMatrix<S>(quat::normalised<S>(q));
         const S lx = rowTimes(R, 0, m), ly = rowTimes(R, 1, m);  // the levelled field's horizontal part (eq. 26)
         const S horizontal2 = lx * lx + ly * ly;
         const S ratio = aquaMinimumHorizontalFieldRatio<S>();
@@ -83,7 +70,7 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
         }
     }
     if (!upperBranch) q = Vector4T<S>(-q(1), q(0), q(3), -q(2));  // ⊗ e_x
-    normalise(q);
+    q = quat::normalised<S>(q);
     return true;
 }
 
@@ -238,31 +225,24 @@ template <typename S>
     // Otherwise exactly, as quat::rotateByUnit: t = 2 u × f, f + w t + u × t (u = vector part).
     Vector3& f = state_.accLowPass;
     if (firstOrder) {
-        const Vector3 t = cross(Vector3(state_.dx.template head<3>()), f);
+        const Vector3 t = cross(state_.dx.data(), f.data());
         for (int i = 0; i < 3; ++i) f(i) += t(i);
     } else {
-        const Vector3 u = correction.template tail<3>();
-        Vector3 t = cross(u, f);
+        const S* u = correction.data() + 1;
+        Vector3 t = cross(u, f.data());
         for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
-        const Vector3 ut = cross(u, t);
+        const Vector3 ut = cross(u, t.data());
         for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
     }
 }
 
 template <typename S> bool MultiplicativeKalmanFilterT<S>::stateFinite() const {
     // Bit tests (sample_checks.hpp); Eigen's allFinite() would subtract each coefficient from itself
-    // (43 software-float subtractions and comparisons on a core without an FPU). P is symmetric.
-    // P's upper triangle column by column through one pointer (column-major: rows 0…j of column
-    // j, then 5 − j to skip to the next): no (i, j) index products on the AVR.
-    for (int i = 0; i < 4; ++i)
-        if (!isFiniteValue(state_.q(i))) return false;
-    for (int i = 0; i < 3; ++i)
-        if (!isFiniteValue(state_.b(i))) return false;
-    const S* p = state_.P.data();
-    for (int j = 0; j < 6; p += 5 - j, ++j)
-        for (int i = 0; i <= j; ++i, ++p)
-            if (!isFiniteValue(*p)) return false;
-    return true;
+    // (58 software-float subtractions and comparisons on a core without an FPU). The whole of P
+    // (symmetric: its lower triangle holds the upper's bits, so the same answer) through the one
+    // loop that screens the samples, rather than a walk of its upper triangle of its own (AVR: ~100
+    // B of flash for 15 bit tests, ~200 cycles).
+    return allFiniteValues(state_.q) && allFiniteValues(state_.b) && allFiniteValues(state_.P);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(const Matrix3T<S>& R, S dt, S theta2) {
@@ -467,8 +447,8 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
 
 template <typename S>
 uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, const Vector3& mag, S mag2, S dt) {
-    // The field's horizontal part in the earth frame, (R m)_x and (R m)_y; its vertical part is
-    // not needed here (the dip is taken below from R's last row).
+    // The field in the earth frame, R m: its horizontal part (R m)_x, (R m)_y here, its vertical part
+    // (R m)_z = m · up for the dip below.
     const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
     const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
@@ -476,8 +456,8 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
-    // R's last row is the estimate's up in the body frame, a unit vector.
-    const S factor = magneticDisturbance_.updateUnitUp(Vector3(R(2, 0), R(2, 1), R(2, 2)), mag, std::sqrt(mag2), dt, disturbed);
+    // R's last row is the estimate's up in the body frame, a unit vector: m · up is (R m)_z.
+    const S factor = magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
@@ -512,8 +492,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
             correction(0) = S(1);
             for (int i = 0; i < 3; ++i) correction(1 + i) = half(dtheta[i]);
         } else {
-            const Vector3 rotation(dtheta[0], dtheta[1], dtheta[2]);
-            correction = quat::fromRotationVectorUnnormalised<S>(rotation, dot3(dtheta, dtheta));
+            correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dot3(dtheta, dtheta));
         }
         state_.q = quat::multiply<S>(correction, state_.q);
         turnLowPass(correction, firstOrder);

@@ -73,7 +73,12 @@ inline double half(double x) { return x * 0.5; }
 // |v|² of three values, summed left to right (as the MEKF's dot products): one fixed order on every
 // build (Eigen's squaredNorm() sums in an order that depends on its vectorisation), without the
 // out-of-line expression templates that come with Eigen's at -Os (AVR: ~450 bytes).
-template <typename S> inline S squaredNorm3(const S* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; }
+// a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix), summed left to
+// right; |v|² is v · v, the same products and sums: one copy of the code for both.
+template <typename S> [[gnu::noinline]] S dot3(const S* a, const S* b, int stride = 1) {
+    return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
+}
+template <typename S> inline S squaredNorm3(const S* v) { return dot3(v, v); }
 template <typename S> inline S squaredNorm3(const Vector3T<S>& v) { return squaredNorm3(v.data()); }
 
 namespace quat {
@@ -195,21 +200,51 @@ template <typename S> inline Vector4T<S> fromRotationVector(const Vector3T<S>& t
 // left out: |θ|⁸/10321920 and |θ|⁸/185794560), without the sin, cos, square root and four
 // divisions of the exact form, which a longer θ takes: the result is unit to rounding either way.
 // `angle2` = |θ|², which the caller has already.
-template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
+// The vector part in one loop for both forms, θ_i k (series) or (θ_i / |θ|) sin(|θ|/2) (exact, as
+// fromAxisAngle(θ / |θ|, |θ|)): one call site of its product (and division) on a core without an
+// FPU, the same operations. θ read through a pointer: the MEKF's δθ is the head of its error state.
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const S* theta, S angle2) {
     // angle2 ≥ 0 (or NaN): |angle2| < limit is angle2 < limit, a bit test rather than a soft-float comparison
-    if (magnitudeBelow(angle2, S(1e-2))) {
-        S c, k;
+    const bool series = magnitudeBelow(angle2, S(1e-2));
+    Vector4T<S> q;
+    S factor, angle = S(0);  // k, or sin(|θ|/2) with |θ| = angle
+    if (series) {
         if (magnitudeBelow(angle2, S(1e-4))) {
-            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
-            k = S(0.5) - angle2 * (S(1) / S(48));
+            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+            factor = S(0.5) - angle2 * (S(1) / S(48));
         } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
-            c = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
-            k = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
+            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
+            factor = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
         }
-        return Vector4T<S>(c, k * theta(0), k * theta(1), k * theta(2));
+    } else {
+        angle = std::sqrt(angle2);
+        const S halfAngle = angle / S(2);
+        q(0) = std::cos(halfAngle);
+        factor = std::sin(halfAngle);
     }
-    const S angle = std::sqrt(angle2);
-    return fromAxisAngle<S>(theta / angle, angle);
+    for (int i = 0; i < 3; ++i) q(1 + i) = (series ? theta[i] : theta[i] / angle) * factor;
+    return q;
+}
+template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
+    return fromRotationVectorUnnormalised<S>(theta.data(), angle2);
+}
+
+// |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site of each float
+// operation on a core without an FPU (Eigen's squaredNorm() sums in an order of its own).
+template <typename S> [[gnu::always_inline]] inline S squaredNorm4(const Vector4T<S>& q) {
+    S norm2 = q(0) * q(0);
+    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
+    return norm2;
+}
+
+// q / |q|: √|q|², then q_i / |q|, element by element (Eigen's q.normalized() comes with
+// out-of-line expression templates at -Os, AVR: ~250 bytes). The one exact normalisation of the
+// core: AQUA's attitudes (aqua.cpp) and the MEKF's initial one.
+template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) {
+    const S norm = std::sqrt(squaredNorm4(q));
+    Vector4T<S> unit;
+    for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
+    return unit;
 }
 
 // q / |q| for a q already unit to within 1e-5 (a product of unit quaternions, rounding), without a
@@ -218,8 +253,7 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 // For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
 // quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
 template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    S n2 = q(0) * q(0);  // |q|², summed in the order q_0² + q_1² + q_2² + q_3²: a loop, one call site each on a core without an FPU
-    for (int i = 1; i < 4; ++i) n2 += q(i) * q(i);
+    const S n2 = squaredNorm4(q);
     const S e = n2 - S(1);
     S scale;
     if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {

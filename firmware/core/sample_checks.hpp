@@ -47,17 +47,19 @@ template <typename S> inline bool notNegativeValue(S x) {
     return bits >= 0 || bits == decltype(bits)(uint64_t(1) << (8 * sizeof(S) - 1));  // −0 = sign bit alone
 }
 
-// Every coefficient of a vector or matrix finite, by the bit test (Eigen's allFinite subtracts each
-// coefficient from itself: a software subtraction per entry on the cores without an FPU).
-template <typename M> inline bool allFiniteValues(const M& m) {
-    for (int i = 0; i < int(m.size()); ++i)
-        if (!isFiniteValue(m.data()[i])) return false;
+// `count` values finite, by the bit test (Eigen's allFinite subtracts each coefficient from itself:
+// a software subtraction per entry on the cores without an FPU). Out of line: one copy of the loop
+// for every vector and matrix screened.
+template <typename S> [[gnu::noinline]] bool allFiniteValues(const S* values, int count) {
+    for (int i = 0; i < count; ++i)
+        if (!isFiniteValue(values[i])) return false;
     return true;
 }
 
-template <typename S> inline bool allFinite3(const Vector3T<S>& v) {
-    return isFiniteValue(v(0)) && isFiniteValue(v(1)) && isFiniteValue(v(2));
-}
+// Every coefficient of a vector or matrix finite.
+template <typename M> inline bool allFiniteValues(const M& m) { return allFiniteValues(m.data(), int(m.size())); }
+
+template <typename S> inline bool allFinite3(const Vector3T<S>& v) { return allFiniteValues(v.data(), 3); }
 
 // Finite, and minimum² ≤ |v|² ≤ maximum² for limits already squared; `norm2` receives |v|² when v
 // is finite (for a caller that needs it too).
@@ -90,15 +92,23 @@ template <typename S> inline bool normWithin(const Vector3T<S>& v, float minimum
 // a multiplication and a store (about 20 bytes less each). The same product.
 template <typename S> [[gnu::noinline]] void setSquare(S& out, const float& x) { out = S(x) * S(x); }
 
+// 1/x² of a deviation scale x that soft-weights a correction, 0 (the weighting off) for x ≤ 0:
+// out of line, one copy for the filters' and the magnetic disturbance's scales (AVR: a division's
+// and a comparison's call sites each). Set with the parameters, never on a step's path.
+template <typename S> [[gnu::noinline]] S inverseSquareOrZero(float x) { return x > 0.0f ? S(1) / (S(x) * S(x)) : S(0); }
+
 // The screening's limits (screenFieldSamples, screenMotionSamples in estimator_common.hpp) as it
 // compares them, with |v|²: squared once, when the parameters are set, instead of two
 // multiplications per vector and step (the same products: the same decisions). Set from any
 // estimator parameter struct that names the limits.
+// Not initialised by the default constructor: the filters that hold one set it first thing in
+// their constructors (setParameters), and zeros stored before that would be code for nothing
+// (AVR: ~50 B of flash).
 template <typename S> struct SampleLimitsT {
-    S minimumAcceleration2 = S(0), maximumAcceleration2 = S(0);
-    S minimumMagneticField2 = S(0), maximumMagneticField2 = S(0);
-    S maximumAngularRate2 = S(0);
-    float maximumTimeStep = 0.0f;
+    S minimumAcceleration2, maximumAcceleration2;
+    S minimumMagneticField2, maximumMagneticField2;
+    S maximumAngularRate2;
+    float maximumTimeStep;
 
     SampleLimitsT() = default;
     template <typename Parameters> explicit SampleLimitsT(const Parameters& p) { set(p); }
