@@ -16,6 +16,9 @@ import pytest
 
 from avr_sim import REPO
 
+sys.path.insert(0, str(REPO / "firmware" / "platform" / "avr"))
+from pio_core_flags import core_flags, is_core_source  # noqa: E402
+
 # Supplied by PlatformIO's atmelavr platform for the board (its builder's CCFLAGS and the board's
 # f_cpu and mcu), not by build_flags.
 PLATFORM_FLAGS = {"-Os", "-Wall", "-ffunction-sections", "-fdata-sections"}
@@ -102,6 +105,13 @@ def test_the_same_flags(env):
         # build is over budget anyway); the environment already names the variant.
         variables["ESTIMATORS"] = "mekf"
     assert sorted(ours(mcu, **variables)) == sorted(theirs)
+    # The estimator core's objects (the Makefile's `firmware/core/%.o: OPT := $(CORE_OPT)`): without
+    # the application's OPT, with CORE_OPT; pio_prebuild.py applies both lists per object.
+    ini = platformio()
+    app_only, core = option(ini, f"env:{env}", "custom_app_only_flags"), option(ini, f"env:{env}", "custom_core_flags")
+    assert sorted(app_only) == sorted(makefile("OPT", mcu)) and set(app_only) <= set(theirs)
+    assert core == makefile("CORE_OPT", mcu)
+    assert core_flags(theirs, app_only, core) == [flag for flag in theirs if flag not in makefile("OPT", mcu)] + core
     assert "-DSTRAPDOWN_UART_RX_SIZE=64" in theirs
     assert f"-Ifirmware/app/estimators/{makefile('ESTIMATORS', mcu, **variables)[0]}" in theirs
     # What the application answers beyond the common set (firmware/app/extras/<choice>): the
@@ -110,6 +120,17 @@ def test_the_same_flags(env):
     assert extras == (["minimal"] if mcu == "atmega328p" else ["full"])
     assert f"-Ifirmware/app/extras/{extras[0]}" in theirs
     assert sum(flag.startswith("-Ifirmware/app/extras/") for flag in theirs) == 1
+
+
+def test_the_core_flags_go_to_the_core_objects_only():
+    """pio_prebuild.py's middleware: which sources are the core's, and its flags for them."""
+    assert is_core_source(REPO / "firmware/core/multiplicative_kalman_filter.cpp", REPO)
+    assert not is_core_source(REPO / "firmware/app/device_application.cpp", REPO)
+    assert not is_core_source(REPO / "firmware/platform/avr/avr_clock.cpp", REPO)
+    assert core_flags(["-Os", "-flto", "-mstrict-X", "-mrelax"], ["-flto", "-mstrict-X"], ["-mstrict-X", "-fno-tree-pre"]) == [
+        "-Os", "-mrelax", "-mstrict-X", "-fno-tree-pre"]
+    script = (REPO / "firmware/platform/avr/pio_prebuild.py").read_text()
+    assert "env.AddBuildMiddleware(core_object)" in script and '"custom_core_flags"' in script
 
 
 def test_the_chips_budgets_are_those_of_their_bootloaders():

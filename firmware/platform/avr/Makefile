@@ -59,8 +59,8 @@ APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
 # (36,768 -> 36,280 B with the first four, 35,448 -> 35,310 B with the last three), and the 328P's
 # MEKF update no slower (make bench-avr's program: 92,700 -> 92,325 cycles with the first four,
 # 92,914 -> 92,829 with the last three). The Mega's core keeps the defaults (its MEKF has
-# ~3,400 cycles to spare). platformio.ini's [uno328] gives every file APP_OPT, the core too (it has
-# no per-file flags).
+# ~3,400 cycles to spare). platformio.ini's environments name the same per-object flags
+# (custom_app_only_flags, custom_core_flags), which pio_prebuild.py applies to the core's objects.
 CORE_OPT   := -mstrict-X -fno-move-loop-invariants -fno-split-wide-types -fno-tree-loop-ivcanon -finline-limit=20 -fno-tree-pre \
               -fno-tree-dominator-opts
 RATE_HZ    ?= 25
