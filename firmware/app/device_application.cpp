@@ -364,7 +364,7 @@ uint8_t DeviceApplication::setMessageIntervalCommand(float messageId, float inte
     const bool storedRate = (bits << 1) == 0;
     int32_t us = StreamSchedule::intervalOf(storedRate ? settings_.streamIntervalUs[stream] : intervalUs);
     if (!storedRate && us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) us = StreamSchedule::kEveryStep;
-    setMessageInterval(uint32_t(messageId), us);
+    streams_.setInterval(StreamId(stream), us);  // in range already: −1, 0 or up to 2^31 − 1
     return MAV_RESULT_ACCEPTED;
 }
 

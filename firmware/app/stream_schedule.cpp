@@ -63,9 +63,13 @@ static_assert(streamIdsBelow65536(), "StreamSchedule::find compares 16-bit messa
 bool StreamSchedule::setInterval(uint32_t messageId, int64_t intervalUs) {
     const int i = find(messageId);
     if (i < 0) return false;
-    streams_[i].intervalUs = clampInterval(intervalUs);
-    scheduled_ &= uint8_t(~bit(i));
+    setInterval(StreamId(i), clampInterval(intervalUs));
     return true;
+}
+
+void StreamSchedule::setInterval(StreamId stream, int32_t intervalUs) {
+    streams_[stream].intervalUs = intervalUs;
+    scheduled_ &= uint8_t(~bit(stream));
 }
 
 bool StreamSchedule::due(StreamId id, uint32_t now, bool sampleStep) {

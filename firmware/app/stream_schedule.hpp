@@ -24,6 +24,9 @@ public:
     void apply(const DeviceSettings& settings, int stream = kAll);
     // What MAV_CMD_SET_MESSAGE_INTERVAL does: false for a message id that is not a stream.
     bool setInterval(uint32_t messageId, int64_t intervalUs);
+    // The same for a stream already found, with an interval already in range (intervalOf's, or
+    // kEveryStep): no second search, no 64-bit clamping.
+    void setInterval(StreamId stream, int32_t intervalUs);
     // The stream that sends `messageId`, or −1.
     static int find(uint32_t messageId);
     int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
