@@ -4,7 +4,8 @@
 
 namespace strapdown {
 
-void GyroCalibration::start() {
+// Out of line: the boot and MAV_CMD_PREFLIGHT_CALIBRATION start it, and inlined each was a copy.
+[[gnu::noinline]] void GyroCalibration::start() {
     mean_.reset();
     stillness_.reset();
     running_ = true;
