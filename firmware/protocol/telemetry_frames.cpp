@@ -244,10 +244,15 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
     Vector3T<float> gauss;
     for (int axis = 0; axis < 3; ++axis) gauss(axis) = mag(axis) * 0.01f;
     putFrd(field + 6 * sizeof(float), gauss);
-    p->temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
-    // and temperature (bit 12) when the IMU gave one.
-    p->fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
+    // and temperature (bit 12) when the IMU gave one (else the field stays zero, as the payload is).
+    uint16_t updated = 0x3F;
+    if (hasMag) updated |= 0x1C0;
+    if (hasTemperature) {
+        p->temperature = temperature;
+        updated |= 0x1000;
+    }
+    p->fields_updated = updated;
     SD_PACK(HIGHRES_IMU, *p);
 }
 
