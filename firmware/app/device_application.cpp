@@ -14,7 +14,7 @@
 
 namespace strapdown {
 
-DeviceConfig::DeviceConfig() : boardName(SD_TEXT("virtual board")), imuName(SD_TEXT("simulated IMU")) {}
+KeptDeviceConfig::KeptDeviceConfig() : boardName(SD_TEXT("virtual board")), imuName(SD_TEXT("simulated IMU")) {}
 
 DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     DeviceSettings settings;

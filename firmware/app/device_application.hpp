@@ -60,12 +60,12 @@ struct BoardDefaults {
 // DeviceSettings() with a board's defaults.
 DeviceSettings defaultSettings(const BoardDefaults& defaults);
 
-struct DeviceConfig {
-    DeviceConfig();  // out of line, as DeviceSettings' (device_settings.hpp)
+// What of the DeviceConfig the application reads after construction (the ids and the channel
+// are the outbox's, the radio links the parameter protocol's): kept as one block, copied whole
+// (on the AVR one copy loop, not a load and a store per byte of each member).
+struct KeptDeviceConfig {
+    KeptDeviceConfig();  // out of line, as DeviceSettings' (device_settings.hpp)
 
-    uint8_t systemId = 1;
-    uint8_t componentId = 1;
-    uint8_t channel = 0;  // MAVLink channel of the link
     float nominalSamplePeriod = 0.005f;  // s: Δt of the first sample
     bool linkIsUsbSerial = false;  // only a wired link may set the signing key
     // Reported with the version (AUTOPILOT_VERSION, STATUSTEXT): texts in read-only data (SD_TEXT),
@@ -73,12 +73,18 @@ struct DeviceConfig {
     // (avr-gcc's PSTR is not allowed in a member initialiser): "virtual board", "simulated IMU".
     const ReadOnlyText* boardName;
     const ReadOnlyText* imuName;  // what the driver found
-    // The links LNK_RADIO may choose (radioLinkBit): the chip's radios (the ESP32-S3/C3 have no
-    // Classic Bluetooth: firmware/platform/esp32/chip/), every link elsewhere.
-    uint8_t radioLinks = kAllRadioLinks;
     // The board's defaults, before storage: the platform fills the calibration with the nominal
     // sensitivities of its IMU's ranges.
     BoardDefaults defaults;
+};
+
+struct DeviceConfig : KeptDeviceConfig {
+    uint8_t systemId = 1;
+    uint8_t componentId = 1;
+    uint8_t channel = 0;  // MAVLink channel of the link
+    // The links LNK_RADIO may choose (radioLinkBit): the chip's radios (the ESP32-S3/C3 have no
+    // Classic Bluetooth: firmware/platform/esp32/chip/), every link elsewhere.
+    uint8_t radioLinks = kAllRadioLinks;
 };
 
 // A number a build keeps only with a feature (the signing, an extra's reply); without it, an
@@ -162,22 +168,9 @@ private:
     void handleSetupSigning(const ReceivedFrame& message);
     bool wired() const { return config_.linkIsUsbSerial || outbox_.link().lastReadWasWired(); }
 
-    // What of the DeviceConfig is read after construction (the ids and the channel are the
-    // outbox's, the radio links the parameter protocol's): 4 bytes of the ATmega328P's RAM fewer.
-    struct KeptConfig {
-        explicit KeptConfig(const DeviceConfig& config)
-            : nominalSamplePeriod(config.nominalSamplePeriod), linkIsUsbSerial(config.linkIsUsbSerial),
-              boardName(config.boardName), imuName(config.imuName), defaults(config.defaults) {}
-        float nominalSamplePeriod;
-        bool linkIsUsbSerial;
-        const ReadOnlyText* boardName;
-        const ReadOnlyText* imuName;
-        BoardDefaults defaults;
-    };
-
     Imu& imu_;
     const Clock& clock_;
-    KeptConfig config_;
+    KeptDeviceConfig config_;  // the DeviceConfig's part read after construction
     Storage* storage_;
     DeviceSettings settings_;
     SettingsLoad settingsLoad_;
