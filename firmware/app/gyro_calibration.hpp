@@ -33,8 +33,9 @@ public:
 private:
     bool running_ = false;
     // Set by the first sample: the low 32 bits of its time, compared by difference (exact across
-    // their wrap, every 71.6 minutes).
-    uint32_t startUs_ = 0;
+    // their wrap, every 71.6 minutes). No initialiser: start() clears it, and step() runs only
+    // after a start().
+    uint32_t startUs_;
     GyroBiasEstimator mean_;
     RestDetectorT<float> stillness_;  // the detection only: the bias is the counts' mean above
 };
