@@ -180,8 +180,11 @@ namespace {
     }
     std::memcpy(payload + 4, attitude.data(), attitudeBytes);
     putFrd(payload + 4 + attitudeBytes, rate);
-    return asQuaternion ? pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE_QUATERNION), payload, length)
-                        : pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE), payload, length);
+    // One call, its id and CRC extra chosen (two calls were two sets of their six arguments).
+    static_assert(MAVLINK_MSG_ID_ATTITUDE_QUATERNION < 256 && MAVLINK_MSG_ID_ATTITUDE < 256, "8-bit message ids");
+    const uint8_t id = asQuaternion ? uint8_t(MAVLINK_MSG_ID_ATTITUDE_QUATERNION) : uint8_t(MAVLINK_MSG_ID_ATTITUDE);
+    const uint8_t crcExtra = asQuaternion ? uint8_t(MAVLINK_MSG_ID_ATTITUDE_QUATERNION_CRC) : uint8_t(MAVLINK_MSG_ID_ATTITUDE_CRC);
+    return pack(buffer, capacity, id, crcExtra, payload, length);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
