@@ -124,8 +124,8 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     state_.lastGyr = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
     state_.lastMag = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
-    const float dt =
-        state_.haveSample ? float(uint32_t(raw.timeUsec) - uint32_t(state_.lastRaw.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
+    float dt = config_.nominalSamplePeriod;
+    if (state_.haveSample) dt = float(uint32_t(raw.timeUsec) - uint32_t(state_.lastRaw.timeUsec)) * 1e-6f;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
     const uint16_t flags = estimators_.update(settings_.estimator, state_.lastGyr, state_.lastAcc, raw.hasMagnetometer ? &state_.lastMag : nullptr,
