@@ -14,7 +14,7 @@
 
 namespace strapdown {
 
-DeviceConfig::DeviceConfig() : boardName(SD_TEXT("virtual board")), imuName(SD_TEXT("simulated IMU")) {}
+KeptDeviceConfig::KeptDeviceConfig() : boardName(SD_TEXT("virtual board")), imuName(SD_TEXT("simulated IMU")) {}
 
 DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     DeviceSettings settings;
@@ -124,8 +124,8 @@ void DeviceApplication::processSample(const RawImuSample& raw) {
     state_.lastGyr = InUseCalibration::compensateGyroscope(settings_.calibration.gyroscope, settings_.inUse, raw);  // eq. 4, b(T)
     state_.lastMag = compensateMagnetometer<float>(settings_.calibration.magnetometer, countsOf(raw.magnetometer));
     // The difference of the low 32 bits: exact across their wrap (a gap of 71 minutes would not be).
-    const float dt =
-        state_.haveSample ? float(uint32_t(raw.timeUsec) - uint32_t(state_.lastRaw.timeUsec)) * 1e-6f : config_.nominalSamplePeriod;
+    float dt = config_.nominalSamplePeriod;
+    if (state_.haveSample) dt = float(uint32_t(raw.timeUsec) - uint32_t(state_.lastRaw.timeUsec)) * 1e-6f;
 
     const uint32_t start = uint32_t(clock_.nanoseconds());  // an update takes far less than the 4.3 s these wrap in
     const uint16_t flags = estimators_.update(settings_.estimator, state_.lastGyr, state_.lastAcc, raw.hasMagnetometer ? &state_.lastMag : nullptr,
@@ -364,7 +364,7 @@ uint8_t DeviceApplication::setMessageIntervalCommand(float messageId, float inte
     const bool storedRate = (bits << 1) == 0;
     int32_t us = StreamSchedule::intervalOf(storedRate ? settings_.streamIntervalUs[stream] : intervalUs);
     if (!storedRate && us > 0 && float(us) <= 1e6f / settings_.sampleRateHz) us = StreamSchedule::kEveryStep;
-    setMessageInterval(uint32_t(messageId), us);
+    streams_.setInterval(StreamId(stream), us);  // in range already: −1, 0 or up to 2^31 − 1
     return MAV_RESULT_ACCEPTED;
 }
 

@@ -180,8 +180,11 @@ namespace {
     }
     std::memcpy(payload + 4, attitude.data(), attitudeBytes);
     putFrd(payload + 4 + attitudeBytes, rate);
-    return asQuaternion ? pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE_QUATERNION), payload, length)
-                        : pack(buffer, capacity, SD_MESSAGE_ID(ATTITUDE), payload, length);
+    // One call, its id and CRC extra chosen (two calls were two sets of their six arguments).
+    static_assert(MAVLINK_MSG_ID_ATTITUDE_QUATERNION < 256 && MAVLINK_MSG_ID_ATTITUDE < 256, "8-bit message ids");
+    const uint8_t id = asQuaternion ? uint8_t(MAVLINK_MSG_ID_ATTITUDE_QUATERNION) : uint8_t(MAVLINK_MSG_ID_ATTITUDE);
+    const uint8_t crcExtra = asQuaternion ? uint8_t(MAVLINK_MSG_ID_ATTITUDE_QUATERNION_CRC) : uint8_t(MAVLINK_MSG_ID_ATTITUDE_CRC);
+    return pack(buffer, capacity, id, crcExtra, payload, length);
 }
 
 size_t TelemetryFrames::attitudeQuaternion(uint64_t timeUsec, const Vector4T<float>& quaternion, const Vector3T<float>& rate,
@@ -244,10 +247,15 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
     Vector3T<float> gauss;
     for (int axis = 0; axis < 3; ++axis) gauss(axis) = mag(axis) * 0.01f;
     putFrd(field + 6 * sizeof(float), gauss);
-    p->temperature = hasTemperature ? temperature : 0.0f;
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
-    // and temperature (bit 12) when the IMU gave one.
-    p->fields_updated = uint16_t(0x3F | (hasMag ? 0x1C0 : 0) | (hasTemperature ? 0x1000 : 0));
+    // and temperature (bit 12) when the IMU gave one (else the field stays zero, as the payload is).
+    uint16_t updated = 0x3F;
+    if (hasMag) updated |= 0x1C0;
+    if (hasTemperature) {
+        p->temperature = temperature;
+        updated |= 0x1000;
+    }
+    p->fields_updated = updated;
     SD_PACK(HIGHRES_IMU, *p);
 }
 
