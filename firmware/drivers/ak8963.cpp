@@ -17,10 +17,11 @@ constexpr uint8_t kMpuIntPinCfg = 0x37, kMpuUserCtrl = 0x6A, kBypassEnable = 0x0
 int16_t adjusted(int16_t raw, uint8_t asa, bool negate) {
     const bool negative = (raw < 0) != negate;
     const uint16_t magnitude = raw < 0 ? uint16_t(-int32_t(raw)) : uint16_t(raw);
-    uint32_t rounded = (uint32_t(magnitude) * uint16_t(asa + 128u) + 128u) >> 8;
-    const uint32_t limit = negative ? 32768u : 32767u;
+    // At most (2^15 * 383 + 128) / 256 < 2^16: 16 bits from here on (on the AVR, 32-bit compares).
+    uint16_t rounded = uint16_t((uint32_t(magnitude) * uint16_t(asa + 128u) + 128u) >> 8);
+    const uint16_t limit = negative ? 32768u : 32767u;
     if (rounded > limit) rounded = limit;
-    return int16_t(negative ? -int32_t(rounded) : int32_t(rounded));
+    return int16_t(negative ? uint16_t(0u - rounded) : rounded);
 }
 }  // namespace
 
@@ -58,9 +59,10 @@ bool Ak8963::read(int16_t board[3]) {
         return false;
     }
     // Board axes from the magnetometer's: x_board = y_mag, y_board = x_mag, z_board = −z_mag.
-    for (int i = 0; i < 3; ++i) {
-        const int axis = i == 0 ? 1 : (i == 1 ? 0 : 2);
-        board[i] = adjusted(int16_t(uint16_t(data[2 * axis + 1]) << 8 | data[2 * axis]), asa_[axis], i == 2);
+    // By the magnetometer's axis (its bytes in order): x_mag to board 1, y_mag to board 0, z_mag to 2.
+    for (uint8_t axis = 0; axis < 3; ++axis) {
+        const bool z = axis == 2;
+        board[z ? 2 : axis ^ 1] = adjusted(int16_t(uint16_t(data[2 * axis + 1]) << 8 | data[2 * axis]), asa_[axis], z);
     }
     return true;
 }
