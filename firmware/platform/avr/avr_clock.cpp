@@ -89,16 +89,74 @@ uint64_t AvrClock::cycles() const { return cyclesTimes65536() >> 16; }
 static_assert(F_CPU == 16000000UL, "AvrClock's microseconds and nanoseconds are written for 16 MHz (one cycle: 62.5 ns)");
 uint64_t AvrClock::microseconds() const { return cyclesTimes65536() >> 20; }  // 16 cycles a microsecond
 
-// At 16 MHz a cycle is 62.5 ns = 64 − 1 − 1/2: shifts and subtractions, not a 64-bit multiplication,
-// which is libgcc's __muldi3 (162 bytes on the AVR, used nowhere else; the ATmega328P's flash). An
-// odd count comes out half a nanosecond above its exact time rather than below: differences of two
-// readings (the estimator's execution time) are what is read of it.
-uint64_t AvrClock::nanoseconds() const {
-    const uint64_t times64 = cyclesTimes65536() >> 10;
-    const uint64_t count = times64 >> 6;
-    return times64 - count - (count >> 1);
+// At 16 MHz a cycle is 62.5 ns: the count C times 64 less C + floor(C/2), shifts, additions and
+// subtractions, not a 64-bit multiplication (libgcc's __muldi3, 162 bytes on the AVR). An odd count
+// comes out half a nanosecond above its exact time rather than below: differences of two readings
+// (the estimator's execution time) are what is read of it. In assembly: in C the 64-bit shifts and
+// subtractions were libgcc calls with their argument moves (178 bytes with __subdi3, used nowhere
+// else); here C (48 bits) is in r20-r25 as cyclesTimes65536 returns it, its r18 and r19 zero.
+//   H = C >> 1                    r26 r27 r30 r31 r16 r17
+//   D = C + H (49 bits)           r26 r27 r30 r31 r16 r17 r0
+//   64 C = (C << 8) >> 2          r18 .. r24 (r18 = 0, r19 .. r24 = C's bytes), then two right shifts
+//   result = 64 C − D             r18 .. r24, r25 = 0 (62.5 C < 2^54)
+// r16 and r17 are the callee's to keep (avr-gcc ABI): saved around their use.
+namespace {
+[[gnu::naked, gnu::noinline]] uint64_t nanosecondsNow() {
+    asm volatile(
+        "call %x[cycles]\n\t"
+        "push r16\n\t"
+        "push r17\n\t"
+        "movw r26, r20\n\t"
+        "movw r30, r22\n\t"
+        "movw r16, r24\n\t"
+        "lsr r17\n\t"
+        "ror r16\n\t"
+        "ror r31\n\t"
+        "ror r30\n\t"
+        "ror r27\n\t"
+        "ror r26\n\t"
+        "mov r0, __zero_reg__\n\t"
+        "add r26, r20\n\t"
+        "adc r27, r21\n\t"
+        "adc r30, r22\n\t"
+        "adc r31, r23\n\t"
+        "adc r16, r24\n\t"
+        "adc r17, r25\n\t"
+        "adc r0, __zero_reg__\n\t"
+        "mov r19, r20\n\t"
+        "mov r20, r21\n\t"
+        "mov r21, r22\n\t"
+        "mov r22, r23\n\t"
+        "mov r23, r24\n\t"
+        "mov r24, r25\n\t"
+        "lsr r24\n\t"
+        "ror r23\n\t"
+        "ror r22\n\t"
+        "ror r21\n\t"
+        "ror r20\n\t"
+        "ror r19\n\t"
+        "ror r18\n\t"
+        "lsr r24\n\t"
+        "ror r23\n\t"
+        "ror r22\n\t"
+        "ror r21\n\t"
+        "ror r20\n\t"
+        "ror r19\n\t"
+        "ror r18\n\t"
+        "sub r18, r26\n\t"
+        "sbc r19, r27\n\t"
+        "sbc r20, r30\n\t"
+        "sbc r21, r31\n\t"
+        "sbc r22, r16\n\t"
+        "sbc r23, r17\n\t"
+        "sbc r24, r0\n\t"
+        "ldi r25, 0\n\t"
+        "pop r17\n\t"
+        "pop r16\n\t"
+        "ret\n\t" ::[cycles] "i"(cyclesTimes65536));
 }
-
+}  // namespace
+uint64_t AvrClock::nanoseconds() const { return nanosecondsNow(); }
 // A millisecond at a time in avr-libc's cycle-counted loop (_delay_ms, inlined: a few instructions)
 // rather than by reading the clock (148 bytes with the 64-bit reads): interrupts that come during
 // the wait add their time, so it lasts at least `ms`, which is what every caller asks (a sensor's
