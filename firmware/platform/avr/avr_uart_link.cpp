@@ -139,8 +139,8 @@ uint32_t AvrUartLink::begin(uint32_t baud, uint32_t fallbackBaud) {
     UCSR0A = _BV(U2X0);
     UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);                 // 8 data bits, no parity, 1 stop bit
     UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);     // receive interrupt; UDRIE0 when there is data
-    // One byte is 10 bit times (8N1); a poll of the ring in write() takes about 8 cycles.
-    const uint32_t polls = 2u * 10u * (F_CPU / actual) / 8u;
+    // One byte is 10 bit times (8N1); a poll of the ring in write() takes about 24 cycles (a pass of its outer loop).
+    const uint32_t polls = 2u * 10u * (F_CPU / actual) / 24u;
     g_pollsPerByte = uint16_t(polls > 0xFFFFu ? 0xFFFFu : polls);
     return actual;
 }
@@ -154,27 +154,26 @@ uint32_t AvrUartLink::begin(uint32_t baud, uint32_t fallbackBaud) {
 // re-reading both volatile indices for every byte.
 size_t AvrUartLink::write(const uint8_t* data, size_t length) {
     constexpr Index kMask = STRAPDOWN_UART_TX_SIZE - 1;
-    size_t n = 0;
-    while (n < length) {
+    const uint8_t* next = data;
+    const uint8_t* const end = data + length;
+    uint16_t polls = g_pollsPerByte;  // the wait left before a stalled ring refuses the rest
+    while (next != end) {
         Index head = g_txHead;
         Index room = Index((g_txTail - head - 1) & kMask);
-        if (room == 0) {
+        if (room == 0) {  // full: the interrupt drains it; one poll per pass of this loop
             UCSR0B |= _BV(UDRIE0);
-            uint16_t polls = g_pollsPerByte;
-            while (Index((g_txTail - head - 1) & kMask) == 0 && polls) --polls;
-            if (Index((g_txTail - head - 1) & kMask) == 0) break;  // stalled: refused
+            if (polls-- == 0) break;  // stalled: refused
             continue;
         }
-        const size_t run = length - n < room ? length - n : room;
-        for (size_t i = 0; i < run; ++i) {
-            g_tx[head] = data[n + i];
+        polls = g_pollsPerByte;  // the ring moved
+        do {
+            g_tx[head] = *next++;
             head = Index((head + 1) & kMask);
-        }
-        n += run;
+        } while (--room != 0 && next != end);
         g_txHead = head;
     }
-    if (n) UCSR0B |= _BV(UDRIE0);
-    return n;
+    if (next != data) UCSR0B |= _BV(UDRIE0);
+    return size_t(next - data);
 }
 
 size_t AvrUartLink::read(uint8_t* buffer, size_t capacity) {
