@@ -139,9 +139,9 @@ uint32_t AvrUartLink::begin(uint32_t baud, uint32_t fallbackBaud) {
     UCSR0A = _BV(U2X0);
     UCSR0C = _BV(UCSZ01) | _BV(UCSZ00);                 // 8 data bits, no parity, 1 stop bit
     UCSR0B = _BV(RXEN0) | _BV(TXEN0) | _BV(RXCIE0);     // receive interrupt; UDRIE0 when there is data
-    // One byte is 10 bit times (8N1); a poll of the ring in write() takes about 24 cycles (a pass of its outer loop).
-    const uint32_t polls = 2u * 10u * (F_CPU / actual) / 24u;
-    g_pollsPerByte = uint16_t(polls > 0xFFFFu ? 0xFFFFu : polls);
+    // Two bytes' time (8N1: 20 bit times of 8 ubrr cycles each, 160 ubrr) in polls of the ring in
+    // write(), about 24 cycles each (a pass of its outer loop): ~7 ubrr, without a division.
+    g_pollsPerByte = ubrr > 0xFFFFu / 7u ? 0xFFFFu : uint16_t(ubrr * 7u);
     return actual;
 }
 
