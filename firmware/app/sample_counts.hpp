@@ -11,7 +11,11 @@ namespace strapdown {
 // Out of line, one copy for every sensor and every user (the compensation, the gyroscope's boot
 // calibration): on the AVR each int16 → float conversion is a libgcc call with its registers loaded.
 [[gnu::noinline]] inline Vector3T<float> countsOf(const int16_t counts[3]) {
-    return Vector3T<float>(float(counts[0]), float(counts[1]), float(counts[2]));
+    // A loop, one conversion call: three written out were three calls with their argument moves.
+    Vector3T<float> v;
+    float* const out = v.data();
+    for (uint8_t i = 0; i < 3; ++i) out[i] = float(counts[i]);
+    return v;
 }
 
 }  // namespace strapdown
