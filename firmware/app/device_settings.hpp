@@ -38,14 +38,16 @@ struct DeviceSettings {
     SensorCalibration calibration{};
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
-    float sampleRateHz = kDefaultSampleRateHz;  // the platform's IMU rate, applied at boot
-    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp),
-    // copied by the constructor from a table in flash (settings_store.cpp): an array initialiser
-    // here made avr-gcc copy them from an image in .data, which on the AVR is RAM.
+    // sampleRateHz .. serialBaud: their defaults (kDefaultSampleRateHz, the stream table's intervals,
+    // 14550, kDefaultSerialBaud) copied by the constructor in one piece from an image kept with the
+    // constant data (settings_store.cpp, in flash on the AVR): initialisers here were a store each
+    // (and an array initialiser made avr-gcc copy from an image in .data, which on the AVR is RAM).
+    float sampleRateHz;  // the platform's IMU rate, applied at boot
+    // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp).
     float streamIntervalUs[kStreamCount];
     // Links, applied at boot by platforms that have them.
-    uint16_t udpPort = 14550;      // where a WiFi board sends (a ground station's port)
-    uint32_t serialBaud = kDefaultSerialBaud;  // USB serial
+    uint16_t udpPort;      // where a WiFi board sends (a ground station's port): 14550
+    uint32_t serialBaud;   // USB serial: kDefaultSerialBaud
     RadioSettings radio;  // radio_settings.hpp of this build: empty on boards without a radio
     // MAVLink 2 signing, set over USB serial only (SETUP_SIGNING): signingEnabled, signingKey[32],
     // signingTimestamp (signing_settings.hpp of this build: none on boards without signing). Flat

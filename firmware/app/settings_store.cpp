@@ -1,5 +1,6 @@
 #include "app/settings_store.hpp"
 
+#include <cstddef>
 #include <cstring>
 
 namespace strapdown {
@@ -14,17 +15,33 @@ struct RecordHeader {
     uint32_t crc;
 };
 
-// The streams' default intervals (stream_table.hpp) as one table kept with the constant data (in
-// flash on the AVR), copied in one call: 8 stores of float constants were ~100 bytes of AVR code.
+// The defaults of DeviceSettings' members sampleRateHz .. serialBaud (the streams' intervals from
+// the stream table, stream_table.hpp), laid out as they are there, kept with the constant data (in
+// flash on the AVR) and copied in one call: their stores were ~150 bytes of AVR code.
+struct SamplingAndLinkDefaults {
+    float sampleRateHz;
+    float streamIntervalUs[kStreamCount];
+    uint16_t udpPort;
+    uint32_t serialBaud;
+};
 #define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) interval,
-constexpr float kDefaultStreamIntervals[kStreamCount] SD_READ_ONLY = {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)};
+constexpr SamplingAndLinkDefaults kSamplingAndLinkDefaults SD_READ_ONLY = {
+    kDefaultSampleRateHz, {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)}, 14550, kDefaultSerialBaud};
 #undef STRAPDOWN_STREAM_DEFAULT
-static_assert(sizeof kDefaultStreamIntervals == sizeof DeviceSettings::streamIntervalUs, "one default per stream");
+// The same members at the same places (the padding too, on boards that align them): the stored
+// record's layout (tests/app/test_settings_store.cpp) is DeviceSettings', unchanged.
+constexpr size_t kFirstDefault = offsetof(DeviceSettings, sampleRateHz);
+static_assert(offsetof(DeviceSettings, streamIntervalUs) - kFirstDefault == offsetof(SamplingAndLinkDefaults, streamIntervalUs) &&
+                  offsetof(DeviceSettings, udpPort) - kFirstDefault == offsetof(SamplingAndLinkDefaults, udpPort) &&
+                  offsetof(DeviceSettings, serialBaud) - kFirstDefault == offsetof(SamplingAndLinkDefaults, serialBaud) &&
+                  sizeof DeviceSettings::streamIntervalUs == sizeof SamplingAndLinkDefaults::streamIntervalUs,
+              "the defaults' image is laid out as DeviceSettings' sampleRateHz .. serialBaud");
+constexpr size_t kDefaultsSize = offsetof(SamplingAndLinkDefaults, serialBaud) + sizeof(uint32_t);  // no tail padding copied
 
 }  // namespace
 
 DeviceSettings::DeviceSettings() {
-    readOnlyCopy(streamIntervalUs, kDefaultStreamIntervals, sizeof streamIntervalUs);
+    readOnlyCopy(&sampleRateHz, &kSamplingAndLinkDefaults, kDefaultsSize);
 }
 
 // Out of line: one copy for the load and the save, which the AVR's link-time optimisation inlined
