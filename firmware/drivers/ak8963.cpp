@@ -38,14 +38,12 @@ bool Ak8963::begin() {
     // The MPU-9250 passes its auxiliary I²C bus through when its own master is off.
     if (!write(mpuAddress_, kMpuUserCtrl, 0x00, 0) || !write(mpuAddress_, kMpuIntPinCfg, kBypassEnable, 0)) return false;
     if (bus_.read(kAddress, kWia, &whoAmI_, 1) != BusStatus::Ok || whoAmI_ != kExpectedWia) return false;
-    uint8_t asa[3];
-    const bool ok = write(kAddress, kCntl2, kSoftReset, 10) && write(kAddress, kCntl1, kFuseRom, 10) &&
-                    bus_.read(kAddress, kAsax, asa, 3) == BusStatus::Ok && write(kAddress, kCntl1, kPowerDown, 10) &&
-                    write(kAddress, kCntl1, kContinuous2Bits16, 0);
-    if (!ok) return false;
-    for (int i = 0; i < 3; ++i) asa_[i] = asa[i];
-    present_ = true;
-    return true;
+    // The fuse ROM's adjustments straight into asa_ (the part's own values even if a later step
+    // fails: they do not change; present_ says whether the magnetometer is in use).
+    present_ = write(kAddress, kCntl2, kSoftReset, 10) && write(kAddress, kCntl1, kFuseRom, 10) &&
+               bus_.read(kAddress, kAsax, asa_, 3) == BusStatus::Ok && write(kAddress, kCntl1, kPowerDown, 10) &&
+               write(kAddress, kCntl1, kContinuous2Bits16, 0);
+    return present_;
 }
 
 bool Ak8963::read(int16_t board[3]) {
