@@ -33,15 +33,20 @@ bool Ak8963::write(uint8_t device, uint8_t reg, uint8_t value, uint8_t delayAfte
     return true;
 }
 
+// A read of the magnetometer's registers: out of line, one virtual call for its four uses.
+[[gnu::noinline]] bool Ak8963::readRegisters(uint8_t reg, uint8_t* data, size_t length) {
+    return bus_.read(kAddress, reg, data, length) == BusStatus::Ok;
+}
+
 bool Ak8963::begin() {
     present_ = false;
     // The MPU-9250 passes its auxiliary I²C bus through when its own master is off.
     if (!write(mpuAddress_, kMpuUserCtrl, 0x00, 0) || !write(mpuAddress_, kMpuIntPinCfg, kBypassEnable, 0)) return false;
-    if (bus_.read(kAddress, kWia, &whoAmI_, 1) != BusStatus::Ok || whoAmI_ != kExpectedWia) return false;
+    if (!readRegisters(kWia, &whoAmI_, 1) || whoAmI_ != kExpectedWia) return false;
     // The fuse ROM's adjustments straight into asa_ (the part's own values even if a later step
     // fails: they do not change; present_ says whether the magnetometer is in use).
     present_ = write(kAddress, kCntl2, kSoftReset, 10) && write(kAddress, kCntl1, kFuseRom, 10) &&
-               bus_.read(kAddress, kAsax, asa_, 3) == BusStatus::Ok && write(kAddress, kCntl1, kPowerDown, 10) &&
+               readRegisters(kAsax, asa_, 3) && write(kAddress, kCntl1, kPowerDown, 10) &&
                write(kAddress, kCntl1, kContinuous2Bits16, 0);
     return present_;
 }
@@ -49,9 +54,9 @@ bool Ak8963::begin() {
 bool Ak8963::read(int16_t board[3]) {
     if (!present_) return false;
     uint8_t status = 0;
-    if (bus_.read(kAddress, kSt1, &status, 1) != BusStatus::Ok || !(status & kDataReady)) return false;
+    if (!readRegisters(kSt1, &status, 1) || !(status & kDataReady)) return false;
     uint8_t data[7];  // HXL..HZH and ST2, which must be read to end the measurement
-    if (bus_.read(kAddress, kHxl, data, sizeof data) != BusStatus::Ok) return false;
+    if (!readRegisters(kHxl, data, sizeof data)) return false;
     if (data[6] & kOverflow) {  // magnetic sensor overflow: the value is meaningless
         ++overflows_;
         return false;

@@ -5,6 +5,7 @@
 // frame of the MPU's accelerometer and gyroscope (x_board = y_mag, y_board = x_mag, z_board = −z_mag).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "ports/register_bus.hpp"
@@ -33,6 +34,7 @@ public:
 
 private:
     bool write(uint8_t device, uint8_t reg, uint8_t value, uint8_t delayAfterMs);
+    bool readRegisters(uint8_t reg, uint8_t* data, size_t length);
 
     RegisterBus& bus_;
     uint8_t mpuAddress_;
