@@ -77,9 +77,10 @@ RAM_SIZE   := 2048
 # corrected (a half-written SP is no reading: tests/avr/sim). With the flash cuts of 2026-12-23
 # (estimator frames split out of line, handleMessage kept out of line, the APP_OPT flags, the
 # CHIP_DEFS given too) it measured 562 B on ca7f851 and 552 B twice on 3747dbf: the reserve is the
-# highest. The 328P's return addresses are 2 bytes, not 3, so its own is a little less: once its
-# ELF runs, `STACK_RESERVE=0 make test-avr` (the tests print the peak it measured, failing above
-# the reserve) and write that figure here.
+# highest. The 328P's return addresses are 2 bytes, not 3, so its own is less: its ELF runs in the
+# tests while only its flash is over (the simulated flash enlarged, tests/support/avr_sim.py), and
+# on 932663d it measured 436 B (a parameter list, a set, a refused set, a save; the Mega running its
+# configuration 443-445 B). The reserve stays the highest reading until the ELF fits the chip.
 STACK_RESERVE ?= 562
 else
 ESTIMATORS ?= all
