@@ -26,6 +26,7 @@ enum class EstimatorKind : uint8_t { Mekf = 0, AquaKalmanFilter = 1 };  // = STR
 constexpr uint8_t kDefaultEstimator = 0;        // the MEKF
 constexpr float kDefaultSampleRateHz = 200.0f;  // the platform's IMU rate, applied at boot
 constexpr uint32_t kDefaultSerialBaud = 921600;
+constexpr uint16_t kDefaultUdpPort = 14550;  // where a WiFi board sends: the port ground stations listen on
 
 struct DeviceSettings {
     // Out of line (settings_store.cpp): the defaults below are some 450 bytes of stores, which
@@ -39,14 +40,14 @@ struct DeviceSettings {
     InUseSettings inUse;  // in_use_calibration.hpp of this build: gyroscope b(T), MAG_LEARN (empty on the AVR)
     // Sampling and streams: µs between frames, 0 = every estimator step, −1 = off.
     // sampleRateHz .. serialBaud: their defaults (kDefaultSampleRateHz, the stream table's intervals,
-    // 14550, kDefaultSerialBaud) copied by the constructor in one piece from an image kept with the
+    // kDefaultUdpPort, kDefaultSerialBaud) copied by the constructor in one piece from an image kept with the
     // constant data (settings_store.cpp, in flash on the AVR): initialisers here were a store each
     // (and an array initialiser made avr-gcc copy from an image in .data, which on the AVR is RAM).
     float sampleRateHz;  // the platform's IMU rate, applied at boot
     // The streams' intervals (SR_*), their defaults from the stream table (stream_table.hpp).
     float streamIntervalUs[kStreamCount];
     // Links, applied at boot by platforms that have them.
-    uint16_t udpPort;      // where a WiFi board sends (a ground station's port): 14550
+    uint16_t udpPort;      // where a WiFi board sends (a ground station's port): kDefaultUdpPort
     uint32_t serialBaud;   // USB serial: kDefaultSerialBaud
     RadioSettings radio;  // radio_settings.hpp of this build: empty on boards without a radio
     // MAVLink 2 signing, set over USB serial only (SETUP_SIGNING): signingEnabled, signingKey[32],

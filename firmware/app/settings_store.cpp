@@ -26,7 +26,7 @@ struct SamplingAndLinkDefaults {
 };
 #define STRAPDOWN_STREAM_DEFAULT(id, message, parameter, interval) interval,
 constexpr SamplingAndLinkDefaults kSamplingAndLinkDefaults SD_READ_ONLY = {
-    kDefaultSampleRateHz, {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)}, 14550, kDefaultSerialBaud};
+    kDefaultSampleRateHz, {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_DEFAULT)}, kDefaultUdpPort, kDefaultSerialBaud};
 #undef STRAPDOWN_STREAM_DEFAULT
 // The same members at the same places (the padding too, on boards that align them): the stored
 // record's layout (tests/app/test_settings_store.cpp) is DeviceSettings', unchanged.
