@@ -17,6 +17,7 @@ struct ReadOnlyText;
 
 inline void readOnlyCopy(void* to, const void* from, size_t size) { memcpy_P(to, from, size); }
 inline uint8_t readOnlyByte(const uint8_t* from) { return pgm_read_byte(from); }
+inline uint16_t readOnlyWord(const uint16_t* from) { return pgm_read_word(from); }
 inline size_t readOnlyLength(const ReadOnlyText* text) { return strlen_P(reinterpret_cast<const char*>(text)); }
 inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
     strncpy_P(to, reinterpret_cast<const char*>(text), size);

@@ -28,6 +28,8 @@ inline const ReadOnlyText* readOnlyText(const char* text) { return reinterpret_c
 inline void readOnlyCopy(void* to, const void* from, size_t size) { std::memcpy(to, from, size); }
 // One byte of a read-only table.
 inline uint8_t readOnlyByte(const uint8_t* from) { return *from; }
+// One 16-bit word of a read-only table.
+inline uint16_t readOnlyWord(const uint16_t* from) { return *from; }
 inline size_t readOnlyLength(const ReadOnlyText* text) { return std::strlen(reinterpret_cast<const char*>(text)); }
 // strncpy of the read-only text into `to`: up to `size` characters, the rest zeros.
 inline void readOnlyTextCopy(char* to, const ReadOnlyText* text, size_t size) {
