@@ -3,6 +3,7 @@
 // with the other receiver (signing/mavlink) and the two share a name.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -176,8 +177,6 @@ std::vector<Received> mavlinkParse(const std::vector<uint8_t>& bytes) {
     std::vector<Received> out;
     for (uint8_t b : bytes) {
         if (mavlink_frame_char_buffer(&buffer, &status, b, &message, &messageStatus) != MAVLINK_FRAMING_OK) continue;
-        const mavlink_msg_entry_t* entry = mavlink_get_msg_entry(message.msgid);
-        if (entry == nullptr || message.len > entry->max_msg_len) continue;
         const uint8_t* payload = reinterpret_cast<const uint8_t*>(message.payload64);
         const size_t kept = message.len < FrameReceiver::kPayloadCapacity ? message.len : FrameReceiver::kPayloadCapacity;
         out.push_back({message.msgid, message.sysid, message.compid, std::vector<uint8_t>(payload, payload + kept)});
@@ -196,7 +195,7 @@ bool same(const std::vector<Received>& a, const std::vector<Received>& b) {
 
 }  // namespace
 
-TEST_CASE("a frame of length 0 is taken, with no payload; one longer than its message is dropped") {
+TEST_CASE("a frame of length 0 is taken, with no payload; one longer than its message too, as MAVLink's parser takes it") {
     FrameReceiver receiver(0);
     const auto empty = feed(receiver, rawFrameOf(true, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, {}));
     REQUIRE(empty.size() == 1);
@@ -205,9 +204,16 @@ TEST_CASE("a frame of length 0 is taken, with no payload; one longer than its me
     const auto emptyVersion1 = feed(receiver, rawFrameOf(false, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, {}));
     REQUIRE(emptyVersion1.size() == 1);
     CHECK(emptyVersion1[0].payload.empty());
-    const std::vector<uint8_t> tooLong(MAVLINK_MSG_ID_HEARTBEAT_LEN + 1, 0x11);
-    CHECK(feed(receiver, rawFrameOf(true, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, tooLong)).empty());
-    CHECK(feed(receiver, rawFrameOf(false, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, tooLong)).empty());
+    // A newer definition's extension fields: the payload's first kPayloadCapacity bytes delivered.
+    std::vector<uint8_t> longer(std::min<size_t>(255, FrameReceiver::kPayloadCapacity + 3));
+    for (size_t i = 0; i < longer.size(); ++i) longer[i] = uint8_t(i + 1);
+    const std::vector<uint8_t> frame = rawFrameOf(true, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, longer);
+    const auto got = feed(receiver, frame);
+    REQUIRE(got.size() == 1);
+    const size_t kept = std::min<size_t>(longer.size(), FrameReceiver::kPayloadCapacity);
+    CHECK(got[0].payload == std::vector<uint8_t>(longer.begin(), longer.begin() + kept));
+    CHECK(same(got, mavlinkParse(frame)));
+    CHECK(feed(receiver, rawFrameOf(false, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, longer)).size() == 1);
     const std::vector<uint8_t> full(MAVLINK_MSG_ID_HEARTBEAT_LEN, 0x11);
     CHECK(feed(receiver, rawFrameOf(true, MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, full)).size() == 1);
 }
@@ -305,7 +311,9 @@ TEST_CASE("over random streams of frames, damaged, cut, flagged, signed and garb
             }
             const mavlink_msg_entry_t& entry = kEntries[next(sizeof kEntries / sizeof kEntries[0])];
             const bool version2 = next(4) != 0 || entry.msgid > 255;
-            std::vector<uint8_t> payload(version2 ? 1 + next(entry.max_msg_len) : entry.max_msg_len);
+            size_t length = version2 ? 1 + next(entry.max_msg_len) : entry.max_msg_len;
+            if (next(20) == 0) length = std::min<size_t>(255, entry.max_msg_len + 1 + next(40));  // a newer definition's
+            std::vector<uint8_t> payload(length);
             for (uint8_t& b : payload) b = next(4) == 0 ? 0 : uint8_t(next(256));
             uint8_t flags = 0;
             if (version2 && next(5) == 0) flags = MAVLINK_IFLAG_SIGNED;

@@ -28,16 +28,15 @@ namespace strapdown {
 
 namespace frame_receiver_detail {
 
-// mavgen's table, as the receiver reads it: 4 bytes an entry instead of mavlink_msg_entry_t's 10
-// (the target offsets and minimum length are not needed; the ids fit 16 bits): made at compile time,
-// so that only this form is in the program.
+// mavgen's table, as the receiver reads it: 3 bytes an entry instead of mavlink_msg_entry_t's 10
+// (the lengths and target offsets are not needed; the ids fit 16 bits): made at compile time, so
+// that only this form is in the program.
 constexpr mavlink_msg_entry_t kMavgenEntries[] = MAVLINK_MESSAGE_CRCS;
 constexpr size_t kEntryCount = sizeof kMavgenEntries / sizeof kMavgenEntries[0];
 
 struct Entry {
     uint16_t id;
     uint8_t crcExtra;
-    uint8_t maxLength;
 };
 struct Table {
     Entry entries[kEntryCount];
@@ -46,8 +45,7 @@ struct Table {
 constexpr Table receiveTable() {
     Table table{};
     for (size_t i = 0; i < kEntryCount; ++i)
-        table.entries[i] = Entry{uint16_t(kMavgenEntries[i].msgid), kMavgenEntries[i].crc_extra,
-                                 kMavgenEntries[i].max_msg_len};
+        table.entries[i] = Entry{uint16_t(kMavgenEntries[i].msgid), kMavgenEntries[i].crc_extra};
     return table;
 }
 
@@ -135,7 +133,7 @@ public:
                 }
                 state_ = State::Crc1;
                 const int16_t extra = crcExtra();
-                if (extra < 0) {  // a message this build does not take, or longer than it is
+                if (extra < 0) {  // a message this build does not take
                     index_ = uint8_t(~crc_);
                     return false;
                 }
@@ -155,8 +153,10 @@ private:
     static constexpr uint8_t kHeaderBytes = 8;
     static_assert(MAVLINK_STX_MAVLINK1 == MAVLINK_STX + 1, "the header's start is computed from the start byte");
 
-    // The message's CRC extra, or -1 if this build does not take the message or the frame's
-    // payload is longer than the message's.
+    // The message's CRC extra, or -1 if this build does not take the message. A payload longer
+    // than the message's is taken, as MAVLink's parser (the other boards') takes it: a newer
+    // definition's extension fields, which the application does not read (decodePayload copies
+    // at most the struct it knows).
     int16_t crcExtra() const {
         using namespace frame_receiver_detail;
         static const Table kTable SD_READ_ONLY = receiveTable();
@@ -165,7 +165,7 @@ private:
         const Entry* entry = kTable.entries;
         for (uint8_t left = kEntryCount; left != 0; --left, ++entry)
             if (readOnlyWord(&entry->id) == id)
-                return length_ <= readOnlyByte(&entry->maxLength) ? readOnlyByte(&entry->crcExtra) : -1;
+                return readOnlyByte(&entry->crcExtra);
         return -1;
     }
 
