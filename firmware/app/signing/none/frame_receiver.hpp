@@ -28,9 +28,9 @@ namespace strapdown {
 
 namespace frame_receiver_detail {
 
-// mavgen's table, as the receiver reads it: 3 bytes an entry instead of mavlink_msg_entry_t's 10
-// (the lengths and target offsets are not needed; the ids fit 16 bits): made at compile time, so
-// that only this form is in the program.
+// mavgen's table, as the receiver reads it: 3 bytes an entry on the AVR instead of
+// mavlink_msg_entry_t's 10 (the lengths and target offsets are not needed; the ids fit 16 bits):
+// made at compile time, so that only this form is in the program.
 constexpr mavlink_msg_entry_t kMavgenEntries[] = MAVLINK_MESSAGE_CRCS;
 constexpr size_t kEntryCount = sizeof kMavgenEntries / sizeof kMavgenEntries[0];
 
@@ -70,7 +70,7 @@ public:
 
     explicit FrameReceiver(uint8_t) {}
 
-    // Out of line: on the ATmega328P the program is 44 bytes smaller than with it inlined into its
+    // Out of line: on the ATmega328P the program is 28 bytes smaller than with it inlined into its
     // one caller (handleIncoming, itself in main), measured.
     [[gnu::noinline]] bool parse(uint8_t byte, ReceivedFrame& frame) {
         // The frame's end: the CRC's second byte, then a signature's 13 if the frame has one. The
