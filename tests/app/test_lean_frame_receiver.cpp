@@ -14,7 +14,11 @@ using namespace strapdown;
 
 namespace {
 
+// Sequence number 0 on every frame: packFrame takes the channel's next one, a global counter, and a
+// test case's bytes (where a cut frame's CRC fails, where the parser finds its next start byte) must
+// not depend on which test cases ran before it (ctest runs each alone).
 std::vector<uint8_t> frameOf(uint32_t id, uint8_t crcExtra, const void* payload, size_t length) {
+    mavlink_get_channel_status(0)->current_tx_seq = 0;
     std::vector<uint8_t> frame(frameLength(length));
     frame.resize(packFrame(frame.data(), frame.size(), 7, 9, 0, id, crcExtra, payload, length));
     return frame;
@@ -237,7 +241,7 @@ TEST_CASE("a payload without its trailing zeros (MAVLink 2) is delivered as sent
 
 TEST_CASE("frames back to back, after garbage, after a truncated frame: as MAVLink's parser takes them") {
     mavlink_heartbeat_t beat{};
-    beat.type = 2;
+    beat.type = 1;
     beat.mavlink_version = 3;
     const std::vector<uint8_t> heartbeat = frameOf(MAVLINK_MSG_ID_HEARTBEAT, MAVLINK_MSG_ID_HEARTBEAT_CRC, &beat, sizeof beat);
     mavlink_timesync_t sync{};
@@ -267,7 +271,9 @@ TEST_CASE("frames back to back, after garbage, after a truncated frame: as MAVLi
     }
     {
         // A frame cut short: its payload runs on into the next frame, whose bytes its CRC then
-        // fails on; a frame after that is taken.
+        // fails on; a frame after that is taken. (Where the parser looks for a start byte after
+        // the failed CRC, a byte of the swallowed frame equal to one would start a false frame and
+        // swallow more, in both parsers: this heartbeat's CRC, 0xF214 with sequence 0, is not.)
         FrameReceiver receiver(0);
         const std::vector<uint8_t> cut(timesync.begin(), timesync.begin() + 14);
         const auto bytes = joined({cut, heartbeat, timesync, heartbeat});
