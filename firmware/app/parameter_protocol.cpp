@@ -13,7 +13,7 @@ namespace {
 // Whether the build has radio settings (firmware/app/radio/<choice>), LNK_RADIO among them, known to
 // the compiler: a build without (the AVR) leaves the check of LNK_RADIO's value out.
 #define STRAPDOWN_RADIO_PARAMETER_ONE(...) 1
-constexpr int kRadioParameterOnes[] = {STRAPDOWN_RADIO_PARAMETERS(STRAPDOWN_RADIO_PARAMETER_ONE) 0};
+constexpr int kRadioParameterOnes[] = {STRAPDOWN_RADIO_PARAMETERS(STRAPDOWN_RADIO_PARAMETER_ONE, STRAPDOWN_RADIO_PARAMETER_ONE) 0};
 #undef STRAPDOWN_RADIO_PARAMETER_ONE
 constexpr bool kHasRadioParameters = sizeof kRadioParameterOnes > sizeof(int);
 }  // namespace

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstring>
 
+#include "app/stream_schedule.hpp"
 #include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
 
 namespace strapdown {
@@ -12,6 +13,7 @@ namespace {
 #define SD_FLOAT(name, member, lo, hi) {name, ParameterType::Real32, uint16_t(offsetof(DeviceSettings, member)), lo, hi}
 #define SD_BOOL(name, member) {name, ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, member)), 0.0f, 1.0f}
 #define SD_UINT8(name, member, lo, hi) {name, ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, member)), lo, hi}
+#define SD_UINT16(name, member, lo, hi) {name, ParameterType::Uint16, uint16_t(offsetof(DeviceSettings, member)), lo, hi}
 #define SD_MATRIX(prefix, member, lo, hi)                                                                   \
     SD_FLOAT(prefix "00", member[0], lo, hi), SD_FLOAT(prefix "01", member[1], lo, hi),                    \
         SD_FLOAT(prefix "02", member[2], lo, hi), SD_FLOAT(prefix "10", member[3], lo, hi),                \
@@ -23,8 +25,9 @@ namespace {
 #define SD_VECTOR(prefix, member, lo, hi) \
     SD_FLOAT(prefix "X", member[0], lo, hi), SD_FLOAT(prefix "Y", member[1], lo, hi), SD_FLOAT(prefix "Z", member[2], lo, hi)
 
-// The parameters as written, for the compiler only: the program keeps the compact table below.
-constexpr ParameterInfo kDefinitions[] = {
+// The parameters as written, for the compiler only: the program keeps the compact table below,
+// of those this build carries (parameterDefinition(i)).
+constexpr ParameterInfo kWritten[] = {
     {"SD_ESTIMATOR", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, estimator)), 0.0f, 1.0f},
     {"SD_GYRO_BOOT", ParameterType::Uint8, uint16_t(offsetof(DeviceSettings, gyroBiasAtBoot)), 0.0f, 1.0f},
     // The estimators' (estimator_parameters.hpp), those of this build (estimator_settings.hpp).
@@ -42,20 +45,49 @@ constexpr ParameterInfo kDefinitions[] = {
     // Sampling and streams (µs between frames; 0 every estimator step; −1 off).
     SD_FLOAT("SD_RATE_HZ", sampleRateHz, 1.0f, 5000.0f),
     STRAPDOWN_STREAMS(SD_STREAM)
-    // Links.
-    {"LNK_UDP_PORT", ParameterType::Uint16, uint16_t(offsetof(DeviceSettings, udpPort)), 1.0f, 65535.0f},
+    // Links: USB serial, then the radio's (radio_settings.hpp of this build: none on a board without one).
     {"LNK_BAUD", ParameterType::Uint32, uint16_t(offsetof(DeviceSettings, serialBaud)), 9600.0f, 4000000.0f},
-    STRAPDOWN_RADIO_PARAMETERS(SD_UINT8)
+    STRAPDOWN_RADIO_PARAMETERS(SD_UINT8, SD_UINT16)
 };
 
 #undef SD_FLOAT
 #undef SD_BOOL
 #undef SD_UINT8
+#undef SD_UINT16
 #undef SD_MATRIX
 #undef SD_VECTOR
 #undef SD_STREAM
 
-constexpr size_t kCount = sizeof kDefinitions / sizeof kDefinitions[0];
+// A parameter is carried unless it holds the interval of a stream this build does not publish
+// (StreamSchedule::published: SR_SCALED_IMU on the ATmega328P), which would set nothing. Its
+// member stays in DeviceSettings, where stored records have it.
+constexpr bool carried(const ParameterInfo& p) {
+    constexpr size_t first = offsetof(DeviceSettings, streamIntervalUs);
+    if (p.offset < first || p.offset >= first + sizeof(DeviceSettings::streamIntervalUs)) return true;
+    return StreamSchedule::published(kStreams[(p.offset - first) / sizeof(float)].messageId);
+}
+constexpr size_t countCarried() {
+    size_t n = 0;
+    for (const ParameterInfo& p : kWritten) n += carried(p) ? 1 : 0;
+    return n;
+}
+constexpr size_t kCount = countCarried();
+// Which of kWritten they are (indices, not copies: avr-gcc 5 cannot read a name copied in a
+// constant expression).
+struct CarriedIndices {
+    uint8_t at[kCount];
+};
+static_assert(sizeof kWritten / sizeof kWritten[0] <= 256, "an index into kWritten is one byte");
+constexpr CarriedIndices carriedIndices() {
+    CarriedIndices carriedOnes{};
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof kWritten / sizeof kWritten[0]; ++i)
+        if (carried(kWritten[i])) carriedOnes.at[n++] = uint8_t(i);
+    return carriedOnes;
+}
+constexpr CarriedIndices kCarried = carriedIndices();
+// The parameters of this build, in the order written: what the table below holds.
+constexpr const ParameterInfo& parameterDefinition(size_t i) { return kWritten[kCarried.at[i]]; }
 
 constexpr size_t heldSize(ParameterType type) {
     return type == ParameterType::Real32 || type == ParameterType::Uint32 ? 4 : type == ParameterType::Uint16 ? 2 : 1;
@@ -76,13 +108,13 @@ constexpr bool validDefinition(const ParameterInfo& p) {
     return 0.0f <= p.minimum && p.minimum <= p.maximum && p.maximum < kTwoToThe31 && fitsHeldType;
 }
 constexpr bool validDefinitions() {
-    for (const ParameterInfo& p : kDefinitions)
-        if (!validDefinition(p)) return false;
+    for (size_t i = 0; i < kCount; ++i)
+        if (!validDefinition(parameterDefinition(i))) return false;
     return true;
 }
 static_assert(validDefinitions(), "an integer parameter's range lies in 0 .. 2^31 - 1 and its held type's; names are ASCII");
 
-// The table the program keeps (read_only_data.hpp: in flash on the AVR), built from kDefinitions by
+// The table the program keeps (read_only_data.hpp: in flash on the AVR), built from the definitions by
 // the compiler: the parameters one after the other, each
 //   a header byte: ParameterType in bits 0-1, bit 2 "a range index follows" (else the previous
 //     parameter's range), bit 3 "an offset follows" (else it is held right after the previous
@@ -118,19 +150,19 @@ constexpr bool sameRange(const ParameterInfo& a, const ParameterInfo& b) {
 }
 constexpr size_t sharedPrefix(size_t i) {
     if (checkpoint(i)) return 0;
-    const char* a = kDefinitions[i - 1].name;
-    const char* b = kDefinitions[i].name;
+    const char* a = parameterDefinition(i - 1).name;
+    const char* b = parameterDefinition(i).name;
     size_t n = 0;
     // At least the last character stays: it carries the end mark (a name may be the start of the one before).
     while (n < kMaximumPrefix && n + 1 < nameLength(b) && a[n] == b[n]) ++n;
     return n;
 }
-constexpr bool rangeFollows(size_t i) { return checkpoint(i) || !sameRange(kDefinitions[i - 1], kDefinitions[i]); }
+constexpr bool rangeFollows(size_t i) { return checkpoint(i) || !sameRange(parameterDefinition(i - 1), parameterDefinition(i)); }
 constexpr bool offsetFollows(size_t i) {
-    return checkpoint(i) || kDefinitions[i].offset != kDefinitions[i - 1].offset + heldSize(kDefinitions[i - 1].type);
+    return checkpoint(i) || parameterDefinition(i).offset != parameterDefinition(i - 1).offset + heldSize(parameterDefinition(i - 1).type);
 }
 constexpr size_t entrySize(size_t i) {
-    return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(kDefinitions[i].name) - sharedPrefix(i);
+    return 1 + (rangeFollows(i) ? 1 : 0) + (offsetFollows(i) ? 2 : 0) + nameLength(parameterDefinition(i).name) - sharedPrefix(i);
 }
 constexpr size_t tableSize() {
     size_t n = 0;
@@ -141,7 +173,7 @@ constexpr size_t countRanges() {
     size_t n = 0;
     for (size_t i = 0; i < kCount; ++i) {
         bool seen = false;
-        for (size_t j = 0; j < i; ++j) seen = seen || sameRange(kDefinitions[j], kDefinitions[i]);
+        for (size_t j = 0; j < i; ++j) seen = seen || sameRange(parameterDefinition(j), parameterDefinition(i));
         n += seen ? 0 : 1;
     }
     return n;
@@ -163,7 +195,7 @@ constexpr ParameterTable buildTable() {
     ParameterTable table{};
     size_t ranges = 0, at = 0;
     for (size_t i = 0; i < kCount; ++i) {
-        const ParameterInfo& definition = kDefinitions[i];
+        const ParameterInfo& definition = parameterDefinition(i);
         size_t range = 0;
         while (range < ranges && !(table.ranges[range].minimum == definition.minimum &&
                                    table.ranges[range].maximum == definition.maximum))
@@ -241,7 +273,7 @@ constexpr bool decodesToDefinitions() {
     TableWalkT<BuiltTable> walk{BuiltTable{&built}};
     for (size_t i = 0; i < kCount; ++i) {
         walk.next();
-        const ParameterInfo& definition = kDefinitions[i];
+        const ParameterInfo& definition = parameterDefinition(i);
         if (walk.info.type != definition.type || walk.info.offset != definition.offset) return false;
         if (checkpoint(i)) {  // decoded from its checkpoint alone, it is the same parameter
             TableWalkT<BuiltTable> alone{BuiltTable{&built}, built.checkpoints[i / kCheckpointEvery]};
@@ -261,7 +293,7 @@ constexpr bool decodesToDefinitions() {
     }
     return true;
 }
-static_assert(decodesToDefinitions(), "the parameter table decodes to kDefinitions");
+static_assert(decodesToDefinitions(), "the parameter table decodes to the definitions");
 
 }  // namespace
 

@@ -2,8 +2,6 @@
 
 #include <cstdint>
 
-#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
-
 namespace strapdown {
 
 // The next times due are not set: each is written when its stream's `scheduled_` bit is set (in
@@ -40,8 +38,8 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
 // A switch of the table's lines, not a search of kStreams: the table (with its parameter names)
 // then needs no copy in the program's data, which on the AVR is RAM.
 int StreamSchedule::find(uint32_t messageId) {
-    // A stream the build does not publish (device_extras.hpp) is no stream: asked for, it is refused.
-    if (!DeviceExtras::kScaledImu && messageId == MAVLINK_MSG_ID_SCALED_IMU) return -1;
+    // A stream the build does not publish is no stream: asked for, it is refused.
+    if (!published(messageId)) return -1;
 #define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
     case message: return int(id);
     // Every stream's message id is below 2^16 (static_assert below): 16-bit comparisons.

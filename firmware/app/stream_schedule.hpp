@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "app/device_settings.hpp"
+#include "device_extras.hpp"  // this build's: firmware/app/extras/<full|minimal>/, on the include path
 
 namespace strapdown {
 
@@ -29,6 +30,12 @@ public:
     void setInterval(StreamId stream, int32_t intervalUs);
     // The stream that sends `messageId`, or −1.
     static int find(uint32_t messageId);
+    // Whether this build publishes the stream of `messageId` (device_extras.hpp: SCALED_IMU is left
+    // out of the ATmega328P's): one it does not is no stream (find() refuses it) and has no SR_*
+    // parameter (parameter_table.cpp).
+    static constexpr bool published(uint32_t messageId) {
+        return DeviceExtras::kScaledImu || messageId != MAVLINK_MSG_ID_SCALED_IMU;
+    }
     int64_t interval(StreamId stream) const { return int64_t(streams_[stream].intervalUs); }
     // MAV_CMD_REQUEST_MESSAGE: `stream` is due once at the next pass, whatever its interval.
     void request(StreamId stream) { requested_ |= bit(stream); }

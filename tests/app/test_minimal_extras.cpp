@@ -7,9 +7,13 @@
 #include "protocol/mavlink.hpp"
 
 #include <cstring>
+#include <set>
+#include <string>
 #include <vector>
 
 #include "app/device_application.hpp"
+#include "app/parameter_table.hpp"
+#include "app/stream_table.hpp"
 #include "device_extras.hpp"
 #include "fake_platform.hpp"
 #include "host_side.hpp"
@@ -131,4 +135,38 @@ TEST_CASE("minimal extras: the version is answered as everywhere (strapdown flas
         text = text || std::strncmp(t.text, "strapdown ", 10) == 0;
     }
     CHECK(text);
+}
+
+TEST_CASE("minimal extras: no SR_SCALED_IMU parameter, listed or found; every other stream's sets its stream") {
+    CHECK(findParameter("SR_SCALED_IMU") < 0);
+    for (const StreamInfo& stream : kStreams) {
+        if (stream.id == kStreamScaledImu) continue;
+        const int index = findParameter(stream.parameter);
+        REQUIRE(index >= 0);
+        CHECK(streamOfParameter(size_t(index)) == int(stream.id));
+    }
+    // The whole list as the host reads it (PARAM_REQUEST_LIST): every parameter of the table, that one not.
+    Rig rig;
+    rig.run(100000);
+    rig.received();
+    mavlink_message_t request;
+    mavlink_msg_param_request_list_pack_chan(255, 190, kHostChannel, &request, 1, 1);
+    rig.send(request);
+    std::set<std::string> names;
+    uint16_t announced = 0;
+    for (int pass = 0; pass < 50 && names.size() < parameterCount(); ++pass) {
+        rig.run(20000);
+        for (const auto& m : rig.received()) {
+            if (m.msgid != MAVLINK_MSG_ID_PARAM_VALUE) continue;
+            mavlink_param_value_t value;
+            mavlink_msg_param_value_decode(&m, &value);
+            names.insert(std::string(value.param_id, strnlen(value.param_id, 16)));
+            announced = value.param_count;
+        }
+    }
+    CHECK(announced == parameterCount());
+    CHECK(names.size() == parameterCount());
+    CHECK(names.count("SR_SCALED_IMU") == 0);
+    CHECK(names.count("SR_RAW_IMU") == 1);
+    CHECK(names.count("SR_EST_STATUS") == 1);
 }

@@ -237,8 +237,12 @@ def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp
         assert values[name] == default and values["SD_ESTIMATOR"] == str(board.estimator)
         assert values["SD_RATE_HZ"] == str(board.rate_hz)
         assert {"CAL_GYR_BX", "CAL_ACC_BX", "SD_GYRO_BOOT", "SR_RAW_IMU"} <= set(values), sorted(values)
+        # Only what the build carries: no UDP port on an AVR (firmware/app/radio/wired), no SCALED_IMU
+        # stream's interval where the build has no such stream (firmware/app/extras/minimal, the 328P's).
+        assert "LNK_UDP_PORT" not in values
+        assert ("SR_SCALED_IMU" in values) == (makefile_value("EXTRAS", board.mcu) == "full")
         if board.mcu == "atmega2560":
-            assert len(values) == 79  # every parameter arrives, 8 per loop pass through a 64-byte ring
+            assert len(values) == 78  # every parameter arrives, 8 per loop pass through a 64-byte ring
         s = strapdown("params", "set", name, "0.75", "--serial", str(link), "--timeout", "10")
         assert s.returncode == 0, s.stderr
         assert s.stdout.startswith(f"{name} 0.75")

@@ -22,9 +22,11 @@ struct RadioSettings {
 }  // namespace strapdown
 
 // Their entries in the parameter table (parameter_table.cpp) and the text parameters
-// (string_parameters.cpp), expanded there with the table's own macros.
-#define STRAPDOWN_RADIO_PARAMETERS(UINT8)                            \
-    UINT8("LNK_RADIO", radio.radioLink, 0.0f, 4.0f),                  \
+// (string_parameters.cpp), expanded there with the table's own macros. The UDP port is held in
+// DeviceSettings itself (udpPort, before serialBaud), where stored records have it.
+#define STRAPDOWN_RADIO_PARAMETERS(UINT8, UINT16)                    \
+    UINT16("LNK_UDP_PORT", udpPort, 1.0f, 65535.0f),                  \
+        UINT8("LNK_RADIO", radio.radioLink, 0.0f, 4.0f),              \
         UINT8("LNK_UDP_IP0", radio.udpHost[0], 0.0f, 255.0f),         \
         UINT8("LNK_UDP_IP1", radio.udpHost[1], 0.0f, 255.0f),         \
         UINT8("LNK_UDP_IP2", radio.udpHost[2], 0.0f, 255.0f),         \
