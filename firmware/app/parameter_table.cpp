@@ -123,9 +123,9 @@ static_assert(validDefinitions(), "an integer parameter's range lies in 0 .. 2^3
 //   the range index (one byte) and the offset (two, little-endian) when the header says so;
 //   the rest of the name, at least one character (a name is ASCII: its last character is marked
 //   by bit 7, kLastCharacter, not followed by a NUL);
-// then the distinct ranges (most parameters share one) and the checkpoints (below). The Uno's 72
-// parameters take 429 bytes, its 22 ranges 176 and 5 checkpoints 10: 615 bytes of flash instead of
-// 1,544 (19 bytes a parameter, its name in a fixed 16). A parameter is decoded by walking from the
+// then the distinct ranges (most parameters share one) and the checkpoints (below). The Uno's 70
+// parameters take 412 bytes, its 21 ranges 168 and 5 checkpoints 10: 590 bytes of flash instead of
+// 1,330 (19 bytes a parameter, its name in a fixed 16). A parameter is decoded by walking from the
 // checkpoint before it; a name is found by walking the whole table (a PARAM_SET or a
 // PARAM_REQUEST_READ by name, as the fixed table was searched).
 constexpr uint8_t kTypeBits = 0x03, kRangeFollows = 0x04, kOffsetFollows = 0x08;
