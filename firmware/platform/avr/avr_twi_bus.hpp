@@ -13,7 +13,10 @@ namespace strapdown {
 
 class AvrTwiBus final : public RegisterBus {
 public:
-    explicit AvrTwiBus(const AvrClock& clock) : clock_(clock) {}
+    // constexpr: the board's bus (a global) is then initialised with the static data (its 4 bytes
+    // in .data's image), not by a constructor run at boot — which was the program's last one, and
+    // with it went avr-libc's __do_global_ctors (44 bytes of flash on the ATmega328P).
+    constexpr explicit AvrTwiBus(const AvrClock& clock) : clock_(clock) {}
     // SCL frequency; 400 kHz is the MPU-6050's fast mode (Product Specification rev 3.4, I2C timing).
     void begin(uint32_t sclHz);
     BusStatus read(uint8_t device, uint8_t reg, uint8_t* data, size_t length) override;
