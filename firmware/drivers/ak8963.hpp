@@ -17,7 +17,7 @@ public:
     static constexpr uint8_t kAddress = 0x0C;
     static constexpr float kSensitivity = 0.15f;  // µT/LSB, 16-bit mode
 
-    Ak8963(RegisterBus& bus, uint8_t mpuAddress = 0x68) : bus_(bus), mpuAddress_(mpuAddress) {}
+    constexpr Ak8963(RegisterBus& bus, uint8_t mpuAddress = 0x68) : bus_(bus), mpuAddress_(mpuAddress) {}
 
     // Opens the MPU's bypass, checks WIA, resets, reads the ASA, starts 100 Hz. False: not found
     // (a MPU-9250 without its magnetometer, or a clone): reported by the caller, not guessed.

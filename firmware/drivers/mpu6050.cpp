@@ -14,9 +14,6 @@ constexpr uint8_t kClockPllGyroX = 0x01, kDeviceReset = 0x80;
 
 }  // namespace
 
-Mpu6050::Mpu6050(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings)
-    : bus_(bus), clock_(clock), settings_(settings) {}
-
 // One loop of attempts for both kinds of transaction: a read of `length` registers from `reg` into
 // `data`, or (`write`) the byte `*data` written to `reg` (on the AVR, two loops were 190 bytes).
 [[gnu::noinline]] BusStatus Mpu6050::transfer(uint8_t reg, uint8_t* data, size_t length, bool write) {

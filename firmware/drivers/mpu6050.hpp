@@ -32,7 +32,13 @@ struct Mpu6050Settings {
 
 class Mpu6050 : public Imu {
 public:
-    Mpu6050(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings());
+    // constexpr: a driver that is a global (the AVR board's) is initialised with the static data,
+    // not by stores of each member at boot.
+    constexpr Mpu6050(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings())
+        : bus_(bus), clock_(clock), settings_(settings) {}
+    // The output rate configure() sets (Mpu6050Settings::sampleRateHz), for a board that learns it
+    // after construction (the AVR's, from its stored settings): before begin().
+    void setSampleRateHz(uint16_t hz) { settings_.sampleRateHz = hz; }
 
     // Detects and configures; returns the model found (None: nothing answered).
     InvensenseModel begin();

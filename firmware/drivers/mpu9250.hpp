@@ -12,8 +12,10 @@ public:
     static constexpr uint32_t kFieldStaleUs = 50000;  // five periods of the AK8963's 100 Hz
     static constexpr uint16_t kSamplesBeforeMagnetometerRestart = 1000;  // ≈ 5 s at 200 Hz
 
-    Mpu9250(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings())
+    // constexpr, as its parts' (mpu6050.hpp): the AVR board's global one is static data.
+    constexpr Mpu9250(RegisterBus& bus, const Clock& clock, const Mpu6050Settings& settings = Mpu6050Settings())
         : inertial_(bus, clock, settings), magnetometer_(bus, settings.address) {}
+    void setSampleRateHz(uint16_t hz) { inertial_.setSampleRateHz(hz); }  // before begin()
 
     // The model found; `magnetometerPresent()` says whether the AK8963 answered (a 9250 without
     // it, or a 6500 sold as a 9250, then streams 6D, reported rather than guessed).

@@ -54,10 +54,12 @@ AvrClock g_clock;
 AvrUartLink g_link;
 AvrEepromStorage g_storage;
 AvrTwiBus g_bus(g_clock);
-// The application and the IMU driver are built at boot (they need the stored settings first) but
-// live in static storage, so avr-size counts them and the stack holds only the loop's frames.
+// The IMU driver with its default settings (constexpr constructors: initialised with the static
+// data, not by a constructor's stores at boot), its sample rate set at boot from the stored settings.
+Mpu9250 g_imu(g_bus, g_clock);
+// The application is built at boot (it needs the stored settings first) but lives in static
+// storage, so avr-size counts it and the stack holds only the loop's frames.
 alignas(DeviceApplication) uint8_t g_appStorage[sizeof(DeviceApplication)];
-alignas(Mpu9250) uint8_t g_imuStorage[sizeof(Mpu9250)];
 
 [[noreturn]] void reboot() {
     // MAV_CMD_PREFLIGHT_REBOOT_SHUTDOWN: a real reset (peripherals and sensor start afresh), by
@@ -83,10 +85,8 @@ __attribute__((noinline)) DeviceApplication* start() {
     if (rate > 1000.0f) rate = 1000.0f;  // the MPU-6050's largest output rate with the low-pass on
 
     g_bus.begin(400000UL);
-    Mpu6050Settings imuSettings;
-    imuSettings.sampleRateHz = uint16_t(rate);
-    Mpu9250* imu = new (g_imuStorage) Mpu9250(g_bus, g_clock, imuSettings);
-    imu->begin();  // absent or unknown: the application runs, SYS_STATUS reports the IMU unhealthy
+    g_imu.setSampleRateHz(uint16_t(rate));
+    g_imu.begin();  // absent or unknown: the application runs, SYS_STATUS reports the IMU unhealthy
 
     DeviceConfig config;
     config.systemId = 1;
@@ -95,7 +95,7 @@ __attribute__((noinline)) DeviceApplication* start() {
     config.nominalSamplePeriod = 1.0f / rate;
     config.linkIsUsbSerial = true;
     config.boardName = SD_TEXT("Arduino AVR");  // in flash, not RAM
-    config.imuName = imu->magnetometerPresent() ? SD_TEXT("MPU-9250 (AK8963)") : SD_TEXT("MPU-6050 family");
+    config.imuName = g_imu.magnetometerPresent() ? SD_TEXT("MPU-9250 (AK8963)") : SD_TEXT("MPU-6050 family");
     // AQUA-KF where the build carries it (the Mega, the 1284P), else what it runs (the Uno: the MEKF).
     config.defaults.estimator = EstimatorBank::resolve(uint8_t(EstimatorKind::AquaKalmanFilter));
     config.defaults.sampleRateHz = float(STRAPDOWN_AVR_RATE_HZ);
@@ -103,10 +103,11 @@ __attribute__((noinline)) DeviceApplication* start() {
     // The ranges the driver was given (what Mpu6050::accelerometerSensitivity() reads back): known
     // here, so the compiler works the sensitivities out, with no division at boot and no table of
     // the gyroscope's in RAM (avr-gcc keeps constant tables in .data).
-    config.defaults.accelerometerSensitivity = invensenseAccelerometerSensitivity(imuSettings.accelRange);
-    config.defaults.gyroscopeSensitivity = invensenseGyroscopeSensitivity(imuSettings.gyroRange);
+    constexpr Mpu6050Settings kImuSettings;  // g_imu's
+    config.defaults.accelerometerSensitivity = invensenseAccelerometerSensitivity(kImuSettings.accelRange);
+    config.defaults.gyroscopeSensitivity = invensenseGyroscopeSensitivity(kImuSettings.gyroRange);
     config.defaults.magnetometerSensitivity = 0.15f;  // the AK8963's 0.15 µT/LSB (none on an MPU-6050)
-    return new (g_appStorage) DeviceApplication(*imu, g_link, g_clock, config, &g_storage);
+    return new (g_appStorage) DeviceApplication(g_imu, g_link, g_clock, config, &g_storage);
 }
 
 }  // namespace
