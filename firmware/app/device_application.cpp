@@ -2,6 +2,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <new>
 
 #include "app/device_commands.hpp"
 #include "app/firmware_version.hpp"
@@ -21,9 +22,12 @@ DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     settings.estimator = defaults.estimator;
     settings.sampleRateHz = defaults.sampleRateHz;
     settings.serialBaud = defaults.serialBaud;
-    settings.calibration.accelerometer = makeAccelerometerCalibration(defaults.accelerometerSensitivity);
-    settings.calibration.gyroscope = makeGyroscopeCalibration(defaults.gyroscopeSensitivity);
-    settings.calibration.magnetometer = makeMagnetometerCalibration(defaults.magnetometerSensitivity);
+    // Each model made where it is kept: the returned prvalue initialises the member (a placement
+    // new of it; an assignment was a temporary on the stack, 132 bytes on the AVR, and its copy).
+    SensorCalibration& calibration = settings.calibration;
+    ::new (&calibration.accelerometer) AccelerometerCalibration(makeAccelerometerCalibration(defaults.accelerometerSensitivity));
+    ::new (&calibration.gyroscope) GyroscopeCalibration(makeGyroscopeCalibration(defaults.gyroscopeSensitivity));
+    ::new (&calibration.magnetometer) MagnetometerCalibration(makeMagnetometerCalibration(defaults.magnetometerSensitivity));
     return settings;
 }
 
