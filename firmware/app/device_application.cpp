@@ -3,6 +3,7 @@
 #include <cstddef>
 #include <cstring>
 #include <new>
+#include <type_traits>
 
 #include "app/device_commands.hpp"
 #include "app/firmware_version.hpp"
@@ -352,7 +353,11 @@ void DeviceApplication::sendVersion() {
 // was the Uno's deepest path (754 bytes measured in simavr, 400 of them handleCommand's frame).
 [[gnu::noinline]] void DeviceApplication::resetSettings() {
     const uint8_t previousEstimator = settings_.estimator;
-    settings_ = defaultSettings(config_.defaults);
+    // Made in place (the returned prvalue initialises settings_ anew: DeviceSettings is trivially
+    // destructible and holds no const or reference member), not assigned from a 326-byte temporary
+    // on this path's stack and copied.
+    static_assert(std::is_trivially_destructible<DeviceSettings>::value, "settings_ is made anew without a destructor");
+    ::new (&settings_) DeviceSettings(defaultSettings(config_.defaults));
     applySettings(previousEstimator, StreamSchedule::kAll);
     outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
 }
