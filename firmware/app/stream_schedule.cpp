@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "read_only_data.hpp"  // this build's: firmware/app/read_only/<ram|flash>/, on the include path
+
 namespace strapdown {
 
 // The next times due are not set: each is written when its stream's `scheduled_` bit is set (in
@@ -35,20 +37,24 @@ void StreamSchedule::apply(const DeviceSettings& settings, int stream) {
     }
 }
 
-// A switch of the table's lines, not a search of kStreams: the table (with its parameter names)
-// then needs no copy in the program's data, which on the AVR is RAM.
+// The message ids alone, in StreamId order, kept with the constant data (flash on the AVR), not
+// kStreams (with its parameter names it would be a copy in the program's data, which on the AVR
+// is RAM), and searched by a loop: a switch of the table's lines was 124 bytes of comparisons on
+// the AVR, this table 16 and its loop a few instructions.
+// Low byte first; read a byte at a time (on the AVR an LPM each, no copy through the stack).
+#define STRAPDOWN_STREAM_MESSAGE(id, message, parameter, interval) {uint8_t(message & 0xFF), uint8_t(message >> 8)},
+constexpr uint8_t kStreamMessages[kStreamCount][2] SD_READ_ONLY = {STRAPDOWN_STREAMS(STRAPDOWN_STREAM_MESSAGE)};
+#undef STRAPDOWN_STREAM_MESSAGE
+
 int StreamSchedule::find(uint32_t messageId) {
     // A stream the build does not publish is no stream: asked for, it is refused.
     if (!published(messageId)) return -1;
-#define STRAPDOWN_STREAM_CASE(id, message, parameter, interval) \
-    case message: return int(id);
     // Every stream's message id is below 2^16 (static_assert below): 16-bit comparisons.
     if (messageId > 0xFFFFu) return -1;
-    switch (uint16_t(messageId)) {
-        STRAPDOWN_STREAMS(STRAPDOWN_STREAM_CASE)
-        default: return -1;
-    }
-#undef STRAPDOWN_STREAM_CASE
+    const uint8_t* message = kStreamMessages[0];
+    for (uint8_t stream = 0; stream < kStreamCount; ++stream, message += 2)
+        if (uint16_t(readOnlyByte(message) | readOnlyByte(message + 1) << 8) == uint16_t(messageId)) return int(stream);
+    return -1;
 }
 
 constexpr bool streamIdsBelow65536() {
