@@ -18,19 +18,20 @@ constexpr int kRadioParameterOnes[] = {STRAPDOWN_RADIO_PARAMETERS(STRAPDOWN_RADI
 constexpr bool kHasRadioParameters = sizeof kRadioParameterOnes > sizeof(int);
 }  // namespace
 
+// The ids lie 0, 1 and 3 after PARAM_REQUEST_READ's, and PARAM_EXT_'s so after its own: an offset
+// tested, not six comparisons. A build without text parameters (the AVR) takes PARAM_EXT_* as
+// any message it does not handle (handle() did nothing with them there either).
+static_assert(MAVLINK_MSG_ID_PARAM_REQUEST_LIST == MAVLINK_MSG_ID_PARAM_REQUEST_READ + 1 &&
+                  MAVLINK_MSG_ID_PARAM_SET == MAVLINK_MSG_ID_PARAM_REQUEST_READ + 3 &&
+                  MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ + 1 &&
+                  MAVLINK_MSG_ID_PARAM_EXT_SET == MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ + 3 &&
+                  MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ > MAVLINK_MSG_ID_PARAM_REQUEST_READ + 3,
+              "the parameter protocols' ids: READ, LIST = READ + 1, SET = READ + 3");
 bool ParameterProtocol::handles(uint32_t messageId) {
-    if (messageId > 0xFFFFu) return false;  // the parameter protocols' ids are below 2^16: 16-bit comparisons
-    switch (uint16_t(messageId)) {
-        case MAVLINK_MSG_ID_PARAM_REQUEST_LIST:
-        case MAVLINK_MSG_ID_PARAM_REQUEST_READ:
-        case MAVLINK_MSG_ID_PARAM_SET:
-        case MAVLINK_MSG_ID_PARAM_EXT_REQUEST_LIST:
-        case MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ:
-        case MAVLINK_MSG_ID_PARAM_EXT_SET:
-            return true;
-        default:
-            return false;
-    }
+    uint32_t offset = messageId - MAVLINK_MSG_ID_PARAM_REQUEST_READ;  // below it: a huge one
+    if (kHasStringParameters && messageId >= MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ)
+        offset = messageId - MAVLINK_MSG_ID_PARAM_EXT_REQUEST_READ;
+    return offset <= 3 && offset != 2;
 }
 
 int ParameterProtocol::handle(const ReceivedFrame& message, DeviceSettings& settings, bool wired) {
