@@ -19,7 +19,7 @@ struct DeviceExtras {
     static constexpr bool kMessageIntervalReply = false;
     // No answer: MAVProxy falls back to PARAM_REQUEST_LIST after its FTP timeout instead of at once.
     static constexpr bool kFileTransferNak = false;
-    // No such stream (SR_SCALED_IMU stays, without effect): calibration uses RAW_IMU.
+    // No such stream, nor its SR_SCALED_IMU parameter (StreamSchedule::published): calibration uses RAW_IMU.
     static constexpr bool kScaledImu = false;
 };
 
