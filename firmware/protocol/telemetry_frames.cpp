@@ -138,9 +138,13 @@ size_t TelemetryFrames::heartbeat(uint8_t* buffer, size_t capacity, uint8_t syst
 namespace {
 // A vector in the board's FLU axes as the three floats of a payload in FRD (toFrd: y and z
 // negated), written bytewise at `field`: one copy for the rates and the bias, no Eigen temporary.
-[[gnu::noinline]] void putFrd(uint8_t* field, const Vector3T<float>& flu) {
+// `toGauss`: a field in µT written in gauss (× 0.01, before the negation: the same float, since
+// rounding is symmetric), here rather than through a scaled copy of the vector.
+[[gnu::noinline]] void putFrd(uint8_t* field, const Vector3T<float>& flu, bool toGauss = false) {
     for (int axis = 0; axis < 3; ++axis, field += sizeof(float)) {
-        const float v = axis == 0 ? flu(axis) : -flu(axis);
+        float v = flu(axis);
+        if (toGauss) v *= 0.01f;
+        if (axis != 0) v = -v;
         std::memcpy(field, &v, sizeof v);
     }
 }
@@ -239,14 +243,12 @@ size_t TelemetryFrames::highresImu(uint64_t timeUsec, const Vector3T<float>& acc
                   "HIGHRES_IMU's nine fields follow one another");
     p->time_usec = timeUsec;
     // The nine fields (mavgen's order: x, y, z of the accelerometer, the gyroscope, the
-    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01: scaled
-    // before the negation, the same float, since rounding is symmetric), written where the frame holds them.
+    // magnetometer), each in FRD (toFrd: y and z negated) and the field in gauss (µT × 0.01),
+    // written where the frame holds them.
     uint8_t* const field = reinterpret_cast<uint8_t*>(&*p) + offsetof(mavlink_highres_imu_t, xacc);
     putFrd(field, acc);
     putFrd(field + 3 * sizeof(float), gyr);
-    Vector3T<float> gauss;
-    for (int axis = 0; axis < 3; ++axis) gauss(axis) = mag(axis) * 0.01f;
-    putFrd(field + 6 * sizeof(float), gauss);
+    putFrd(field + 6 * sizeof(float), mag, true);
     // fields_updated: acc (bits 0-2), gyro (3-5), and mag (6-8) when present.
     // and temperature (bit 12) when the IMU gave one (else the field stays zero, as the payload is).
     uint16_t updated = 0x3F;
