@@ -289,13 +289,25 @@ void DeviceApplication::handleIncoming() {
 }
 
 // Out of line: the version's message is off the stack before the text's (below) is built.
+// Only capabilities (the payload's bytes 0-7) and flight_sw_version (16-19) are not zero, and
+// MAVLink 2 sends no trailing zeros: so only the first 20 bytes are built, where the frame holds
+// them (packFrame finds them in place), not the 78-byte struct and a frame for all of it.
 [[gnu::noinline]] void DeviceApplication::sendAutopilotVersion() {
-    mavlink_autopilot_version_t version{};
+    constexpr size_t kCapabilities = offsetof(mavlink_autopilot_version_t, capabilities);
+    constexpr size_t kVersion = offsetof(mavlink_autopilot_version_t, flight_sw_version);
+    constexpr size_t kBuilt = kVersion + sizeof(uint32_t);
+    static_assert(kCapabilities + sizeof(uint64_t) <= kVersion, "capabilities, then flight_sw_version");
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the fields' bytes in the wire's order");
+    uint8_t frame[frameLength(kBuilt)];
+    uint8_t* const payload = frame + kFrameHeaderLength;
+    std::memset(payload, 0, kBuilt);
     // MAVLink 2, COMMAND_INT, integer parameters bytewise in the float field (parameter_table.hpp).
-    version.capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
-                           MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
-    version.flight_sw_version = kFlightSoftwareVersion;
-    outbox_.send(SD_MESSAGE(AUTOPILOT_VERSION), version);
+    const uint64_t capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
+                                  MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
+    const uint32_t version = kFlightSoftwareVersion;
+    std::memcpy(payload + kCapabilities, &capabilities, sizeof capabilities);  // little-endian, as the wire
+    std::memcpy(payload + kVersion, &version, sizeof version);
+    outbox_.send(frame, outbox_.frames().pack(frame, sizeof frame, SD_MESSAGE(AUTOPILOT_VERSION), payload, kBuilt));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
