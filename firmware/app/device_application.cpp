@@ -37,7 +37,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      parameters_(outbox_, config.radioLinks), receiver_(config.channel), state_() {
+      parameters_(outbox_, config.radioLinks), receiver_(config.channel), estimators_(settings_), state_() {
     applySettings(settings_.estimator, StreamSchedule::kAll);
     applySigning();
     if (settings_.gyroBiasAtBoot) gyroCalibration_.start();

@@ -14,6 +14,13 @@ namespace strapdown {
 
 class EstimatorBank {
 public:
+    // Built with the settings' parameters, which applySettings() sets again at once (the MEKF's
+    // constructor is setParameters() then reset(), and its reset() reads no parameter: the same
+    // state as built with the defaults and then set), not with a default parameter set made for it
+    // (on the ATmega328P a call of its 442-byte constructor and a temporary on the boot's stack).
+    // AQUA-KF's reset() reads its initial covariance from its parameters: built with the defaults,
+    // as before, and set by applySettings().
+    explicit EstimatorBank(const DeviceSettings& settings) : mekf_(settings.mekf) {}
     static bool supports(uint8_t kind) {
         return kind == uint8_t(EstimatorKind::Mekf) || kind == uint8_t(EstimatorKind::AquaKalmanFilter);
     }

@@ -13,6 +13,9 @@ namespace strapdown {
 
 class EstimatorBank {
 public:
+    // AQUA-KF's reset() reads its initial covariance from its parameters: built with the defaults,
+    // as before, and set by applySettings() at once (the MEKF's banks take the settings' here).
+    explicit EstimatorBank(const DeviceSettings&) {}
     static bool supports(uint8_t kind) { return kind == uint8_t(EstimatorKind::AquaKalmanFilter); }
     static uint8_t resolve(uint8_t) { return uint8_t(EstimatorKind::AquaKalmanFilter); }
 
