@@ -657,3 +657,35 @@ TEST_CASE("the loop's 32-bit times wrap harmlessly: across 2^32 µs the streams 
         CHECK(across[i].q4 == fromBoot[i].q4);
     }
 }
+
+// What EstimatorBank relies on (estimators/<mekf|all>/estimator_bank.hpp): a MEKF built with
+// parameters is the one built with the defaults and then set with them (its reset() reads none),
+// step for step, bit for bit — so the bank builds it with the settings' directly.
+TEST_CASE("a MEKF built with parameters runs as one built with the defaults and then set") {
+    MultiplicativeKalmanFilterParameters p;
+    p.gyroscopeNoise *= 1.7f;
+    p.accelerometerNoise *= 0.6f;
+    p.initialTiltSigma *= 2.0f;
+    p.initialHeadingSigma *= 0.5f;
+    p.initialBiasSigma *= 3.0f;
+    p.gravity = 9.78f;
+    p.restMinimumTime *= 0.5f;
+    p.magnetometerNoise *= 1.3f;
+    MultiplicativeKalmanFilter built(p);
+    MultiplicativeKalmanFilter set;
+    set.setParameters(p);
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0.0f, 1.0f);
+    for (int k = 0; k < 3000; ++k) {
+        const bool moving = (k / 400) % 2 == 1;
+        const Vector3T<float> gyr(0.01f * noise(rng) + (moving ? 0.5f : 0.0f), 0.01f * noise(rng), 0.01f * noise(rng) + 0.003f);
+        const Vector3T<float> acc(0.05f * noise(rng) + (moving ? 1.0f : 0.0f), 0.05f * noise(rng), 9.81f + 0.05f * noise(rng));
+        const Vector3T<float> mag(20.0f + 0.3f * noise(rng), 0.3f * noise(rng), -45.0f + 0.3f * noise(rng));
+        const uint16_t a = k % 3 ? built.update(gyr, acc, mag, 0.005f) : built.update(gyr, acc, 0.005f);
+        const uint16_t b = k % 3 ? set.update(gyr, acc, mag, 0.005f) : set.update(gyr, acc, 0.005f);
+        REQUIRE(a == b);
+        REQUIRE(std::memcmp(built.quaternion().data(), set.quaternion().data(), 4 * sizeof(float)) == 0);
+        REQUIRE(std::memcmp(built.covariance().data(), set.covariance().data(), 36 * sizeof(float)) == 0);
+        REQUIRE(std::memcmp(built.gyroscopeBias().data(), set.gyroscopeBias().data(), 3 * sizeof(float)) == 0);
+    }
+}
