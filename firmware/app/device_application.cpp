@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstring>
+#include <new>
+#include <type_traits>
 
 #include "app/device_commands.hpp"
 #include "app/firmware_version.hpp"
@@ -21,9 +23,12 @@ DeviceSettings defaultSettings(const BoardDefaults& defaults) {
     settings.estimator = defaults.estimator;
     settings.sampleRateHz = defaults.sampleRateHz;
     settings.serialBaud = defaults.serialBaud;
-    settings.calibration.accelerometer = makeAccelerometerCalibration(defaults.accelerometerSensitivity);
-    settings.calibration.gyroscope = makeGyroscopeCalibration(defaults.gyroscopeSensitivity);
-    settings.calibration.magnetometer = makeMagnetometerCalibration(defaults.magnetometerSensitivity);
+    // Each model made where it is kept: the returned prvalue initialises the member (a placement
+    // new of it; an assignment was a temporary on the stack, 132 bytes on the AVR, and its copy).
+    SensorCalibration& calibration = settings.calibration;
+    ::new (&calibration.accelerometer) AccelerometerCalibration(makeAccelerometerCalibration(defaults.accelerometerSensitivity));
+    ::new (&calibration.gyroscope) GyroscopeCalibration(makeGyroscopeCalibration(defaults.gyroscopeSensitivity));
+    ::new (&calibration.magnetometer) MagnetometerCalibration(makeMagnetometerCalibration(defaults.magnetometerSensitivity));
     return settings;
 }
 
@@ -32,7 +37,7 @@ DeviceApplication::DeviceApplication(Imu& imu, Link& link, const Clock& clock, c
     : imu_(imu), clock_(clock), config_(config), storage_(storage), settings_(defaultSettings(config.defaults)),
       settingsLoad_(loadSettings(storage, settings_)),
       outbox_(link, config.systemId, config.componentId, config.channel),
-      parameters_(outbox_, config.radioLinks), receiver_(config.channel), state_() {
+      parameters_(outbox_, config.radioLinks), receiver_(config.channel), estimators_(settings_), state_() {
     applySettings(settings_.estimator, StreamSchedule::kAll);
     applySigning();
     if (settings_.gyroBiasAtBoot) gyroCalibration_.start();
@@ -284,13 +289,25 @@ void DeviceApplication::handleIncoming() {
 }
 
 // Out of line: the version's message is off the stack before the text's (below) is built.
+// Only capabilities (the payload's bytes 0-7) and flight_sw_version (16-19) are not zero, and
+// MAVLink 2 sends no trailing zeros: so only the first 20 bytes are built, where the frame holds
+// them (packFrame finds them in place), not the 78-byte struct and a frame for all of it.
 [[gnu::noinline]] void DeviceApplication::sendAutopilotVersion() {
-    mavlink_autopilot_version_t version{};
+    constexpr size_t kCapabilities = offsetof(mavlink_autopilot_version_t, capabilities);
+    constexpr size_t kVersion = offsetof(mavlink_autopilot_version_t, flight_sw_version);
+    constexpr size_t kBuilt = kVersion + sizeof(uint32_t);
+    static_assert(kCapabilities + sizeof(uint64_t) <= kVersion, "capabilities, then flight_sw_version");
+    static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the fields' bytes in the wire's order");
+    uint8_t frame[frameLength(kBuilt)];
+    uint8_t* const payload = frame + kFrameHeaderLength;
+    std::memset(payload, 0, kBuilt);
     // MAVLink 2, COMMAND_INT, integer parameters bytewise in the float field (parameter_table.hpp).
-    version.capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
-                           MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
-    version.flight_sw_version = kFlightSoftwareVersion;
-    outbox_.send(SD_MESSAGE(AUTOPILOT_VERSION), version);
+    const uint64_t capabilities = MAV_PROTOCOL_CAPABILITY_MAVLINK2 | MAV_PROTOCOL_CAPABILITY_COMMAND_INT |
+                                  MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE;
+    const uint32_t version = kFlightSoftwareVersion;
+    std::memcpy(payload + kCapabilities, &capabilities, sizeof capabilities);  // little-endian, as the wire
+    std::memcpy(payload + kVersion, &version, sizeof version);
+    outbox_.send(frame, outbox_.frames().pack(frame, sizeof frame, SD_MESSAGE(AUTOPILOT_VERSION), payload, kBuilt));
 }
 
 [[gnu::noinline]] void DeviceApplication::sendProtocolVersion() {
@@ -348,7 +365,11 @@ void DeviceApplication::sendVersion() {
 // was the Uno's deepest path (754 bytes measured in simavr, 400 of them handleCommand's frame).
 [[gnu::noinline]] void DeviceApplication::resetSettings() {
     const uint8_t previousEstimator = settings_.estimator;
-    settings_ = defaultSettings(config_.defaults);
+    // Made in place (the returned prvalue initialises settings_ anew: DeviceSettings is trivially
+    // destructible and holds no const or reference member), not assigned from a 326-byte temporary
+    // on this path's stack and copied.
+    static_assert(std::is_trivially_destructible<DeviceSettings>::value, "settings_ is made anew without a destructor");
+    ::new (&settings_) DeviceSettings(defaultSettings(config_.defaults));
     applySettings(previousEstimator, StreamSchedule::kAll);
     outbox_.statusText(MAV_SEVERITY_INFO, SD_TEXT("settings reset to defaults (not yet saved)"));
 }
