@@ -10,6 +10,8 @@ add_library(strapdown_core STATIC
   aqua_kalman_filter.cpp
   multiplicative_kalman_filter.cpp)
 target_include_directories(strapdown_core PUBLIC "${PROJECT_SOURCE_DIR}/firmware")
+# The core's constant images in ordinary memory (the AVR builds select read_only/flash instead).
+target_include_directories(strapdown_core PRIVATE "${PROJECT_SOURCE_DIR}/firmware/core/read_only/ram")
 target_link_libraries(strapdown_core PUBLIC Eigen3::Eigen)
 set_target_properties(strapdown_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # No heap: Eigen asserts if anything in the core would allocate (checked by the tests, which

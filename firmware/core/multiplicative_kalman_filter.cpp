@@ -1,7 +1,10 @@
 #include "core/multiplicative_kalman_filter.hpp"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
+
+#include "core_read_only.hpp"
 
 #include "core/aqua.hpp"
 #include "core/estimator_common.hpp"
@@ -74,9 +77,60 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
     return true;
 }
 
+// The parameters' defaults, each beside its member's name, in the members' order (what each means:
+// the header). One constant image, SD_CORE_READ_ONLY (in flash on the AVR, ../read_only/), which
+// the constructor copies over the struct in one call.
+#define STRAPDOWN_MEKF_DEFAULTS(DEFAULT)                                         \
+    DEFAULT(gyroscopeNoise, 0.007f)                         /* rad/s */           \
+    DEFAULT(biasRandomWalk, 1e-6f)                          /* rad/s/√s */        \
+    DEFAULT(initialBiasSigma, 0.01f)                        /* rad/s (0.6 °/s) */ \
+    DEFAULT(initialTiltSigma, 0.05f)                        /* rad */             \
+    DEFAULT(initialHeadingSigma, 0.2f)                      /* rad */             \
+    DEFAULT(accelerometerNoise, 0.1f)                       /* m/s² */            \
+    DEFAULT(accelerometerTimeConstant, 3.0f)                /* s */               \
+    DEFAULT(accelerationDeviationScale, 10.0f)              /* m/s² */            \
+    DEFAULT(motionBiasAccelerationThreshold, 0.5f)          /* m/s² */            \
+    DEFAULT(magnetometerNoise, 1.5f)                        /* µT */              \
+    DEFAULT(magneticNormDeviationScale, 2.0f)               /* µT */              \
+    DEFAULT(magneticDipDeviationScale, 0.3f)                /* rad */             \
+    DEFAULT(magneticReferenceTimeConstant, 30.0f)           /* s */               \
+    DEFAULT(restGyroscopeNoise, 0.003f)                     /* rad/s */           \
+    DEFAULT(restGyroscopeThreshold, 0.035f)                 /* rad/s */           \
+    DEFAULT(restAccelerometerThreshold, 0.5f)               /* m/s² */            \
+    DEFAULT(restMinimumTime, 1.5f)                          /* s */               \
+    DEFAULT(maximumGyroscopeBias, 0.1f)                     /* rad/s */           \
+    DEFAULT(gravity, 9.80665f)                              /* m/s² */            \
+    DEFAULT(maximumAngularRate, 40.0f)                      /* rad/s */           \
+    DEFAULT(minimumAcceleration, 0.5f)                      /* m/s² */            \
+    DEFAULT(maximumAcceleration, 320.0f)                    /* m/s² */            \
+    DEFAULT(minimumMagneticField, 1.0f)                     /* µT */              \
+    DEFAULT(maximumMagneticField, 5000.0f)                  /* µT */              \
+    DEFAULT(maximumTimeStep, 1.0f)                          /* s */               \
+    /* end */
+
+#define STRAPDOWN_MEKF_DEFAULT_VALUE(member, value) value,
+constexpr float kDefaults[] SD_CORE_READ_ONLY = {STRAPDOWN_MEKF_DEFAULTS(STRAPDOWN_MEKF_DEFAULT_VALUE)};
+#undef STRAPDOWN_MEKF_DEFAULT_VALUE
+
+// The image is the struct's layout: as many floats as the struct has bytes, each default at its
+// member's offset (a member moved or added in the header without its default here does not compile).
+#define STRAPDOWN_MEKF_DEFAULT_OFFSET(member, value) offsetof(MultiplicativeKalmanFilterParameters, member),
+constexpr size_t kDefaultOffsets[] = {STRAPDOWN_MEKF_DEFAULTS(STRAPDOWN_MEKF_DEFAULT_OFFSET)};
+#undef STRAPDOWN_MEKF_DEFAULT_OFFSET
+#undef STRAPDOWN_MEKF_DEFAULTS
+constexpr bool defaultsInMembersOrder() {
+    for (size_t i = 0; i < sizeof kDefaultOffsets / sizeof kDefaultOffsets[0]; ++i)
+        if (kDefaultOffsets[i] != i * sizeof(float)) return false;
+    return true;
+}
+static_assert(sizeof kDefaults == sizeof(MultiplicativeKalmanFilterParameters) && defaultsInMembersOrder(),
+              "kDefaults must hold one default per member, in the members' order");
+
 }  // namespace
 
-MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() = default;
+MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() {
+    coreReadOnlyCopy(this, kDefaults, sizeof kDefaults);
+}
 
 template <typename S>
 MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const MultiplicativeKalmanFilterParameters& parameters) {

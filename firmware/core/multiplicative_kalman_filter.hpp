@@ -46,35 +46,36 @@
 namespace strapdown {
 
 // Settings, plain data (trivially copyable) so the firmware can store them and the host can set
-// them one by one. The defaults are set by one constructor, out of line in the core: inlined, its
-// 25 constants cost each caller ~440 bytes of AVR code.
+// them one by one. The defaults (their values: kDefaults in the .cpp, in the members' order) are
+// copied in by the constructor from one constant image, kept in flash on the AVR: 25 float stores,
+// as default member initialisers compile, cost 442 bytes of the ATmega328P's code.
 struct MultiplicativeKalmanFilterParameters {
     MultiplicativeKalmanFilterParameters();
-    float gyroscopeNoise = 0.007f;            // σ_ω, rad/s: white noise (and unmodelled drift) of one sample
-    float biasRandomWalk = 1e-6f;             // σ_b, rad/s/√s: how fast the bias may wander
-    float initialBiasSigma = 0.01f;           // rad/s: bias uncertainty at start (0.6 °/s)
-    float initialTiltSigma = 0.05f;           // rad: inclination uncertainty after AQUA initialisation
-    float initialHeadingSigma = 0.2f;         // rad: heading uncertainty after AQUA initialisation
-    float accelerometerNoise = 0.1f;          // σ_a, m/s²: of the low-passed specific force
-    float accelerometerTimeConstant = 3.0f;   // τ_a, s: low-pass of the earth-frame specific force; 0 = off
-    float accelerationDeviationScale = 10.0f; // δ_a, m/s²: R_a grows by (1 + (Δ/δ_a)²); 0 = off
-    float motionBiasAccelerationThreshold = 0.5f;  // m/s²: only | |a| − g | below this teaches the bias
-    float magnetometerNoise = 1.5f;           // σ_m, µT
-    float magneticNormDeviationScale = 2.0f;  // δ_|m|, µT (magnetic_disturbance.hpp); 0 = off
-    float magneticDipDeviationScale = 0.3f;   // δ_dip, rad; 0 = off (see magnetic_disturbance.hpp)
-    float magneticReferenceTimeConstant = 30.0f;  // τ_ref, s
-    float restGyroscopeNoise = 0.003f;        // σ_rest, rad/s: gyroscope noise when still
-    float restGyroscopeThreshold = 0.035f;    // rad/s, see rest_bias_estimator.hpp
-    float restAccelerometerThreshold = 0.5f;  // m/s²
-    float restMinimumTime = 1.5f;             // s
-    float maximumGyroscopeBias = 0.1f;        // rad/s: the bias estimate is clipped to this
-    float gravity = 9.80665f;                 // g, m/s²
-    float maximumAngularRate = 40.0f;         // rad/s: faster ω is rejected
-    float minimumAcceleration = 0.5f;         // m/s²: a shorter a (free fall) gives no correction
-    float maximumAcceleration = 320.0f;       // m/s²
-    float minimumMagneticField = 1.0f;        // µT
-    float maximumMagneticField = 5000.0f;     // µT
-    float maximumTimeStep = 1.0f;             // s
+    float gyroscopeNoise;                     // σ_ω, rad/s: white noise (and unmodelled drift) of one sample
+    float biasRandomWalk;                     // σ_b, rad/s/√s: how fast the bias may wander
+    float initialBiasSigma;                   // rad/s: bias uncertainty at start (0.6 °/s)
+    float initialTiltSigma;                   // rad: inclination uncertainty after AQUA initialisation
+    float initialHeadingSigma;                // rad: heading uncertainty after AQUA initialisation
+    float accelerometerNoise;                 // σ_a, m/s²: of the low-passed specific force
+    float accelerometerTimeConstant;          // τ_a, s: low-pass of the earth-frame specific force; 0 = off
+    float accelerationDeviationScale;         // δ_a, m/s²: R_a grows by (1 + (Δ/δ_a)²); 0 = off
+    float motionBiasAccelerationThreshold;    // m/s²: only | |a| − g | below this teaches the bias
+    float magnetometerNoise;                  // σ_m, µT
+    float magneticNormDeviationScale;         // δ_|m|, µT (magnetic_disturbance.hpp); 0 = off
+    float magneticDipDeviationScale;          // δ_dip, rad; 0 = off (see magnetic_disturbance.hpp)
+    float magneticReferenceTimeConstant;      // τ_ref, s
+    float restGyroscopeNoise;                 // σ_rest, rad/s: gyroscope noise when still
+    float restGyroscopeThreshold;             // rad/s, see rest_bias_estimator.hpp
+    float restAccelerometerThreshold;         // m/s²
+    float restMinimumTime;                    // s
+    float maximumGyroscopeBias;               // rad/s: the bias estimate is clipped to this
+    float gravity;                            // g, m/s²
+    float maximumAngularRate;                 // rad/s: faster ω is rejected
+    float minimumAcceleration;                // m/s²: a shorter a (free fall) gives no correction
+    float maximumAcceleration;                // m/s²
+    float minimumMagneticField;               // µT
+    float maximumMagneticField;               // µT
+    float maximumTimeStep;                    // s
 };
 
 template <typename Scalar> class MultiplicativeKalmanFilterT {

@@ -56,6 +56,37 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
 
 using Internals = MultiplicativeKalmanFilterInternals<double>;
 
+TEST_CASE("the MEKF parameters' defaults, copied from their constant image, are the documented values") {
+    // The constructor copies one image over the struct (multiplicative_kalman_filter.cpp); these are
+    // the values the members' default initialisers held before, exactly, member by member.
+    const MultiplicativeKalmanFilterParameters p;
+    CHECK(p.gyroscopeNoise == 0.007f);
+    CHECK(p.biasRandomWalk == 1e-6f);
+    CHECK(p.initialBiasSigma == 0.01f);
+    CHECK(p.initialTiltSigma == 0.05f);
+    CHECK(p.initialHeadingSigma == 0.2f);
+    CHECK(p.accelerometerNoise == 0.1f);
+    CHECK(p.accelerometerTimeConstant == 3.0f);
+    CHECK(p.accelerationDeviationScale == 10.0f);
+    CHECK(p.motionBiasAccelerationThreshold == 0.5f);
+    CHECK(p.magnetometerNoise == 1.5f);
+    CHECK(p.magneticNormDeviationScale == 2.0f);
+    CHECK(p.magneticDipDeviationScale == 0.3f);
+    CHECK(p.magneticReferenceTimeConstant == 30.0f);
+    CHECK(p.restGyroscopeNoise == 0.003f);
+    CHECK(p.restGyroscopeThreshold == 0.035f);
+    CHECK(p.restAccelerometerThreshold == 0.5f);
+    CHECK(p.restMinimumTime == 1.5f);
+    CHECK(p.maximumGyroscopeBias == 0.1f);
+    CHECK(p.gravity == 9.80665f);
+    CHECK(p.maximumAngularRate == 40.0f);
+    CHECK(p.minimumAcceleration == 0.5f);
+    CHECK(p.maximumAcceleration == 320.0f);
+    CHECK(p.minimumMagneticField == 1.0f);
+    CHECK(p.maximumMagneticField == 5000.0f);
+    CHECK(p.maximumTimeStep == 1.0f);
+}
+
 TEST_CASE("the covariance prediction is the textbook Phi P Phi^T + Q, and the heading cap D P D") {
     Noise noise(99);
     const MultiplicativeKalmanFilterParameters p;

@@ -124,7 +124,7 @@ EXTRAS ?= $(if $(filter atmega328p,$(MCU)),minimal,full)
 CPPFLAGS := -DF_CPU=$(F_CPU) -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT \
             -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
             -DMAVLINK_COMM_NUM_BUFFERS=1 -DMAVLINK_SEPARATE_HELPERS -include $(RECEIVE_CRCS) -include firmware/platform/avr/mavlink_crc.h $(BOARD_DEFS) $(SIGNING_DEFS) $(DEFS) \
-            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -Ifirmware/app/extras/$(EXTRAS) -I$(MAVLINK)
+            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/core/read_only/flash -Ifirmware/app/estimators/$(ESTIMATORS) -Ifirmware/app/radio/wired -Ifirmware/app/in_use/none -Ifirmware/app/read_only/flash -Ifirmware/app/signing/$(SIGNING) -Ifirmware/app/extras/$(EXTRAS) -I$(MAVLINK)
 CXXFLAGS := -mmcu=$(MCU) -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics \
             -ffunction-sections -fdata-sections -fconserve-stack -mcall-prologues -mrelax -Wall -Wextra -Wno-overflow -Wno-shift-count-overflow
 LDFLAGS  := -mmcu=$(MCU) -Wl,--gc-sections

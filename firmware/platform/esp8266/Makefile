@@ -25,7 +25,7 @@ MAVLINK_H := $(MAVLINK)/strapdown/mavlink.h
 # of RAM has room) and the radio settings of a board with WiFi.
 CPPFLAGS := -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_NO_STATIC_ASSERT -DEIGEN_DONT_VECTORIZE \
             -DEIGEN_DONT_PARALLELIZE -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0 \
-            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/app/estimators/all \
+            -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/core/read_only/ram -Ifirmware/app/estimators/all \
             -Ifirmware/app/radio/wireless -Ifirmware/app/in_use/full -Ifirmware/app/read_only/ram -Ifirmware/app/signing/mavlink -Ifirmware/app/extras/full -I$(MAVLINK)
 CXXFLAGS := --specs=$(SPECS) -std=gnu++17 -Os -mlongcalls -mtext-section-literals -fno-exceptions -fno-rtti \
             -fno-threadsafe-statics -ffunction-sections -fdata-sections -Wall -Wextra -Wno-overflow

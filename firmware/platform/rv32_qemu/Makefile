@@ -19,7 +19,7 @@ ARCH     := -march=rv32imc -mabi=ilp32
 DEFS     := -DNDEBUG -DEIGEN_NO_MALLOC -DEIGEN_NO_IO -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_PARALLELIZE \
             -DEIGEN_HAS_CXX11_ATOMIC=0 -DEIGEN_MAX_ALIGN_BYTES=0
 # The RV32 <cmath> first (float routines), then the AVR shim's other std headers; -I, not -isystem.
-RV32_INC := -Ifirmware/platform/rv32_qemu/std_shim -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware \
+RV32_INC := -Ifirmware/platform/rv32_qemu/std_shim -Ifirmware/platform/avr/std_shim -I$(EIGEN) -Ifirmware -Ifirmware/core/read_only/ram \
             -Ifirmware/platform/rv32_qemu/counter/rv32
 CXXFLAGS := -std=gnu++17 -Os -fno-exceptions -fno-rtti -fno-threadsafe-statics -ffunction-sections -fdata-sections \
             -Wall -Wextra -Wno-strict-aliasing
@@ -46,6 +46,6 @@ $(OUT)/rv32-estimator-bench.elf: $(patsubst %.cpp,$(OUT)/rv32/%.o,$(SRC))
 # unless asked for, as on the soft-float target).
 $(OUT)/native-estimator-bench: $(SRC) firmware/platform/rv32_qemu/Makefile
 	@mkdir -p $(dir $@)
-	g++ $(DEFS) -I$(EIGEN) -Ifirmware -Ifirmware/platform/rv32_qemu/counter/native $(CXXFLAGS) $(SRC) -o $@
+	g++ $(DEFS) -I$(EIGEN) -Ifirmware -Ifirmware/core/read_only/ram -Ifirmware/platform/rv32_qemu/counter/native $(CXXFLAGS) $(SRC) -o $@
 
 -include $(shell find $(OUT)/rv32 -name "*.d" 2>/dev/null)
