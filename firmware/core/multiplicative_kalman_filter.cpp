@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 
 #include "core_read_only.hpp"
@@ -139,22 +140,46 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
+    using Parameters = MultiplicativeKalmanFilterParameters;
     limits_.set(p);
-    setSquare(coefficients_.gyroscopeVariance, p.gyroscopeNoise);
-    setSquare(coefficients_.biasVariancePerSecond, p.biasRandomWalk);
-    setSquare(coefficients_.accelerometerVariance, p.accelerometerNoise);
-    coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
-    coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
+    // The coefficients that are one parameter each, its square (a variance, from its σ) or the
+    // value as it is: one loop over a constant table of (coefficient, parameter) places rather than
+    // a call or a copy written out for each (AVR: 474 -> 378 B of code and a 24 B table).
+    // The same operations, S(x) × S(x) or S(x): the same bits.
+    constexpr uint8_t kSquared = 0x80;  // on the parameter's index: the coefficient is its square
+#define STRAPDOWN_MEKF_COEFFICIENT(coefficient, parameter, squared)            \
+    {uint8_t(offsetof(Coefficients, coefficient) / sizeof(S)),                 \
+     uint8_t(offsetof(Parameters, parameter) / sizeof(float) | (squared ? kSquared : 0))}
+    static constexpr uint8_t kFromParameter[][2] SD_CORE_READ_ONLY = {
+        STRAPDOWN_MEKF_COEFFICIENT(gyroscopeVariance, gyroscopeNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(biasVariancePerSecond, biasRandomWalk, true),
+        STRAPDOWN_MEKF_COEFFICIENT(accelerometerVariance, accelerometerNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(accelerometerTimeConstant, accelerometerTimeConstant, false),
+        STRAPDOWN_MEKF_COEFFICIENT(magnetometerVariance, magnetometerNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(restVariance, restGyroscopeNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(initialTiltSigma, initialTiltSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(initialHeadingSigma, initialHeadingSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(initialBiasSigma, initialBiasSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(gravity, gravity, false),
+        STRAPDOWN_MEKF_COEFFICIENT(motionBiasAccelerationThreshold, motionBiasAccelerationThreshold, false),
+        STRAPDOWN_MEKF_COEFFICIENT(maximumGyroscopeBias, maximumGyroscopeBias, false),
+    };
+#undef STRAPDOWN_MEKF_COEFFICIENT
+    // Read and written through memcpy at the places the table names (both structs are plain
+    // floats, or Scalars: offsetof / the element's size is an index).
+    const unsigned char* const parameters = reinterpret_cast<const unsigned char*>(&p);
+    unsigned char* const coefficients = reinterpret_cast<unsigned char*>(&coefficients_);
+    for (const auto& place : kFromParameter) {
+        uint8_t from[2];
+        coreReadOnlyCopy(from, place, sizeof from);
+        float x;
+        std::memcpy(&x, parameters + (from[1] & ~kSquared & 0xff) * sizeof(float), sizeof x);
+        const S value = (from[1] & kSquared) ? S(x) * S(x) : S(x);
+        std::memcpy(coefficients + from[0] * sizeof(S), &value, sizeof value);
+    }
+    coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<Parameters, S>(p);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
-    setSquare(coefficients_.magnetometerVariance, p.magnetometerNoise);
-    setSquare(coefficients_.restVariance, p.restGyroscopeNoise);
-    coefficients_.initialTiltSigma = S(p.initialTiltSigma);
-    coefficients_.initialHeadingSigma = S(p.initialHeadingSigma);
-    coefficients_.initialBiasSigma = S(p.initialBiasSigma);
-    coefficients_.gravity = S(p.gravity);
-    coefficients_.motionBiasAccelerationThreshold = S(p.motionBiasAccelerationThreshold);
-    coefficients_.maximumGyroscopeBias = S(p.maximumGyroscopeBias);
 
     // The detectors' settings as restDetectionParameters() and magneticDisturbanceParameters()
     // (estimator_common.hpp) give them, passed field by field.
