@@ -34,7 +34,7 @@ constexpr float kGyroscopeScaleFactorError = 0.0015f;
 // δx's δθ) rather than copied into Vector3 temporaries.
 template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     Vector3T<S> r;
-    for (int i = 0; i < 3; ++i) {
+    for (uint8_t i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
         r(i) = a[j] * b[k] - a[k] * b[j];
     }
@@ -288,7 +288,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 template <typename S> [[gnu::noinline]] S MultiplicativeKalmanFilterT<S>::predictAttitude(const Vector3& gyr, S dt) {
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
     Vector3 theta;  // the step's rotation vector, body frame
-    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    for (uint8_t i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
     const S theta2 = dot3(theta.data(), theta.data());
     state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     return theta2;
@@ -305,13 +305,13 @@ template <typename S>
     Vector3& f = state_.accLowPass;
     if (firstOrder) {
         const Vector3 t = cross(state_.dx.data(), f.data());
-        for (int i = 0; i < 3; ++i) f(i) += t(i);
+        for (uint8_t i = 0; i < 3; ++i) f(i) += t(i);
     } else {
         const S* u = correction.data() + 1;
         Vector3 t = cross(u, f.data());
-        for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+        for (uint8_t i = 0; i < 3; ++i) t(i) = twice(t(i));
         const Vector3 ut = cross(u, t.data());
-        for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
+        for (uint8_t i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
     }
 }
 
@@ -347,10 +347,10 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
     // them). The same operations in the same order as with the arrays: the same bits.
     S H[3][3];
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) {
             // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
             // below: one call site of its three products and two sums instead of three inline
             // copies (AVR: ~400 B of flash, for ~150 cycles a call).
@@ -359,8 +359,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(3 + j, i) = hc;
         }
     // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
-    for (int i = 0; i < 3; ++i)
-        for (int j = i; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = i; j < 3; ++j) {
             const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
             const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
             S sum = xij + xji;
@@ -368,21 +368,21 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(i, j) = a;
             P(j, i) = a;
         }
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) {
             const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
     // Q on the diagonal, added last (the same sums as within the loops above: the same bits).
     const S biasNoise = state_.biasNoise;
-    for (int i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
+    for (uint8_t i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
     if (!magnitudeBelow(P(2, 2), cap) && P(2, 2) > cap) {  // the bit test first: the comparison only near the cap
         const S scale = std::sqrt(cap / P(2, 2));
-        for (int i = 0; i < 6; ++i) {
+        for (uint8_t i = 0; i < 6; ++i) {
             P(2, i) *= scale;
             if (i != 2) P(i, 2) = P(2, i);
         }
@@ -391,7 +391,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
 }
 
 template <typename S>
-bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, bool headingOnly, bool keepBias,
+bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S variance, bool headingOnly, bool keepBias,
                                                   bool outlierTest, const Vector3* fixedBiasDirection) {
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first (none
@@ -419,24 +419,26 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
     // The rows in the gain (W's 0/1 diagonal, or its projected bias rows) and those where e may be
     // non-zero, as bit masks (bit i: row i) rather than bool arrays: the AVR's frame stays within
-    // its 63-byte displacements (two more instructions per access beyond them).
-    const unsigned inclinationRows = headingOnly ? 0u : 0x03u, headingRow = fixedBiasDirection == nullptr ? 0x04u : 0u;
-    const unsigned use = inclinationRows | headingRow | (zeroBias ? 0u : 0x38u);
+    // its 63-byte displacements (two more instructions per access beyond them). Bytes, as are the
+    // row index and the loops' counters: an int is two registers on the AVR, every mask, shift and
+    // comparison twice the code (AVR: 1,432 -> 1,254 B of scalarUpdate with its uint8_t index).
+    const uint8_t inclinationRows = headingOnly ? 0 : 0x03, headingRow = fixedBiasDirection == nullptr ? 0x04 : 0;
+    const uint8_t use = inclinationRows | headingRow | (zeroBias ? 0 : 0x38);
     // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
     // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
     // sixth-element array.
-    const unsigned hasE = (~use & 0x3fu) | (projected ? 0x38u : 0u);  // e_i may be non-zero
+    const uint8_t hasE = (~use & 0x3f) | (projected ? 0x38 : 0);  // e_i may be non-zero
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = dot3(v.data(), c + 3);
-        for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
+        for (uint8_t i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
     // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
     // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
     // rather than a sixth-element array on the stack. k_index only enters δx.
     S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
-    for (int i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
         S ki = S(0);
         if (use & bit) {
             ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
@@ -453,11 +455,11 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
-    for (int i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
+    for (uint8_t i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
         if (i == index) continue;
         const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
         const S ki = k[6 * i];
-        for (int j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
+        for (uint8_t j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
             if (j == index) continue;
             if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
             S p = P(i, j);
@@ -467,7 +469,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
             P(j, i) = p;
         }
     }
-    for (int j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
+    for (uint8_t j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
         const S p = c[j] * rowScale;
         P(index, j) = p;
         P(j, index) = p;
@@ -479,7 +481,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
                                                      bool withoutHeading) {
     const S deviation = std::sqrt(norm2) - coefficients_.gravity;  // |a| − g
     Vector3 accEarth;  // specific force, earth frame (x⁻)
-    for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
+    for (uint8_t i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -492,7 +494,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
             state_.accAlphaDt = dt;
         }
         const S alpha = state_.accAlpha;
-        for (int i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
+        for (uint8_t i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
     }
     const Vector3& f = state_.accLowPass;
     const S inverseLength = S(1) / std::sqrt(dot3(f.data(), f.data()));  // up = f / |f|, measured up, earth frame
@@ -517,7 +519,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
     // ν = (f_y, −f_x) / |f| on δθ_x, then δθ_y: one call site (−(f_x/|f|) is (−f_x)/|f| exactly).
     bool disturbed = false;
-    for (int axis = 0; axis < 2; ++axis) {
+    for (uint8_t axis = 0; axis < 2; ++axis) {
         const S component = axis == 0 ? f(1) : -f(0);
         disturbed |= scalarUpdate(axis, component * inverseLength, variance, false, keepBias, true, fixed);
     }
@@ -549,7 +551,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
 template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(const Vector3& gyr) {
     // Still: the gyroscope reads its bias. ν = ω − b for each axis; rest detection has already
     // vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
-    for (int i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, false, false, false, nullptr);
+    for (uint8_t i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, false, false, false, nullptr);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {

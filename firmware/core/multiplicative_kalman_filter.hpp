@@ -156,7 +156,7 @@ private:
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
-    bool scalarUpdate(int index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
+    bool scalarUpdate(uint8_t index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
                       const Vector3* fixedBiasDirection);
     void inject();
     void turnLowPass(const Vector4& correction, bool firstOrder);
