@@ -75,7 +75,7 @@ inline double half(double x) { return x * 0.5; }
 // out-of-line expression templates that come with Eigen's at -Os (AVR: ~450 bytes).
 // a · b with a's elements `stride` apart (3: a row of a column-major 3×3 matrix), summed left to
 // right; |v|² is v · v, the same products and sums: one copy of the code for both.
-template <typename S> [[gnu::noinline]] S dot3(const S* a, const S* b, int stride = 1) {
+template <typename S> [[gnu::noinline]] S dot3(const S* a, const S* b, uint8_t stride = 1) {
     return a[0] * b[0] + a[stride] * b[1] + a[2 * stride] * b[2];
 }
 template <typename S> inline S squaredNorm3(const S* v) { return dot3(v, v); }
@@ -153,13 +153,13 @@ template <typename S> inline Matrix4T<S> rightMatrix(const Vector4T<S>& q) {
 template <typename S> inline Matrix3T<S> toRotationMatrix(const Vector4T<S>& q) {
     const S w = q(0);
     S t[3], squares[3];
-    for (int i = 0; i < 3; ++i) {
+    for (uint8_t i = 0; i < 3; ++i) {
         t[i] = twice(q(1 + i));
         squares[i] = t[i] * q(1 + i);
     }
     Matrix3T<S> r;
-    for (int i = 0; i < 3; ++i) {
-        const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
+    for (uint8_t i = 0; i < 3; ++i) {
+        const uint8_t j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
         r(i, i) = S(1) - (squares[j] + squares[k]);
         const S product = t[i] * q(1 + j), turn = w * t[k];
         r(i, j) = product - turn;
@@ -222,7 +222,7 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const S*
         q(0) = std::cos(halfAngle);
         factor = std::sin(halfAngle);
     }
-    for (int i = 0; i < 3; ++i) q(1 + i) = (series ? theta[i] : theta[i] / angle) * factor;
+    for (uint8_t i = 0; i < 3; ++i) q(1 + i) = (series ? theta[i] : theta[i] / angle) * factor;
     return q;
 }
 template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Vector3T<S>& theta, S angle2) {
@@ -233,7 +233,7 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const Ve
 // operation on a core without an FPU (Eigen's squaredNorm() sums in an order of its own).
 template <typename S> [[gnu::always_inline]] inline S squaredNorm4(const Vector4T<S>& q) {
     S norm2 = q(0) * q(0);
-    for (int i = 1; i < 4; ++i) norm2 += q(i) * q(i);
+    for (uint8_t i = 1; i < 4; ++i) norm2 += q(i) * q(i);
     return norm2;
 }
 
@@ -243,7 +243,7 @@ template <typename S> [[gnu::always_inline]] inline S squaredNorm4(const Vector4
 template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) {
     const S norm = std::sqrt(squaredNorm4(q));
     Vector4T<S> unit;
-    for (int i = 0; i < 4; ++i) unit(i) = q(i) / norm;
+    for (uint8_t i = 0; i < 4; ++i) unit(i) = q(i) / norm;
     return unit;
 }
 
@@ -265,7 +265,7 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
         scale = S(1) / std::sqrt(n2);
     }
     Vector4T<S> scaled;
-    for (int i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
+    for (uint8_t i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
     return scaled;
 }
 
@@ -301,7 +301,7 @@ template <typename S> [[gnu::noinline]] inline Vector3T<S> toEulerZYX(const Vect
     const S* v = q.data();  // w, x, y, z
     const S w = v[0], y = v[2];
     Vector3T<S> angles;
-    for (int a = 1; a <= 3; a += 2) {
+    for (uint8_t a = 1; a <= 3; a += 2) {
         angles(a - 1) = std::atan2(S(2) * (w * v[a] + y * v[4 - a]), S(1) - S(2) * (v[a] * v[a] + y * y));
     }
     S sinPitch = S(2) * (w * y - v[3] * v[1]);

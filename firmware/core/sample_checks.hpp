@@ -50,14 +50,14 @@ template <typename S> inline bool notNegativeValue(S x) {
 // `count` values finite, by the bit test (Eigen's allFinite subtracts each coefficient from itself:
 // a software subtraction per entry on the cores without an FPU). Out of line: one copy of the loop
 // for every vector and matrix screened.
-template <typename S> [[gnu::noinline]] bool allFiniteValues(const S* values, int count) {
-    for (int i = 0; i < count; ++i)
+template <typename S> [[gnu::noinline]] bool allFiniteValues(const S* values, uint8_t count) {
+    for (uint8_t i = 0; i < count; ++i)
         if (!isFiniteValue(values[i])) return false;
     return true;
 }
 
 // Every coefficient of a vector or matrix finite.
-template <typename M> inline bool allFiniteValues(const M& m) { return allFiniteValues(m.data(), int(m.size())); }
+template <typename M> inline bool allFiniteValues(const M& m) { return allFiniteValues(m.data(), uint8_t(m.size())); }
 
 template <typename S> inline bool allFinite3(const Vector3T<S>& v) { return allFiniteValues(v.data(), 3); }
 
