@@ -189,18 +189,15 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
-    state_.q = quat::identity<S>();
-    state_.b.setZero();
-    state_.P.setZero();
-    state_.dx.setZero();
-    state_.corrected = false;
+    // The whole state zeroed at once (a float's +0 is all bits zero; false and 0 alike), then what
+    // is not zero: q = identity and the Δt's the coefficients were formed for, "none" (AVR: one
+    // loop instead of a store or a setZero() call per member). The prediction's and the low-pass's
+    // coefficients become zero too; they are formed anew before being read, as noiseDt and
+    // accAlphaDt say (−1: no Δt).
+    std::memset(static_cast<void*>(&state_), 0, sizeof state_);
+    state_.q(0) = S(1);
     state_.noiseDt = S(-1);
-    state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
-    state_.accAlpha = S(0);
-    state_.accLowPass.setZero();
-    state_.initialized = false;
-    state_.flags = 0;
     rest_.reset();
     magneticDisturbance_.reset();
 }
@@ -230,7 +227,7 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.b.setZero();
     state_.dx.setZero();
     state_.corrected = false;
-    state_.P.setZero();
+    std::memset(state_.P.data(), 0, sizeof state_.P);  // zeroed as in reset(): no setZero() of P kept for this
     const S tilt = coefficients_.initialTiltSigma, heading = coefficients_.initialHeadingSigma;
     const S bias = coefficients_.initialBiasSigma;
     for (int i = 0; i < 6; ++i) {
