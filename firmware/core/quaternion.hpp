@@ -209,13 +209,15 @@ template <typename S> inline Vector4T<S> fromRotationVectorUnnormalised(const S*
     Vector4T<S> q;
     S factor, angle = S(0);  // k, or sin(|θ|/2) with |θ| = angle
     if (series) {
-        if (magnitudeBelow(angle2, S(1e-4))) {
-            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
-            factor = S(0.5) - angle2 * (S(1) / S(48));
-        } else {  // cos(|θ|/2) and sin(|θ|/2)/|θ| to the |θ|⁶ term
-            q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
-            factor = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
-        }
+        // Up to |θ|⁶ (|θ| ≥ 0.01 rad), or without the last term of cos and the last two of
+        // sin(|θ|/2)/|θ|: one copy of the nested products with those coefficients zero, which is the
+        // shorter form exactly (|θ|² × 0 = 0 and c − 0 = c), on the AVR one call site of each float
+        // operation rather than two forms (~300 cycles more per step for the products by zero).
+        const bool shorter = magnitudeBelow(angle2, S(1e-4));
+        const S c6 = shorter ? S(0) : S(1) / S(46080), s4 = shorter ? S(0) : S(1) / S(3840),
+                s6 = shorter ? S(0) : S(1) / S(645120);
+        q(0) = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * c6));
+        factor = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (s4 - angle2 * s6));
     } else {
         angle = std::sqrt(angle2);
         const S halfAngle = angle / S(2);

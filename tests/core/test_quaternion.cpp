@@ -264,3 +264,38 @@ TEST_CASE("fromRotationVectorUnnormalised beyond its series is fromAxisAngle, bi
     checkExactRotationIsAxisAngle<float>(7);
     checkExactRotationIsAxisAngle<double>(8);
 }
+
+// Within the series, the two forms written out (quaternion.hpp computes both through one nested
+// form, the shorter one with its last coefficients zero): bit for bit, over |θ| from 1e-6 to 0.1 rad.
+template <typename S> static void checkSeriesAreWrittenOut(uint32_t seed) {
+    Noise noise(seed);
+    int shorter = 0, longer = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const double length = std::pow(10.0, -6.0 + 5.0 * (i % 1000) / 1000.0);  // 1e-6 … 0.1 rad
+        const Vec3 direction = noise.vec(1.0);
+        if (!(direction.norm() > 1e-3)) continue;
+        const Vector3T<S> theta = (direction.normalized() * length).cast<S>();
+        const S angle2 = squaredNorm3(theta);
+        if (!(angle2 < S(1e-2))) continue;
+        S w, k;
+        if (angle2 < S(1e-4)) {
+            w = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384)));
+            k = S(0.5) - angle2 * (S(1) / S(48));
+            ++shorter;
+        } else {
+            w = S(1) - angle2 * (S(1) / S(8) - angle2 * (S(1) / S(384) - angle2 * (S(1) / S(46080))));
+            k = S(0.5) - angle2 * (S(1) / S(48) - angle2 * (S(1) / S(3840) - angle2 * (S(1) / S(645120))));
+            ++longer;
+        }
+        const Vector4T<S> got = quat::fromRotationVectorUnnormalised<S>(theta, angle2);
+        CHECK(got(0) == w);
+        for (int j = 0; j < 3; ++j) CHECK(got(1 + j) == theta(j) * k);
+    }
+    CHECK(shorter > 1000);
+    CHECK(longer > 500);
+}
+
+TEST_CASE("fromRotationVectorUnnormalised's two series are the written-out forms, bit for bit") {
+    checkSeriesAreWrittenOut<float>(9);
+    checkSeriesAreWrittenOut<double>(10);
+}
