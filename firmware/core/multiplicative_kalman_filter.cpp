@@ -388,8 +388,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
 }
 
 template <typename S>
-bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S variance, bool headingOnly, bool keepBias,
-                                                  bool outlierTest, const Vector3* fixedBiasDirection) {
+bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S variance, uint8_t options,
+                                                  const Vector3* fixedBiasDirection) {
+    const bool headingOnly = options & kHeadingOnly, keepBias = options & kKeepBias, outlierTest = options & kOutlierTest;
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first (none
     // before the first: δx is zero then, and x − 0 is x).
@@ -518,7 +519,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     bool disturbed = false;
     for (uint8_t axis = 0; axis < 2; ++axis) {
         const S component = axis == 0 ? f(1) : -f(0);
-        disturbed |= scalarUpdate(axis, component * inverseLength, variance, false, keepBias, true, fixed);
+        disturbed |= scalarUpdate(axis, component * inverseLength, variance, (keepBias ? kKeepBias : 0) | kOutlierTest, fixed);
     }
     return disturbed ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
@@ -541,14 +542,14 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
     const S sinPsi = lx * inverseHorizontal;
     const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
-    const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
+    const bool outlier = scalarUpdate(2, sinPsi, variance, kHeadingOnly | (disturbed ? kKeepBias : 0) | kOutlierTest, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(const Vector3& gyr) {
     // Still: the gyroscope reads its bias. ν = ω − b for each axis; rest detection has already
     // vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
-    for (uint8_t i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, false, false, false, nullptr);
+    for (uint8_t i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, 0, nullptr);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {

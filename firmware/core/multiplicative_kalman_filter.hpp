@@ -156,8 +156,10 @@ private:
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
-    bool scalarUpdate(uint8_t index, Scalar innovation, Scalar variance, bool headingOnly, bool keepBias, bool outlierTest,
-                      const Vector3* fixedBiasDirection);
+    // scalarUpdate's options, bits of one byte rather than three bools: on the AVR all its
+    // arguments then travel in registers (the seventh went on the stack at each call).
+    enum UpdateOption : uint8_t { kHeadingOnly = 1, kKeepBias = 2, kOutlierTest = 4 };
+    bool scalarUpdate(uint8_t index, Scalar innovation, Scalar variance, uint8_t options, const Vector3* fixedBiasDirection);
     void inject();
     void turnLowPass(const Vector4& correction, bool firstOrder);
     bool stateFinite() const;

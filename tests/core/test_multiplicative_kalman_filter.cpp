@@ -49,7 +49,9 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
     static void predict(Filter& f, const Eigen::Matrix3d& R, double dt, double theta2) { f.predictCovariance(R, dt, theta2); }
     static bool update(Filter& f, int index, double innovation, double variance, bool headingOnly, bool keepBias,
                        bool outlierTest, const Vec3* fixed) {
-        return f.scalarUpdate(index, innovation, variance, headingOnly, keepBias, outlierTest, fixed);
+        const uint8_t options = (headingOnly ? Filter::kHeadingOnly : 0) | (keepBias ? Filter::kKeepBias : 0) |
+                                (outlierTest ? Filter::kOutlierTest : 0);
+        return f.scalarUpdate(index, innovation, variance, options, fixed);
     }
 };
 }  // namespace strapdown
