@@ -1,7 +1,11 @@
 #include "core/multiplicative_kalman_filter.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
+
+#include "core_read_only.hpp"
 
 #include "core/aqua.hpp"
 #include "core/estimator_common.hpp"
@@ -30,7 +34,7 @@ constexpr float kGyroscopeScaleFactorError = 0.0015f;
 // δx's δθ) rather than copied into Vector3 temporaries.
 template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     Vector3T<S> r;
-    for (int i = 0; i < 3; ++i) {
+    for (uint8_t i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1, k = j == 2 ? 0 : j + 1;
         r(i) = a[j] * b[k] - a[k] * b[j];
     }
@@ -74,9 +78,60 @@ template <typename S> bool aquaInitialAttitude(const Vector3T<S>& acc, const Vec
     return true;
 }
 
+// The parameters' defaults, each beside its member's name, in the members' order (what each means:
+// the header). One constant image, SD_CORE_READ_ONLY (in flash on the AVR, ../read_only/), which
+// the constructor copies over the struct in one call.
+#define STRAPDOWN_MEKF_DEFAULTS(DEFAULT)                                         \
+    DEFAULT(gyroscopeNoise, 0.007f)                         /* rad/s */           \
+    DEFAULT(biasRandomWalk, 1e-6f)                          /* rad/s/√s */        \
+    DEFAULT(initialBiasSigma, 0.01f)                        /* rad/s (0.6 °/s) */ \
+    DEFAULT(initialTiltSigma, 0.05f)                        /* rad */             \
+    DEFAULT(initialHeadingSigma, 0.2f)                      /* rad */             \
+    DEFAULT(accelerometerNoise, 0.1f)                       /* m/s² */            \
+    DEFAULT(accelerometerTimeConstant, 3.0f)                /* s */               \
+    DEFAULT(accelerationDeviationScale, 10.0f)              /* m/s² */            \
+    DEFAULT(motionBiasAccelerationThreshold, 0.5f)          /* m/s² */            \
+    DEFAULT(magnetometerNoise, 1.5f)                        /* µT */              \
+    DEFAULT(magneticNormDeviationScale, 2.0f)               /* µT */              \
+    DEFAULT(magneticDipDeviationScale, 0.3f)                /* rad */             \
+    DEFAULT(magneticReferenceTimeConstant, 30.0f)           /* s */               \
+    DEFAULT(restGyroscopeNoise, 0.003f)                     /* rad/s */           \
+    DEFAULT(restGyroscopeThreshold, 0.035f)                 /* rad/s */           \
+    DEFAULT(restAccelerometerThreshold, 0.5f)               /* m/s² */            \
+    DEFAULT(restMinimumTime, 1.5f)                          /* s */               \
+    DEFAULT(maximumGyroscopeBias, 0.1f)                     /* rad/s */           \
+    DEFAULT(gravity, 9.80665f)                              /* m/s² */            \
+    DEFAULT(maximumAngularRate, 40.0f)                      /* rad/s */           \
+    DEFAULT(minimumAcceleration, 0.5f)                      /* m/s² */            \
+    DEFAULT(maximumAcceleration, 320.0f)                    /* m/s² */            \
+    DEFAULT(minimumMagneticField, 1.0f)                     /* µT */              \
+    DEFAULT(maximumMagneticField, 5000.0f)                  /* µT */              \
+    DEFAULT(maximumTimeStep, 1.0f)                          /* s */               \
+    /* end */
+
+#define STRAPDOWN_MEKF_DEFAULT_VALUE(member, value) value,
+constexpr float kDefaults[] SD_CORE_READ_ONLY = {STRAPDOWN_MEKF_DEFAULTS(STRAPDOWN_MEKF_DEFAULT_VALUE)};
+#undef STRAPDOWN_MEKF_DEFAULT_VALUE
+
+// The image is the struct's layout: as many floats as the struct has bytes, each default at its
+// member's offset (a member moved or added in the header without its default here does not compile).
+#define STRAPDOWN_MEKF_DEFAULT_OFFSET(member, value) offsetof(MultiplicativeKalmanFilterParameters, member),
+constexpr size_t kDefaultOffsets[] = {STRAPDOWN_MEKF_DEFAULTS(STRAPDOWN_MEKF_DEFAULT_OFFSET)};
+#undef STRAPDOWN_MEKF_DEFAULT_OFFSET
+#undef STRAPDOWN_MEKF_DEFAULTS
+constexpr bool defaultsInMembersOrder() {
+    for (size_t i = 0; i < sizeof kDefaultOffsets / sizeof kDefaultOffsets[0]; ++i)
+        if (kDefaultOffsets[i] != i * sizeof(float)) return false;
+    return true;
+}
+static_assert(sizeof kDefaults == sizeof(MultiplicativeKalmanFilterParameters) && defaultsInMembersOrder(),
+              "kDefaults must hold one default per member, in the members' order");
+
 }  // namespace
 
-MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() = default;
+MultiplicativeKalmanFilterParameters::MultiplicativeKalmanFilterParameters() {
+    coreReadOnlyCopy(this, kDefaults, sizeof kDefaults);
+}
 
 template <typename S>
 MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const MultiplicativeKalmanFilterParameters& parameters) {
@@ -85,22 +140,46 @@ MultiplicativeKalmanFilterT<S>::MultiplicativeKalmanFilterT(const Multiplicative
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const MultiplicativeKalmanFilterParameters& p) {
+    using Parameters = MultiplicativeKalmanFilterParameters;
     limits_.set(p);
-    setSquare(coefficients_.gyroscopeVariance, p.gyroscopeNoise);
-    setSquare(coefficients_.biasVariancePerSecond, p.biasRandomWalk);
-    setSquare(coefficients_.accelerometerVariance, p.accelerometerNoise);
-    coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<MultiplicativeKalmanFilterParameters, S>(p);
-    coefficients_.accelerometerTimeConstant = S(p.accelerometerTimeConstant);
+    // The coefficients that are one parameter each, its square (a variance, from its σ) or the
+    // value as it is: one loop over a constant table of (coefficient, parameter) places rather than
+    // a call or a copy written out for each (AVR: 474 -> 378 B of code and a 24 B table).
+    // The same operations, S(x) × S(x) or S(x): the same bits.
+    constexpr uint8_t kSquared = 0x80;  // on the parameter's index: the coefficient is its square
+#define STRAPDOWN_MEKF_COEFFICIENT(coefficient, parameter, squared)            \
+    {uint8_t(offsetof(Coefficients, coefficient) / sizeof(S)),                 \
+     uint8_t(offsetof(Parameters, parameter) / sizeof(float) | (squared ? kSquared : 0))}
+    static constexpr uint8_t kFromParameter[][2] SD_CORE_READ_ONLY = {
+        STRAPDOWN_MEKF_COEFFICIENT(gyroscopeVariance, gyroscopeNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(biasVariancePerSecond, biasRandomWalk, true),
+        STRAPDOWN_MEKF_COEFFICIENT(accelerometerVariance, accelerometerNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(accelerometerTimeConstant, accelerometerTimeConstant, false),
+        STRAPDOWN_MEKF_COEFFICIENT(magnetometerVariance, magnetometerNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(restVariance, restGyroscopeNoise, true),
+        STRAPDOWN_MEKF_COEFFICIENT(initialTiltSigma, initialTiltSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(initialHeadingSigma, initialHeadingSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(initialBiasSigma, initialBiasSigma, false),
+        STRAPDOWN_MEKF_COEFFICIENT(gravity, gravity, false),
+        STRAPDOWN_MEKF_COEFFICIENT(motionBiasAccelerationThreshold, motionBiasAccelerationThreshold, false),
+        STRAPDOWN_MEKF_COEFFICIENT(maximumGyroscopeBias, maximumGyroscopeBias, false),
+    };
+#undef STRAPDOWN_MEKF_COEFFICIENT
+    // Read and written through memcpy at the places the table names (both structs are plain
+    // floats, or Scalars: offsetof / the element's size is an index).
+    const unsigned char* const parameters = reinterpret_cast<const unsigned char*>(&p);
+    unsigned char* const coefficients = reinterpret_cast<unsigned char*>(&coefficients_);
+    for (const auto& place : kFromParameter) {
+        uint8_t from[2];
+        coreReadOnlyCopy(from, place, sizeof from);
+        float x;
+        std::memcpy(&x, parameters + (from[1] & ~kSquared & 0xff) * sizeof(float), sizeof x);
+        const S value = (from[1] & kSquared) ? S(x) * S(x) : S(x);
+        std::memcpy(coefficients + from[0] * sizeof(S), &value, sizeof value);
+    }
+    coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<Parameters, S>(p);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
-    setSquare(coefficients_.magnetometerVariance, p.magnetometerNoise);
-    setSquare(coefficients_.restVariance, p.restGyroscopeNoise);
-    coefficients_.initialTiltSigma = S(p.initialTiltSigma);
-    coefficients_.initialHeadingSigma = S(p.initialHeadingSigma);
-    coefficients_.initialBiasSigma = S(p.initialBiasSigma);
-    coefficients_.gravity = S(p.gravity);
-    coefficients_.motionBiasAccelerationThreshold = S(p.motionBiasAccelerationThreshold);
-    coefficients_.maximumGyroscopeBias = S(p.maximumGyroscopeBias);
 
     // The detectors' settings as restDetectionParameters() and magneticDisturbanceParameters()
     // (estimator_common.hpp) give them, passed field by field.
@@ -110,18 +189,15 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::reset() {
-    state_.q = quat::identity<S>();
-    state_.b.setZero();
-    state_.P.setZero();
-    state_.dx.setZero();
-    state_.corrected = false;
+    // The whole state zeroed at once (a float's +0 is all bits zero; false and 0 alike), then what
+    // is not zero: q = identity and the Δt's the coefficients were formed for, "none" (AVR: one
+    // loop instead of a store or a setZero() call per member). The prediction's and the low-pass's
+    // coefficients become zero too; they are formed anew before being read, as noiseDt and
+    // accAlphaDt say (−1: no Δt).
+    std::memset(static_cast<void*>(&state_), 0, sizeof state_);
+    state_.q(0) = S(1);
     state_.noiseDt = S(-1);
-    state_.accLowPassValid = false;
     state_.accAlphaDt = S(-1);
-    state_.accAlpha = S(0);
-    state_.accLowPass.setZero();
-    state_.initialized = false;
-    state_.flags = 0;
     rest_.reset();
     magneticDisturbance_.reset();
 }
@@ -151,7 +227,7 @@ template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vect
     state_.b.setZero();
     state_.dx.setZero();
     state_.corrected = false;
-    state_.P.setZero();
+    std::memset(state_.P.data(), 0, sizeof state_.P);  // zeroed as in reset(): no setZero() of P kept for this
     const S tilt = coefficients_.initialTiltSigma, heading = coefficients_.initialHeadingSigma;
     const S bias = coefficients_.initialBiasSigma;
     for (int i = 0; i < 6; ++i) {
@@ -209,7 +285,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
 template <typename S> [[gnu::noinline]] S MultiplicativeKalmanFilterT<S>::predictAttitude(const Vector3& gyr, S dt) {
     // q ← q ⊗ exp((ω − b) Δt / 2), normalised once, at the end of the step (inject).
     Vector3 theta;  // the step's rotation vector, body frame
-    for (int i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
+    for (uint8_t i = 0; i < 3; ++i) theta(i) = (gyr(i) - state_.b(i)) * dt;
     const S theta2 = dot3(theta.data(), theta.data());
     state_.q = quat::multiply<S>(state_.q, quat::fromRotationVectorUnnormalised<S>(theta, theta2));
     return theta2;
@@ -226,13 +302,13 @@ template <typename S>
     Vector3& f = state_.accLowPass;
     if (firstOrder) {
         const Vector3 t = cross(state_.dx.data(), f.data());
-        for (int i = 0; i < 3; ++i) f(i) += t(i);
+        for (uint8_t i = 0; i < 3; ++i) f(i) += t(i);
     } else {
         const S* u = correction.data() + 1;
         Vector3 t = cross(u, f.data());
-        for (int i = 0; i < 3; ++i) t(i) = twice(t(i));
+        for (uint8_t i = 0; i < 3; ++i) t(i) = twice(t(i));
         const Vector3 ut = cross(u, t.data());
-        for (int i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
+        for (uint8_t i = 0; i < 3; ++i) f(i) = f(i) + correction(0) * t(i) + ut(i);
     }
 }
 
@@ -268,10 +344,10 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
     // them). The same operations in the same order as with the arrays: the same bits.
     S H[3][3];
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) {
             // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
             // below: one call site of its three products and two sums instead of three inline
             // copies (AVR: ~400 B of flash, for ~150 cycles a call).
@@ -280,8 +356,8 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(3 + j, i) = hc;
         }
     // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
-    for (int i = 0; i < 3; ++i)
-        for (int j = i; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = i; j < 3; ++j) {
             const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
             const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
             S sum = xij + xji;
@@ -289,21 +365,21 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
             P(i, j) = a;
             P(j, i) = a;
         }
-    for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
+    for (uint8_t i = 0; i < 3; ++i)
+        for (uint8_t j = 0; j < 3; ++j) {
             const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
     // Q on the diagonal, added last (the same sums as within the loops above: the same bits).
     const S biasNoise = state_.biasNoise;
-    for (int i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
+    for (uint8_t i = 0; i < 6; ++i) P(i, i) += i < 2 ? inclinationNoise : (i == 2 ? attitudeNoise : biasNoise);
     // Without heading information the heading variance would grow for ever: cap it at π² by
     // scaling its row and column (D P D keeps P positive definite).
     const S cap = pi<S>() * pi<S>();
     if (!magnitudeBelow(P(2, 2), cap) && P(2, 2) > cap) {  // the bit test first: the comparison only near the cap
         const S scale = std::sqrt(cap / P(2, 2));
-        for (int i = 0; i < 6; ++i) {
+        for (uint8_t i = 0; i < 6; ++i) {
             P(2, i) *= scale;
             if (i != 2) P(i, 2) = P(2, i);
         }
@@ -312,8 +388,9 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
 }
 
 template <typename S>
-bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S variance, bool headingOnly, bool keepBias,
-                                                  bool outlierTest, const Vector3* fixedBiasDirection) {
+bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S variance, uint8_t options,
+                                                  const Vector3* fixedBiasDirection) {
+    const bool headingOnly = options & kHeadingOnly, keepBias = options & kKeepBias, outlierTest = options & kOutlierTest;
     // The measurement is δx[index] + noise; `innovation` is taken against the state before this
     // step's corrections, so the corrections already made in this step are subtracted first (none
     // before the first: δx is zero then, and x − 0 is x).
@@ -340,24 +417,26 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     const bool projected = fixedBiasDirection != nullptr && !zeroBias;
     // The rows in the gain (W's 0/1 diagonal, or its projected bias rows) and those where e may be
     // non-zero, as bit masks (bit i: row i) rather than bool arrays: the AVR's frame stays within
-    // its 63-byte displacements (two more instructions per access beyond them).
-    const unsigned inclinationRows = headingOnly ? 0u : 0x03u, headingRow = fixedBiasDirection == nullptr ? 0x04u : 0u;
-    const unsigned use = inclinationRows | headingRow | (zeroBias ? 0u : 0x38u);
+    // its 63-byte displacements (two more instructions per access beyond them). Bytes, as are the
+    // row index and the loops' counters: an int is two registers on the AVR, every mask, shift and
+    // comparison twice the code (AVR: 1,432 -> 1,254 B of scalarUpdate with its uint8_t index).
+    const uint8_t inclinationRows = headingOnly ? 0 : 0x03, headingRow = fixedBiasDirection == nullptr ? 0x04 : 0;
+    const uint8_t use = inclinationRows | headingRow | (zeroBias ? 0 : 0x38);
     // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
     // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
     // sixth-element array.
-    const unsigned hasE = (~use & 0x3fu) | (projected ? 0x38u : 0u);  // e_i may be non-zero
+    const uint8_t hasE = (~use & 0x3f) | (projected ? 0x38 : 0);  // e_i may be non-zero
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = dot3(v.data(), c + 3);
-        for (int i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
+        for (uint8_t i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
     }
     // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
     // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
     // rather than a sixth-element array on the stack. k_index only enters δx.
     S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
-    for (int i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
         S ki = S(0);
         if (use & bit) {
             ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
@@ -374,11 +453,11 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
     const S rowScale = variance * inverse;  // r/s
-    for (int i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
+    for (uint8_t i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
         if (i == index) continue;
         const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
         const S ki = k[6 * i];
-        for (int j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
+        for (uint8_t j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
             if (j == index) continue;
             if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
             S p = P(i, j);
@@ -388,7 +467,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(int index, S innovation, S var
             P(j, i) = p;
         }
     }
-    for (int j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
+    for (uint8_t j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
         const S p = c[j] * rowScale;
         P(index, j) = p;
         P(j, index) = p;
@@ -400,7 +479,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
                                                      bool withoutHeading) {
     const S deviation = std::sqrt(norm2) - coefficients_.gravity;  // |a| − g
     Vector3 accEarth;  // specific force, earth frame (x⁻)
-    for (int i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
+    for (uint8_t i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
@@ -413,7 +492,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
             state_.accAlphaDt = dt;
         }
         const S alpha = state_.accAlpha;
-        for (int i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
+        for (uint8_t i = 0; i < 3; ++i) state_.accLowPass(i) += alpha * (accEarth(i) - state_.accLowPass(i));
     }
     const Vector3& f = state_.accLowPass;
     const S inverseLength = S(1) / std::sqrt(dot3(f.data(), f.data()));  // up = f / |f|, measured up, earth frame
@@ -438,9 +517,9 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
     // ν = (f_y, −f_x) / |f| on δθ_x, then δθ_y: one call site (−(f_x/|f|) is (−f_x)/|f| exactly).
     bool disturbed = false;
-    for (int axis = 0; axis < 2; ++axis) {
+    for (uint8_t axis = 0; axis < 2; ++axis) {
         const S component = axis == 0 ? f(1) : -f(0);
-        disturbed |= scalarUpdate(axis, component * inverseLength, variance, false, keepBias, true, fixed);
+        disturbed |= scalarUpdate(axis, component * inverseLength, variance, (keepBias ? kKeepBias : 0) | kOutlierTest, fixed);
     }
     return disturbed ? uint16_t(kFlagAccelerometerDisturbed) : uint16_t(0);
 }
@@ -463,14 +542,14 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
     const S sinPsi = lx * inverseHorizontal;
     const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
-    const bool outlier = scalarUpdate(2, sinPsi, variance, true, disturbed, true, nullptr);
+    const bool outlier = scalarUpdate(2, sinPsi, variance, kHeadingOnly | (disturbed ? kKeepBias : 0) | kOutlierTest, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(const Vector3& gyr) {
     // Still: the gyroscope reads its bias. ν = ω − b for each axis; rest detection has already
     // vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
-    for (int i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, false, false, false, nullptr);
+    for (uint8_t i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, 0, nullptr);
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {

@@ -49,12 +49,45 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
     static void predict(Filter& f, const Eigen::Matrix3d& R, double dt, double theta2) { f.predictCovariance(R, dt, theta2); }
     static bool update(Filter& f, int index, double innovation, double variance, bool headingOnly, bool keepBias,
                        bool outlierTest, const Vec3* fixed) {
-        return f.scalarUpdate(index, innovation, variance, headingOnly, keepBias, outlierTest, fixed);
+        const uint8_t options = (headingOnly ? Filter::kHeadingOnly : 0) | (keepBias ? Filter::kKeepBias : 0) |
+                                (outlierTest ? Filter::kOutlierTest : 0);
+        return f.scalarUpdate(index, innovation, variance, options, fixed);
     }
 };
 }  // namespace strapdown
 
 using Internals = MultiplicativeKalmanFilterInternals<double>;
+
+TEST_CASE("the MEKF parameters' defaults, copied from their constant image, are the documented values") {
+    // The constructor copies one image over the struct (multiplicative_kalman_filter.cpp); these are
+    // the values the members' default initialisers held before, exactly, member by member.
+    const MultiplicativeKalmanFilterParameters p;
+    CHECK(p.gyroscopeNoise == 0.007f);
+    CHECK(p.biasRandomWalk == 1e-6f);
+    CHECK(p.initialBiasSigma == 0.01f);
+    CHECK(p.initialTiltSigma == 0.05f);
+    CHECK(p.initialHeadingSigma == 0.2f);
+    CHECK(p.accelerometerNoise == 0.1f);
+    CHECK(p.accelerometerTimeConstant == 3.0f);
+    CHECK(p.accelerationDeviationScale == 10.0f);
+    CHECK(p.motionBiasAccelerationThreshold == 0.5f);
+    CHECK(p.magnetometerNoise == 1.5f);
+    CHECK(p.magneticNormDeviationScale == 2.0f);
+    CHECK(p.magneticDipDeviationScale == 0.3f);
+    CHECK(p.magneticReferenceTimeConstant == 30.0f);
+    CHECK(p.restGyroscopeNoise == 0.003f);
+    CHECK(p.restGyroscopeThreshold == 0.035f);
+    CHECK(p.restAccelerometerThreshold == 0.5f);
+    CHECK(p.restMinimumTime == 1.5f);
+    CHECK(p.maximumGyroscopeBias == 0.1f);
+    CHECK(p.gravity == 9.80665f);
+    CHECK(p.maximumAngularRate == 40.0f);
+    CHECK(p.minimumAcceleration == 0.5f);
+    CHECK(p.maximumAcceleration == 320.0f);
+    CHECK(p.minimumMagneticField == 1.0f);
+    CHECK(p.maximumMagneticField == 5000.0f);
+    CHECK(p.maximumTimeStep == 1.0f);
+}
 
 TEST_CASE("the covariance prediction is the textbook Phi P Phi^T + Q, and the heading cap D P D") {
     Noise noise(99);
