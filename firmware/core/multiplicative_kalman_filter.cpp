@@ -223,11 +223,10 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::update(const Vect
 template <typename S> bool MultiplicativeKalmanFilterT<S>::initialise(const Vector3& acc, const Vector3* mag) {
     Vector4 q;
     if (!aquaInitialAttitude<S>(acc, mag, q)) return false;
+    // Only ever called uninitialised, that is on the state as reset() left it (nothing else clears
+    // `initialized`, and an uninitialised step returns before touching the state): b, δx and P are
+    // zero already, `corrected` false; P's diagonal is all there is to set.
     state_.q = q;
-    state_.b.setZero();
-    state_.dx.setZero();
-    state_.corrected = false;
-    std::memset(state_.P.data(), 0, sizeof state_.P);  // zeroed as in reset(): no setZero() of P kept for this
     const S tilt = coefficients_.initialTiltSigma, heading = coefficients_.initialHeadingSigma;
     const S bias = coefficients_.initialBiasSigma;
     for (int i = 0; i < 6; ++i) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -409,4 +410,32 @@ TEST_CASE("MEKF in float and double agree") {
         worst = std::max(worst, attitudeError(ff.quaternion().cast<double>(), fd.quaternion()));
     }
     CHECK(worst < 0.01 * kDeg);
+}
+
+TEST_CASE("after reset() the MEKF starts again exactly as a new one, bit for bit") {
+    // initialise() sets only q and P's diagonal: it relies on running on the state reset() leaves
+    // (b, δx and P zero), which this holds to a filter that has run, been reset, and runs again.
+    Noise noise(77);
+    MekfF used, fresh;
+    const Vec4 truth = quat::fromEulerZYX<double>(0.2, -0.1, 0.7);
+    const auto sample = [&](int i, Eigen::Vector3f& gyr, Eigen::Vector3f& acc, Eigen::Vector3f& mag) {
+        gyr = (Vec3(0.3 * std::sin(0.01 * i), -0.2, 0.5) + noise.vec(0.01)).cast<float>();
+        acc = (bodyAccelerometer(truth) + noise.vec(0.05)).cast<float>();
+        mag = (bodyMagnetometer(truth) + noise.vec(0.3)).cast<float>();
+    };
+    Eigen::Vector3f gyr, acc, mag;
+    for (int i = 0; i < 500; ++i) {
+        sample(i, gyr, acc, mag);
+        used.update(gyr, acc, mag, 0.01f);
+    }
+    REQUIRE(used.initialized());
+    used.reset();
+    for (int i = 0; i < 500; ++i) {
+        sample(i, gyr, acc, mag);
+        const uint16_t a = used.update(gyr, acc, mag, 0.01f), b = fresh.update(gyr, acc, mag, 0.01f);
+        CHECK(a == b);
+    }
+    CHECK(std::memcmp(used.quaternion().data(), fresh.quaternion().data(), sizeof(float) * 4) == 0);
+    CHECK(std::memcmp(used.gyroscopeBias().data(), fresh.gyroscopeBias().data(), sizeof(float) * 3) == 0);
+    CHECK(std::memcmp(used.covariance().data(), fresh.covariance().data(), sizeof(float) * 36) == 0);
 }
