@@ -586,7 +586,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         const bool inside = positiveLimit && magnitudeBelow(b, limit);
         state_.b(i) = inside ? b : (b > limit ? limit : (b < -limit ? -limit : b));
     }
-    state_.dx.setZero();
+    std::memset(state_.dx.data(), 0, sizeof state_.dx);  // one call (AVR: Eigen's setZero() inlined here is 14 B more)
     state_.corrected = false;
 }
 
