@@ -215,8 +215,8 @@ $(OUT)/strapdown-board.elf: $(call obj,$(BOARD_SRC))
 	 fi
 	@mv $(OUT)/strapdown-board.unchecked.elf $@
 	avr-size $@
-# `make avr` (top Makefile): builds the board firmware of a chip it may not fit yet (the Uno's, while
-# the application is cut down to it). A program over budget is skipped with its one-line reason
+# `make avr` (top Makefile): builds every chip's board firmware; a program over budget (a variant
+# built with more, or a change that outgrows its chip) is skipped with its one-line reason
 # (kept in over-budget.txt, which the tests show as their skip reason); a compile error still fails.
 board-if-fits:
 	@rm -f $(OUT)/over-budget.txt
