@@ -10,7 +10,9 @@ one over its flash budget alone runs in simavr with its flash enlarged (avr_sim.
 warning says so), the budget test skipping with the reason. Skipped, with
 the reason, without avr-gcc or simavr (`make test-avr`)."""
 
+import json
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -320,6 +322,104 @@ def test_calibrate_gyro_over_the_serial_port_stores_the_bias(board, tmp_path):
     finally:
         process.stop()
     assert bias == pytest.approx(offset, abs=0.6)
+
+
+def accelerometer_poses_csv(path, rate_hz, scale, bias, first_hold_s=6.0, hold_s=2.0, turn_s=0.5):
+    """Raw counts (ax,ay,az,gx,gy,gz), one row per sample at `rate_hz`, of a board resting on its six
+    faces and on four tilted poses, its accelerometer distorted as counts = bias + scale ⊙ a / (g/4096):
+    held `hold_s` each (the first longer: the host starts capturing a few seconds after the boot),
+    turned between them in `turn_s` (the direction interpolated, the gyroscope turning)."""
+    # Consecutive poses never opposite, so that a turn's interpolated direction is never zero.
+    directions = [(0, 0, 1), (1, 0, 0), (0, 0, -1), (0, 1, 0), (-1, 0, 0), (0, -1, 0),
+                  (1, 1, 1), (1, -1, 0.5), (-1, 0.5, 1), (0.3, -1, -1)]
+    directions = [np.array(d, float) / np.linalg.norm(d) for d in directions]
+    wobble = np.random.default_rng(7)
+    rows = []
+
+    def counts(direction, gyro):
+        acc = bias + scale * direction * 4096.0 + wobble.normal(0.0, 1.0, 3)
+        rows.append([*np.round(acc).astype(int), *gyro])
+
+    for i, direction in enumerate(directions):
+        for _ in range(int((first_hold_s if i == 0 else hold_s) * rate_hz)):
+            counts(direction, (0, 0, 0))
+        if i + 1 < len(directions):
+            for k in range(int(turn_s * rate_hz)):
+                between = direction + (directions[i + 1] - direction) * (k + 1) / (turn_s * rate_hz + 1)
+                counts(between / np.linalg.norm(between), (900, -700, 500))
+    path.write_text("ax,ay,az,gx,gy,gz\n" + "".join(",".join(map(str, r)) + "\n" for r in rows))
+    return len(rows) / rate_hz
+
+
+def test_calibrate_accel_over_the_serial_port_stores_scale_and_bias(board, tmp_path):
+    """`strapdown calibrate accel --serial`, unchanged, against the board resting on ten poses with
+    its simulated accelerometer distorted (a CSV of raw counts): the fit finds the distortion, and
+    a power-on from the saved EEPROM has it."""
+    link, eeprom, csv = tmp_path / "board", tmp_path / "eeprom.bin", tmp_path / "poses.csv"
+    scale, bias = np.array([1.02, 0.985, 1.01]), np.array([40.0, -25.0, 60.0])
+    seconds = accelerometer_poses_csv(csv, board.rate_hz, scale, bias)
+    process = PtyBoard(board.elf, link, seconds=seconds + 30, eeprom=eeprom, mcu=board.mcu, extra=("--csv", str(csv)))
+    try:
+        out = strapdown("calibrate", "accel", "--serial", str(link), "--seconds", f"{seconds:.0f}", "--yes", "--json",
+                        "--timeout", "10", timeout=seconds + 60)
+        assert out.returncode == 0, out.stdout + out.stderr
+    finally:
+        info = process.stop()
+    assert info["state"] != 7
+    record = json.loads(out.stdout.strip().splitlines()[-1])
+    print("accelerometer calibration:", record["quality"])
+    # The fit's scale maps counts to m/s²: (g/4096) / scale on the diagonal.
+    assert np.diag(record["params"]["scale"]) * 4096 / 9.80665 == pytest.approx(1 / scale, rel=2e-3)
+    assert record["params"]["bias"] == pytest.approx(bias, abs=8.0)  # counts (0.2 % of g)
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu)
+    try:
+        stored = []
+        for axis in "XYZ":
+            got = strapdown("params", "get", f"CAL_ACC_B{axis}", "--serial", str(link), "--timeout", "10")
+            assert got.returncode == 0, got.stderr
+            stored.append(float(got.stdout.split()[1]))
+    finally:
+        process.stop()
+    assert stored == pytest.approx(record["params"]["bias"], abs=0.01)
+
+
+def test_calibrate_mag_against_the_mpu6050_is_refused_in_one_line(board, tmp_path):
+    """The simulated IMU is an MPU-6050: no magnetometer. `strapdown calibrate mag --serial` says so
+    in one line and exits non-zero, and stores nothing."""
+    link = tmp_path / "board"
+    process = PtyBoard(board.elf, link, seconds=40, mcu=board.mcu)
+    try:
+        out = strapdown("calibrate", "mag", "--serial", str(link), "--seconds", "3", "--yes", "--timeout", "10",
+                        timeout=60)
+    finally:
+        process.stop()
+    print("calibrate mag against an MPU-6050:", out.stderr.strip())
+    assert out.returncode != 0 and "Traceback" not in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1 and "mag" in out.stderr, out.stderr
+    assert "stored on the device" not in out.stdout
+
+
+def test_gui_shows_the_board_over_its_serial_port(board, tmp_path):
+    """`strapdown gui --serial`, unchanged, against the board: a real Qt window (under Xvfb) draws
+    what arrives and records it."""
+    pytest.importorskip("PyQt5.QtWidgets", reason="PyQt5 is not installed (make setup installs it)")
+    if not os.environ.get("DISPLAY"):
+        pytest.skip("no display (pytest-xvfb provides one: make setup installs it)")
+    link, stats, log = tmp_path / "board", tmp_path / "stats.json", tmp_path / "gui.tlog"
+    process = PtyBoard(board.elf, link, seconds=40, mcu=board.mcu)
+    try:
+        run = strapdown("gui", "--serial", str(link), "--quit-after", "8", "--stats-json", str(stats),
+                        "--record", str(log), timeout=90)
+    finally:
+        process.stop()
+    assert run.returncode == 0 and "Traceback" not in run.stderr, run.stderr
+    figures = json.loads(stats.read_text())
+    from strapdown.protocol.tlog import iter_messages
+
+    kinds = [m.get_type() for _, m in iter_messages(log)]
+    print("gui against the board:", figures, len(kinds), "frames recorded")
+    assert figures["frames_drawn"] > 10
+    assert kinds.count("ATTITUDE_QUATERNION") > 0.5 * board.rate_hz * 4 and "HEARTBEAT" in kinds
 
 
 def test_raw_counts_from_a_csv_reach_the_estimator_row_by_row(board, tmp_path):
