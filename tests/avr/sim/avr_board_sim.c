@@ -7,6 +7,11 @@
  *     GYRO/ACCEL_CONFIG ranges, INT_STATUS data-ready cleared on read, the 14-byte burst at
  *     ACCEL_XOUT_H), with raw counts from a motion profile or a CSV of raw counts, one sample per
  *     output period of the simulated time;
+ *   - with --mpu9250 the chip is an MPU-9250 (WHO_AM_I 0x71) and its AK8963 magnetometer answers at
+ *     0x0C on the same bus while the MPU's I2C bypass is open (INT_PIN_CFG.BYPASS_EN, its master
+ *     off): WIA, the fuse ROM's ASA, CNTL1's modes, ST1's data ready at the mode's rate, HXL..HZH
+ *     little-endian, ST2 (overflow) ending a measurement; the field is a constant earth field seen
+ *     from the profile's attitude, plus an optional hard iron (--mag-offset);
  *   - USART0 is bridged to a pseudo-terminal (symlinked to --pty), so `strapdown record --serial`
  *     reads it like a board's USB port, or to stdout (--stdout);
  *   - the EEPROM is loaded from and saved to a file (--eeprom), so settings survive a restart.
@@ -57,15 +62,27 @@ enum {
     REG_WHO_AM_I = 0x75,
 };
 
+/* A register-file slave on the simulated TWI bus (the MPU, and with --mpu9250 its AK8963): its
+   address, its register pointer (the first byte written in a transaction, auto-incremented), and the
+   device's own register read/write. Every slave sees every bus event and answers only its own address. */
 typedef struct {
     avr_t *avr;
-    avr_irq_t *irq;          /* our two irqs: [0] from the AVR's TWI output, [1] to its input */
+    avr_irq_t *irq;          /* our three irqs: [0] from the AVR's TWI output, [1] to its input, [2] status */
     uint8_t address;         /* 7-bit */
-    uint8_t regs[128];
+    uint8_t pointer_mask;    /* the register pointer wraps within the device's map */
     uint8_t pointer;         /* register pointer (auto-increment) */
     int selected;            /* addressed in this transaction */
     int expect_pointer;      /* first written byte of a write transaction is the register address */
-    int address_write;       /* an SLA+W was just acknowledged (see mpu_twi_status_hook) */
+    int address_write;       /* an SLA+W was just acknowledged (see twi_status_hook) */
+    void *device;
+    int (*reachable)(void *device);  /* NULL: always; the AK8963 only through the MPU's bypass */
+    uint8_t (*read)(void *device, uint8_t reg);
+    void (*write)(void *device, uint8_t reg, uint8_t value);
+} twi_slave_t;
+
+typedef struct {
+    avr_t *avr;
+    uint8_t regs[128];
     int64_t served_index;    /* the sample last latched into the output registers */
     /* the sample source */
     FILE *csv;
@@ -78,12 +95,13 @@ typedef struct {
     double profile_time;
     int64_t samples_served;
     FILE *served_log;        /* every sample latched, for the tests: index,t_s,ax..gz */
+    uint8_t who_am_i;        /* 0x68 MPU-6050, 0x71 MPU-9250 (--mpu9250) */
 } mpu6050_t;
 
 static void mpu_reset(mpu6050_t *m) {
     memset(m->regs, 0, sizeof m->regs);
     m->regs[REG_PWR_MGMT_1] = 0x40;  /* SLEEP after reset (Register Map 4.28) */
-    m->regs[REG_WHO_AM_I] = 0x68;    /* Register Map 4.32 */
+    m->regs[REG_WHO_AM_I] = m->who_am_i;  /* Register Map 4.32; MPU-9250 Register Map 4.37: 0x71 */
 }
 
 static double mpu_rate_hz(const mpu6050_t *m) {
@@ -185,7 +203,8 @@ static void mpu_latch(mpu6050_t *m, int64_t index) {
     ++m->samples_served;
 }
 
-static uint8_t mpu_read_register(mpu6050_t *m, uint8_t reg) {
+static uint8_t mpu_read_register(void *device, uint8_t reg) {
+    mpu6050_t *m = (mpu6050_t *)device;
     reg &= 0x7F;
     if (reg == REG_INT_STATUS) {
         /* DATA_RDY_INT: set when a new sample was written to the output registers, cleared on read
@@ -199,7 +218,8 @@ static uint8_t mpu_read_register(mpu6050_t *m, uint8_t reg) {
     return m->regs[reg];
 }
 
-static void mpu_write_register(mpu6050_t *m, uint8_t reg, uint8_t value) {
+static void mpu_write_register(void *device, uint8_t reg, uint8_t value) {
+    mpu6050_t *m = (mpu6050_t *)device;
     reg &= 0x7F;
     if (reg == REG_PWR_MGMT_1 && (value & 0x80)) {  /* DEVICE_RESET (Register Map 4.28) */
         mpu_reset(m);
@@ -209,12 +229,126 @@ static void mpu_write_register(mpu6050_t *m, uint8_t reg, uint8_t value) {
     m->regs[reg] = value;
 }
 
+/* ---------------------------------------------------------------- the AK8963 (MPU-9250's magnetometer) */
+
+/* AK8963 datasheet (MS1356-E-02), 8. Register map: WIA 0x48, ST1 (DRDY bit 0, DOR bit 1), HXL..HZH
+   little-endian, ST2 (HOFL bit 3, BITM bit 4), CNTL1 (MODE bits 3-0, BIT bit 4: 16-bit output),
+   CNTL2 (SRST), the fuse ROM's ASAX..ASAZ readable in fuse ROM access mode. */
+enum {
+    AK_WIA = 0x00, AK_INFO = 0x01, AK_ST1 = 0x02, AK_HXL = 0x03, AK_ST2 = 0x09, AK_CNTL1 = 0x0A, AK_CNTL2 = 0x0B,
+    AK_ASAX = 0x10, AK_REGISTERS = 0x20,
+};
+enum { AK_MODE_POWER_DOWN = 0x0, AK_MODE_SINGLE = 0x1, AK_MODE_CONTINUOUS_1 = 0x2, AK_MODE_CONTINUOUS_2 = 0x6,
+       AK_MODE_FUSE_ROM = 0xF };
+
+typedef struct {
+    mpu6050_t *mpu;          /* its bypass, and the attitude of the sample it last served */
+    uint8_t regs[AK_REGISTERS];
+    uint8_t asa[3];          /* the fuse ROM's sensitivity adjustments */
+    double earth_field[3];   /* µT, in the profile's earth frame (ENU, as the accelerometer's gravity) */
+    double hard_iron[3];     /* board axes, in 16-bit counts after the ASA adjustment (0.15 µT) */
+    double mode_since;       /* simulated seconds when the measurement mode was set */
+    int64_t measured;        /* the continuous mode's measurement last latched (its number since mode_since) */
+    int64_t measurements;
+    FILE *log;               /* every measurement latched, for the tests: mpu_index,t_s,hx,hy,hz,st2 (raw counts) */
+} ak8963_t;
+
+static void ak_reset(ak8963_t *a) {
+    memset(a->regs, 0, sizeof a->regs);
+    a->regs[AK_WIA] = 0x48;
+    a->regs[AK_INFO] = 0x9A;  /* "device information for AKM": some value */
+    a->measured = 0;
+}
+
+/* Reachable only through the MPU-9250's bypass: INT_PIN_CFG.BYPASS_EN set and USER_CTRL.I2C_MST_EN
+   clear (MPU-9250 Register Map 4.15, 4.23); the MPU's reset closes it. */
+static int ak_reachable(void *device) {
+    const mpu6050_t *m = ((ak8963_t *)device)->mpu;
+    return (m->regs[0x37] & 0x02) && !(m->regs[0x6A] & 0x20);
+}
+
+/* One measurement into HXL..HZH and ST2, from the attitude of the MPU's last sample: the earth field
+   in the board frame, R(q)^T m (FLU body, as the accelerometer's), plus the hard iron; then into the
+   AK8963's own axes (MPU-9250 Product Specification 9.1: x_mag = y_board, y_mag = x_board,
+   z_mag = -z_board) and its raw counts, the part's sensitivity adjustment undone (the driver applies
+   H·((ASA − 128)/256 + 1)), with a small deterministic "noise" as the MPU's. */
+static void ak_measure(ak8963_t *a) {
+    const double *q = a->mpu->q, *e = a->earth_field;
+    const double r[3][3] = {
+        {1 - 2 * (q[2] * q[2] + q[3] * q[3]), 2 * (q[1] * q[2] - q[0] * q[3]), 2 * (q[1] * q[3] + q[0] * q[2])},
+        {2 * (q[1] * q[2] + q[0] * q[3]), 1 - 2 * (q[1] * q[1] + q[3] * q[3]), 2 * (q[2] * q[3] - q[0] * q[1])},
+        {2 * (q[1] * q[3] - q[0] * q[2]), 2 * (q[2] * q[3] + q[0] * q[1]), 1 - 2 * (q[1] * q[1] + q[2] * q[2])}};
+    const int bits16 = (a->regs[AK_CNTL1] & 0x10) != 0;
+    const double lsb = bits16 ? 0.15 : 0.6;  /* µT per count (datasheet 6.4, 16-bit and 14-bit output) */
+    double board[3];
+    for (int i = 0; i < 3; ++i)
+        board[i] = (r[0][i] * e[0] + r[1][i] * e[1] + r[2][i] * e[2]) + a->hard_iron[i] * 0.15;
+    const double mag[3] = {board[1], board[0], -board[2]};
+    const double wobble = sin(0.53 * (double)a->measurements) * 0.5;
+    int16_t raw[3];
+    double sum = 0;
+    for (int i = 0; i < 3; ++i) {
+        const double adjustment = (a->asa[i] - 128) / 256.0 + 1;
+        raw[i] = saturate(mag[i] / lsb / adjustment + wobble);
+        a->regs[AK_HXL + 2 * i] = (uint8_t)raw[i];
+        a->regs[AK_HXL + 2 * i + 1] = (uint8_t)((uint16_t)raw[i] >> 8);
+        sum += fabs(mag[i]);
+    }
+    /* HOFL: |X| + |Y| + |Z| >= 4912 µT, the measurement range (datasheet 6.4.3.2) */
+    a->regs[AK_ST2] = (uint8_t)((bits16 ? 0x10 : 0x00) | (sum >= 4912.0 ? 0x08 : 0x00));
+    a->regs[AK_ST1] |= 0x01;  /* DRDY */
+    if (a->log)
+        fprintf(a->log, "%lld,%.9f,%d,%d,%d,%d\n", (long long)a->mpu->served_index, sim_seconds(a->mpu), raw[0], raw[1],
+                raw[2], a->regs[AK_ST2]);
+    ++a->measurements;
+}
+
+static uint8_t ak_read_register(void *device, uint8_t reg) {
+    ak8963_t *a = (ak8963_t *)device;
+    const int mode = a->regs[AK_CNTL1] & 0x0F;
+    if (reg == AK_ST1 && !(a->regs[AK_ST1] & 0x01)) {
+        /* A new measurement at the mode's rate (8 or 100 Hz, datasheet 6.4.3.2), the first one period
+           after the mode was set; the single measurement's after its 7.2 ms, then power-down. */
+        const double elapsed = sim_seconds(a->mpu) - a->mode_since;
+        if (mode == AK_MODE_CONTINUOUS_1 || mode == AK_MODE_CONTINUOUS_2) {
+            const int64_t now = (int64_t)floor(elapsed * (mode == AK_MODE_CONTINUOUS_2 ? 100.0 : 8.0));
+            if (now > a->measured) {
+                if (now > a->measured + 1 && a->measured > 0) a->regs[AK_ST1] |= 0x02;  /* DOR: one was skipped */
+                a->measured = now;
+                ak_measure(a);
+            }
+        } else if (mode == AK_MODE_SINGLE && elapsed >= 0.0072) {
+            ak_measure(a);
+            a->regs[AK_CNTL1] &= 0xF0;  /* back to power-down */
+        }
+    }
+    if (reg >= AK_ASAX && reg < AK_ASAX + 3) return mode == AK_MODE_FUSE_ROM ? a->asa[reg - AK_ASAX] : 0x00;
+    const uint8_t value = reg < AK_REGISTERS ? a->regs[reg] : 0x00;
+    if (reg == AK_ST2) a->regs[AK_ST1] = 0x00;  /* reading ST2 ends the measurement's read: DRDY, DOR cleared */
+    return value;
+}
+
+static void ak_write_register(void *device, uint8_t reg, uint8_t value) {
+    ak8963_t *a = (ak8963_t *)device;
+    if (reg == AK_CNTL2) {
+        if (value & 0x01) ak_reset(a);  /* SRST */
+        return;
+    }
+    if (reg == AK_CNTL1) {
+        a->regs[AK_CNTL1] = value & 0x1F;
+        a->mode_since = sim_seconds(a->mpu);
+        a->measured = 0;
+        a->regs[AK_ST1] = 0x00;
+    }
+    /* the rest (WIA, INFO, data, ASA) is read-only; ASTC, I2CDIS ignored */
+}
+
 /* simavr's TWI master raises TWI_IRQ_OUTPUT for every bus event; a slave answers on the AVR's
    TWI_IRQ_INPUT at once: an ACK (data bit 0 = 1) for its address and written bytes, the byte for
    a read. No answer is a NACK. */
-static void mpu_twi_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
+static void twi_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
     (void)irq;
-    mpu6050_t *m = (mpu6050_t *)param;
+    twi_slave_t *m = (twi_slave_t *)param;
     avr_twi_msg_irq_t v;
     v.u.v = value;
     if (v.u.twi.msg & TWI_COND_STOP) {
@@ -222,7 +356,7 @@ static void mpu_twi_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
         return;
     }
     if (v.u.twi.msg & TWI_COND_START) {
-        m->selected = (v.u.twi.addr >> 1) == m->address;
+        m->selected = (v.u.twi.addr >> 1) == m->address && (!m->reachable || m->reachable(m->device));
         if (m->selected) {
             m->expect_pointer = !(v.u.twi.addr & 1);
             m->address_write = !(v.u.twi.addr & 1);
@@ -233,16 +367,16 @@ static void mpu_twi_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
     if (!m->selected) return;
     if (v.u.twi.msg & TWI_COND_WRITE) {
         if (m->expect_pointer) {
-            m->pointer = v.u.twi.data & 0x7F;
+            m->pointer = v.u.twi.data & m->pointer_mask;
             m->expect_pointer = 0;
         } else {
-            mpu_write_register(m, m->pointer, v.u.twi.data);
-            m->pointer = (m->pointer + 1) & 0x7F;
+            m->write(m->device, m->pointer, v.u.twi.data);
+            m->pointer = (m->pointer + 1) & m->pointer_mask;
         }
         avr_raise_irq(m->irq + 1, avr_twi_irq_msg(TWI_COND_ACK, m->address, 1));
     } else if (v.u.twi.msg & TWI_COND_READ) {
-        const uint8_t byte = mpu_read_register(m, m->pointer);
-        m->pointer = (m->pointer + 1) & 0x7F;
+        const uint8_t byte = m->read(m->device, m->pointer);
+        m->pointer = (m->pointer + 1) & m->pointer_mask;
         avr_raise_irq(m->irq + 1, avr_twi_irq_msg(TWI_COND_READ, m->address, byte));
     }
 }
@@ -252,9 +386,9 @@ static void mpu_twi_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
    written before TWINT was cleared, which is always the case; later simavr fixed it (avr_twi.c, "send the address"). The status is
    set, then announced on TWI_IRQ_STATUS, then TWINT raised: correcting TWSR here means the
    firmware sees what a real TWI module reports. */
-static void mpu_twi_status_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
+static void twi_status_hook(struct avr_irq_t *irq, uint32_t value, void *param) {
     (void)irq;
-    mpu6050_t *m = (mpu6050_t *)param;
+    twi_slave_t *m = (twi_slave_t *)param;
     if (!m->address_write) return;
     m->address_write = 0;
     const uint16_t twsr = 0xB9;  /* TWSR, the same address on the ATmega328P and ATmega2560 */
@@ -400,25 +534,30 @@ static void usage(const char *message) {
             "avr-board-sim: %s\n"
             "usage: avr-board-sim --firmware ELF [--mcu atmega2560|atmega1284p|atmega328p] [--seconds S] [--fast]\n"
             "       [--pty LINK | --stdout] [--eeprom FILE] [--csv RAW.csv] [--still S] [--served-log FILE]\n"
-            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ] [--flash-bytes N]\n",
+            "       [--stack-from ADDR] [--marker-skip N] [--no-imu] [--gyro-offset GX,GY,GZ] [--flash-bytes N]\n"
+            "       [--yaw DEG] [--mpu9250 [--mag-offset BX,BY,BZ] [--mag-log FILE]]\n",
             message);
     exit(2);
 }
 
 int main(int argc, char **argv) {
     const char *firmware = NULL, *mcu = "atmega2560", *pty = NULL, *eeprom = NULL, *csv = NULL, *served = NULL;
-    double seconds = 10.0, still = 2.5;
+    double seconds = 10.0, still = 2.5, yaw = 0.0;
     int fast = 0, to_stdout = 0, no_imu = 0;
     unsigned long stack_from = 0;
     unsigned long marker_skip = 0;
     unsigned long flash_bytes = 0;
     double gyro_offset[3] = {0, 0, 0};
+    int mpu9250 = 0;
+    double mag_offset[3] = {0, 0, 0};
+    const char *mag_log = NULL;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const int more = i + 1 < argc;
         if (!strcmp(a, "--fast")) fast = 1;
         else if (!strcmp(a, "--stdout")) to_stdout = 1;
         else if (!strcmp(a, "--no-imu")) no_imu = 1;  /* nothing answers at 0x68: every transaction NACKed */
+        else if (!strcmp(a, "--mpu9250")) mpu9250 = 1;  /* an MPU-9250 with its AK8963, not an MPU-6050 */
         else if (!more) usage("an option is missing its value");
         else if (!strcmp(a, "--firmware")) firmware = argv[++i];
         else if (!strcmp(a, "--mcu")) mcu = argv[++i];
@@ -430,6 +569,14 @@ int main(int argc, char **argv) {
         else if (!strcmp(a, "--marker-skip")) marker_skip = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--flash-bytes")) flash_bytes = strtoul(argv[++i], NULL, 0);
         else if (!strcmp(a, "--still")) still = atof(argv[++i]);
+        else if (!strcmp(a, "--yaw")) yaw = atof(argv[++i]);  /* the start turned about the earth's up, degrees */
+        else if (!strcmp(a, "--mag-log")) mag_log = argv[++i];
+        else if (!strcmp(a, "--mag-offset")) {
+            /* a hard iron: a field fixed to the board, in its axes, in the AK8963's 16-bit counts after
+               the ASA adjustment (0.15 µT): what the board's CAL_MAG_B holds once calibrated */
+            if (sscanf(argv[++i], "%lf,%lf,%lf", &mag_offset[0], &mag_offset[1], &mag_offset[2]) != 3)
+                usage("--mag-offset wants three counts, BX,BY,BZ");
+        }
         else if (!strcmp(a, "--gyro-offset")) {
             if (sscanf(argv[++i], "%lf,%lf,%lf", &gyro_offset[0], &gyro_offset[1], &gyro_offset[2]) != 3)
                 usage("--gyro-offset wants three counts, GX,GY,GZ");
@@ -440,6 +587,7 @@ int main(int argc, char **argv) {
         } else usage("unknown option");
     }
     if (!firmware) usage("--firmware is required");
+    if ((mag_log || mag_offset[0] || mag_offset[1] || mag_offset[2]) && !mpu9250) usage("--mag-log and --mag-offset need --mpu9250");
 
     elf_firmware_t f;
     memset(&f, 0, sizeof f);
@@ -476,26 +624,50 @@ int main(int argc, char **argv) {
     avr->log = LOG_ERROR;
     if (eeprom) eeprom_load(avr, eeprom);
 
-    /* MPU-6050 on the TWI bus */
+    /* MPU-6050 (or MPU-9250) on the TWI bus */
     static mpu6050_t m;
     memset(&m, 0, sizeof m);
     m.avr = avr;
-    m.address = no_imu ? 0xFF : 0x68;  /* 0xFF: no 7-bit address matches */
+    m.who_am_i = mpu9250 ? 0x71 : 0x68;
     m.served_index = -1;
     m.still_seconds = still;
     memcpy(m.gyro_offset, gyro_offset, sizeof gyro_offset);
-    m.q[0] = 1;
+    /* The profile starts level, turned by --yaw about the earth's up (ENU z, counter-clockwise seen
+       from above): an accelerometer cannot see it, a magnetometer can. */
+    m.q[0] = cos(yaw * M_PI / 360.0);
+    m.q[3] = sin(yaw * M_PI / 360.0);
     mpu_reset(&m);
     if (csv && !(m.csv = fopen(csv, "r"))) die("cannot open the --csv file");
     if (served && !(m.served_log = fopen(served, "w"))) die("cannot write the --served-log file");
-    static const char *twi_names[3] = {"twi.mpu6050.in", "twi.mpu6050.out", "twi.mpu6050.status"};
-    m.irq = avr_alloc_irq(&avr->irq_pool, 0, 3, twi_names);
-    avr_irq_register_notify(m.irq + 0, mpu_twi_hook, &m);
-    avr_irq_register_notify(m.irq + 2, mpu_twi_status_hook, &m);
-    avr_connect_irq(avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_STATUS), m.irq + 2);
     avr_register_io_write(avr, 0xBC, twcr_write_hook, NULL);  /* TWCR, the same on both MCUs */
-    avr_connect_irq(avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), m.irq + 0);
-    avr_connect_irq(m.irq + 1, avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+    static twi_slave_t slaves[2];
+    static const char *twi_names[2][3] = {{"twi.mpu.in", "twi.mpu.out", "twi.mpu.status"},
+                                          {"twi.ak8963.in", "twi.ak8963.out", "twi.ak8963.status"}};
+    memset(slaves, 0, sizeof slaves);
+    slaves[0] = (twi_slave_t){.avr = avr, .address = no_imu ? 0xFF : 0x68,  /* 0xFF: no 7-bit address matches */
+                              .pointer_mask = 0x7F, .device = &m, .read = mpu_read_register, .write = mpu_write_register};
+    /* The AK8963 (--mpu9250): 22 µT north and 42 µT down (a mid-latitude field, dip 62°), in the
+       profile's ENU earth frame; fuse ROM values of a real part's order (datasheet 8.3.11). */
+    static ak8963_t k8963;
+    memset(&k8963, 0, sizeof k8963);
+    k8963.mpu = &m;
+    k8963.earth_field[1] = 22.0;
+    k8963.earth_field[2] = -42.0;
+    k8963.asa[0] = 176; k8963.asa[1] = 177; k8963.asa[2] = 165;
+    memcpy(k8963.hard_iron, mag_offset, sizeof mag_offset);
+    ak_reset(&k8963);
+    if (mag_log && !(k8963.log = fopen(mag_log, "w"))) die("cannot write the --mag-log file");
+    slaves[1] = (twi_slave_t){.avr = avr, .address = 0x0C, .pointer_mask = AK_REGISTERS - 1, .device = &k8963,
+                              .reachable = ak_reachable, .read = ak_read_register, .write = ak_write_register};
+    for (int s = 0; s < (mpu9250 ? 2 : 1); ++s) {
+        twi_slave_t *t = &slaves[s];
+        t->irq = avr_alloc_irq(&avr->irq_pool, 0, 3, twi_names[s]);
+        avr_irq_register_notify(t->irq + 0, twi_hook, t);
+        avr_irq_register_notify(t->irq + 2, twi_status_hook, t);
+        avr_connect_irq(avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_STATUS), t->irq + 2);
+        avr_connect_irq(avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_OUTPUT), t->irq + 0);
+        avr_connect_irq(t->irq + 1, avr_io_getirq(avr, AVR_IOCTL_TWI_GETIRQ(0), TWI_IRQ_INPUT));
+    }
 
     /* USART0 */
     static uart_bridge_t u;
@@ -611,6 +783,7 @@ int main(int argc, char **argv) {
         }
     }
     if (m.served_log) fclose(m.served_log);
+    if (k8963.log) fclose(k8963.log);
     /* Stack: the deepest the stack pointer went, and whether it went below the static data's end
        (--stack-from, the ELF's _end): then the stack overwrote variables. The SP trace is exact
        (interrupt frames included). */
@@ -628,12 +801,14 @@ int main(int argc, char **argv) {
         painted_used = (long)(avr->ramend + 1 - a);
     }
     fprintf(stderr,
-            "{\"cycles\": %llu, \"seconds\": %.6f, \"state\": %d, \"samples_served\": %lld, \"uart_bytes\": %llu, "
+            "{\"cycles\": %llu, \"seconds\": %.6f, \"state\": %d, \"samples_served\": %lld, \"magnetometer_samples\": %lld, "
+            "\"uart_bytes\": %llu, "
             "\"uart_dropped\": %llu, \"stack_bytes\": %ld, \"stack_free_bytes\": %ld, \"stack_painted_bytes\": %ld, "
             "\"stack_painted_free_bytes\": %ld, \"marker_count\": %llu, "
             "\"marker_mean_cycles\": %.1f, "
             "\"marker_min_cycles\": %llu, \"marker_max_cycles\": %llu, \"pc\": %u}\n",
             (unsigned long long)avr->cycle, (double)avr->cycle / avr->frequency, state, (long long)m.samples_served,
+            (long long)k8963.measurements,
             (unsigned long long)u.bytes_out, (unsigned long long)u.bytes_dropped, stack_used, stack_free, painted_used,
             painted_free,
             (unsigned long long)k.count, k.count ? (double)k.total / k.count : 0.0, (unsigned long long)k.min,
