@@ -28,6 +28,12 @@ ACC_SENSITIVITY = 9.80665 / 4096  # ±8 g (Mpu6050Settings default), MPU-6050 re
 GYR_SENSITIVITY = math.radians(1 / 32.8)  # ±1000 °/s, register map 4.19
 MEKF, AQUA_KF = 0, 1  # SD_ESTIMATOR / STRAPDOWN_ESTIMATOR_STATUS.estimator (device_settings.hpp)
 STACK_MARGIN = 64  # bytes the stack must leave untouched above the static data (issue 14)
+# The harness's MPU-9250 (--mpu9250, tests/avr/sim/avr_board_sim.c): its AK8963's fuse ROM, and the
+# earth field it sees, in the profile's ENU earth frame (as its gravity): 22 µT north, 42 µT down.
+AK8963_ASA = (176, 177, 165)
+AK8963_SENSITIVITY = np.float32(0.15)  # µT/LSB, 16-bit output (the AVR board's magnetometerSensitivity)
+EARTH_FIELD_UT = np.array([0.0, 22.0, -42.0])
+START_YAW_DEG = 60.0  # the 9D run's start, turned about the vertical (--yaw): the 6D filter cannot see it
 
 
 @dataclass
@@ -200,6 +206,128 @@ def test_attitude_equals_the_native_float_estimator_on_the_same_samples(board, r
     # 6e-6 degrees each) grown over ~300 steps. Tolerance: 1e-3 degrees at the median, 1e-2 at worst.
     assert np.median(errors) < 1e-3
     assert errors.max() < 1e-2
+
+
+def ak8963_adjusted(raw, asa):
+    """The AK8963's sensitivity adjustment as its datasheet gives it, H·((ASA − 128)/256 + 1), rounded
+    half away from zero (what firmware/drivers/ak8963.cpp computes in integers)."""
+    raw = np.asarray(raw, dtype=np.int64)
+    return np.sign(raw) * ((np.abs(raw) * (asa + 128) + 128) // 256)
+
+
+def ak8963_board_counts(raw):
+    """Raw AK8963 counts (its axes x, y, z) → the board's axes (x_board = y_mag, y_board = x_mag,
+    z_board = −z_mag, the MPU-9250's axes), adjusted: the counts the driver gives the application."""
+    raw = np.atleast_2d(raw)
+    return np.stack([ak8963_adjusted(raw[:, 1], AK8963_ASA[1]), ak8963_adjusted(raw[:, 0], AK8963_ASA[0]),
+                     -ak8963_adjusted(raw[:, 2], AK8963_ASA[2])], axis=1)
+
+
+@pytest.fixture(scope="module")
+def run9d(board, tmp_path_factory):
+    """The same twelve seconds with the IMU an MPU-9250 (--mpu9250), the board starting turned by
+    START_YAW_DEG about the vertical (which only the field shows): the AK8963's every measurement
+    logged (raw counts), as the MPU's samples are."""
+    directory = tmp_path_factory.mktemp("avr9d")
+    served, mag = directory / "served.csv", directory / "mag.csv"
+    data, info = run_stdout(board.elf, 12.0, board.mcu, extra=("--mpu9250", "--yaw", str(START_YAW_DEG), "--served-log",
+                                                                str(served), "--mag-log", str(mag)),
+                            send=dialect_stream_request())
+    return (decode(data), info, np.loadtxt(served, delimiter=",", ndmin=2),
+            np.loadtxt(mag, delimiter=",", ndmin=2))
+
+
+def flu_field_ut(m):
+    """HIGHRES_IMU's field (gauss, FRD) back to what the application held: µT in the board's FLU, as
+    the AK8963 sensitivity times whole adjusted counts (with no hard iron calibrated, CAL_MAG_B 0)."""
+    counts = np.round(np.array([m.xmag, -m.ymag, -m.zmag]) * 100 / 0.15)
+    return AK8963_SENSITIVITY * counts.astype(np.float32), counts
+
+
+def test_mpu9250_field_arrives_as_the_simulated_magnetometer_gave_it(board, run9d):
+    """The 9D path on the AVR: the board finds the MPU-9250 and its AK8963 through the bypass, reads
+    the fuse ROM's adjustments and the field; HIGHRES_IMU carries it (gauss, FRD), the driver's
+    adjustment and axes applied to the raw counts served; and the field is the earth's, seen from
+    the attitude the accelerometer sees (its magnitude, and its angle to gravity, the dip)."""
+    messages, info, raw, mag = run9d
+    imu = [m for m in messages if m.get_type() == "HIGHRES_IMU"]
+    assert info["magnetometer_samples"] > 0.9 * len(raw) and np.all(mag[:, 5] == 0x10)  # 16-bit, no overflow
+    with_field = [(m, r) for m, r in zip(imu, raw) if m.fields_updated & 0x1C0 == 0x1C0]
+    assert len(with_field) >= len(imu) - 3  # the first samples before the first measurement
+    angles, norms = [], []
+    for m, r in with_field:
+        latest = mag[mag[:, 0] <= r[0]][-1]  # the AK8963's last measurement when this sample was read
+        expected = ak8963_board_counts(latest[2:5])[0]
+        field, counts = flu_field_ut(m)
+        np.testing.assert_array_equal(counts, expected)
+        gauss = np.float32(field * np.float32(0.01)) * np.array([1, -1, -1], dtype=np.float32)
+        np.testing.assert_array_equal(np.array([m.xmag, m.ymag, m.zmag], dtype=np.float32), gauss)  # the same float
+        acc = np.array([m.xacc, -m.yacc, -m.zacc])
+        angles.append(np.degrees(np.arccos(field @ acc / np.linalg.norm(field) / np.linalg.norm(acc))))
+        norms.append(np.linalg.norm(field))
+    angles, norms = np.array(angles), np.array(norms)
+    dip = np.degrees(np.arccos(EARTH_FIELD_UT[2] / np.linalg.norm(EARTH_FIELD_UT)))  # to "up": 152.4°
+    print(f"{board.mcu} MPU-9250: {len(with_field)} samples with a field; |B| {norms.min():.2f}..{norms.max():.2f} µT "
+          f"(simulated {np.linalg.norm(EARTH_FIELD_UT):.2f}); angle to the specific force {angles.min():.2f}.."
+          f"{angles.max():.2f}° (simulated {dip:.2f}°)")
+    # 0.15 µT counts, each adjusted (rounded) and with ±0.5 count of wobble: under 1 % of 47 µT; the
+    # field is measured a sample period after the attitude it is computed from at most: under 1.5°.
+    assert np.abs(norms - np.linalg.norm(EARTH_FIELD_UT)).max() < 0.01 * np.linalg.norm(EARTH_FIELD_UT)
+    assert np.abs(angles - dip).max() < 1.5
+    assert np.ptp([flu_field_ut(m)[0] for m, _ in with_field], axis=0).min() > 30  # µT: and it turned with the board
+
+
+def test_attitude_9d_equals_the_native_float_estimator_on_the_same_samples(board, run9d):
+    """As the 6D test above, with the field: the board's estimator takes its 9D update (the
+    magnetometer's), and its attitude is the native float estimator's fed the same samples in 9D."""
+    messages, _, _, _ = run9d
+    imu = [m for m in messages if m.get_type() == "HIGHRES_IMU"]
+    att = [m for m in messages if m.get_type() == "ATTITUDE_QUATERNION"]
+    f, f6 = board.native_filter(), board.native_filter()  # 9D, and 6D for contrast
+    offline, offline6, stamps, t_prev = [], [], [], None
+    for m in imu:
+        acc = np.array([m.xacc, -m.yacc, -m.zacc])  # FRD → the board's FLU
+        gyr = np.array([m.xgyro, -m.ygyro, -m.zgyro])
+        field = flu_field_ut(m)[0].astype(np.float64) if m.fields_updated & 0x1C0 == 0x1C0 else None
+        dt = np.float32(1.0 / board.rate_hz) if t_prev is None else np.float32(m.time_usec - t_prev) * np.float32(1e-6)
+        t_prev = m.time_usec
+        f.update(gyr, acc, field, float(dt))
+        f6.update(gyr, acc, None, float(dt))
+        offline.append(f.quaternion)
+        offline6.append(f6.quaternion)
+        stamps.append(m.time_usec)
+
+    def frames(quaternions):
+        encoded = _core.encode_attitude_frames(np.array(stamps, dtype=np.uint64), np.zeros((len(stamps), 3)),
+                                               np.array(quaternions), np.zeros((len(stamps), 3)))
+        return [m for m in decode(encoded) if m.get_type() == "ATTITUDE_QUATERNION"]
+
+    expected, expected6 = frames(offline), frames(offline6)
+    assert 0 <= len(att) - len(expected) <= 1 and len(expected) > 0.9 * board.rate_hz * 11
+    quaternion = lambda m: np.array([m.q1, m.q2, m.q3, m.q4])  # noqa: E731
+    errors, from6d, heading = [], [], []
+    for m, e, e6, i in zip(att, expected, expected6, imu):
+        assert m.time_boot_ms == e.time_boot_ms
+        errors.append(angle_between(quaternion(m), quaternion(e)))
+        from6d.append(angle_between(quaternion(m), quaternion(e6)))
+        # The field (FRD) into the earth frame (NED) by the board's attitude: north, down, no east.
+        w, x, y, z = quaternion(m)
+        r = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                      [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+        north, east, _ = r @ np.array([i.xmag, i.ymag, i.zmag])
+        heading.append(np.degrees(np.arctan2(east, north)))
+    errors, from6d, heading = np.array(errors), np.array(from6d), np.array(heading)
+    print(f"{board.mcu} 9D vs native float {board.estimator_name} 9D, degrees: median {np.median(errors):.2e}, "
+          f"max {errors.max():.2e}; from the native 6D: max {from6d.max():.2f}; the field's heading in the board's "
+          f"earth frame: last 5 s |max| {np.abs(heading[-5 * board.rate_hz:]).max():.2f}°")
+    # The 6D test's tolerances (same code, same float32 arithmetic, libm's ulps grown over the run).
+    assert np.median(errors) < 1e-3
+    assert errors.max() < 1e-2
+    # The magnetometer's update was taken: the 6D attitude keeps the start's heading it cannot see
+    # (START_YAW_DEG off), the 9D one puts the field north (no east component) in the NED earth frame.
+    assert from6d.max() > 0.5 * START_YAW_DEG
+    assert np.abs(heading[-5 * board.rate_hz:]).max() < 3.0
 
 
 def test_host_records_the_board_over_its_serial_port(board, tmp_path):
