@@ -511,6 +511,42 @@ def test_calibrate_accel_over_the_serial_port_stores_scale_and_bias(board, tmp_p
     assert stored == pytest.approx(record["params"]["bias"], abs=0.01)
 
 
+def test_calibrate_mag_over_the_serial_port_finds_the_hard_iron(board, tmp_path):
+    """`strapdown calibrate mag --serial`, unchanged, against the tumbling board with an MPU-9250 whose
+    simulated field carries a hard iron (--mag-offset, board-axis counts): the fit finds it, stores it,
+    and a power-on from the saved EEPROM has it."""
+    link, eeprom = tmp_path / "board", tmp_path / "eeprom.bin"
+    offset = np.array([120.0, -80.0, 200.0])  # counts of 0.15 µT: 18, -12, 30 µT
+    sensor = ("--mpu9250", "--mag-offset", ",".join(map(str, offset)))
+    process = PtyBoard(board.elf, link, seconds=90, eeprom=eeprom, mcu=board.mcu, extra=sensor)
+    try:
+        out = strapdown("calibrate", "mag", "--serial", str(link), "--seconds", "20", "--yes", "--json", "--field-ut",
+                        f"{np.linalg.norm(EARTH_FIELD_UT):.2f}", "--timeout", "10", timeout=120)
+        assert out.returncode == 0, out.stdout + out.stderr
+    finally:
+        info = process.stop()
+    assert info["state"] != 7
+    record = json.loads(out.stdout.strip().splitlines()[-1])
+    print(f"{board.mcu} magnetometer calibration: bias {np.round(record['params']['bias'], 2)} counts "
+          f"(simulated {offset}), soft iron diagonal {np.round(np.diag(record['params']['soft_iron_inv']), 5)}, "
+          f"quality {record['quality']}")
+    assert record["params"]["bias"] == pytest.approx(offset, abs=1.0)  # counts (0.15 µT)
+    # No soft iron simulated, and the driver undid the fuse ROM's adjustments: the fit's counts → µT is
+    # the nominal 0.15 µT/LSB on the diagonal.
+    soft_iron = np.array(record["params"]["soft_iron_inv"])
+    assert soft_iron == pytest.approx(float(AK8963_SENSITIVITY) * np.eye(3), abs=0.01 * float(AK8963_SENSITIVITY))
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu, extra=sensor)
+    try:
+        stored = []
+        for axis in "XYZ":
+            got = strapdown("params", "get", f"CAL_MAG_B{axis}", "--serial", str(link), "--timeout", "10")
+            assert got.returncode == 0, got.stderr
+            stored.append(float(got.stdout.split()[1]))
+    finally:
+        process.stop()
+    assert stored == pytest.approx(record["params"]["bias"], abs=0.01)
+
+
 def test_calibrate_mag_against_the_mpu6050_is_refused_in_one_line(board, tmp_path):
     """The simulated IMU is an MPU-6050: no magnetometer. `strapdown calibrate mag --serial` says so
     in one line and exits non-zero, and stores nothing."""
