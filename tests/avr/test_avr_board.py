@@ -275,6 +275,13 @@ def test_mpu9250_field_arrives_as_the_simulated_magnetometer_gave_it(board, run9
     assert np.abs(norms - np.linalg.norm(EARTH_FIELD_UT)).max() < 0.01 * np.linalg.norm(EARTH_FIELD_UT)
     assert np.abs(angles - dip).max() < 1.5
     assert np.ptp([flu_field_ut(m)[0] for m, _ in with_field], axis=0).min() > 30  # µT: and it turned with the board
+    # The 9D update is the estimator's longest and deepest path: the board keeps its rate and its stack margin.
+    status = [m for m in messages if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"]
+    cycles = np.median([s.execution_time for s in status[5:]]) * F_CPU * 1e-6
+    print(f"{board.estimator_name} 9D update on the {board.mcu}, firmware-timed: {cycles:.0f} cycles = "
+          f"{cycles / F_CPU * 1e3:.1f} ms")
+    assert 1e4 < cycles < 0.9 * F_CPU / board.rate_hz
+    check_stack(board, info, "streaming 9D")
 
 
 def test_attitude_9d_equals_the_native_float_estimator_on_the_same_samples(board, run9d):
