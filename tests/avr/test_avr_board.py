@@ -1,6 +1,7 @@
 """The Arduino AVR board firmware run instruction by instruction on simavr, on each chip it is
 built for: the Mega 2560 (AQUA-KF) and the Uno/Nano's ATmega328P (the MEKF), with a simulated
-MPU-6050 on the TWI bus and USART0 on a pseudo-terminal or a pipe (tests/avr/sim/avr_board_sim.c).
+MPU-6050 on the TWI bus and USART0 on a pseudo-terminal or a pipe (tests/avr/sim/avr_board_sim.c),
+or (--mpu9250) an MPU-9250 with its AK8963 magnetometer, for the 9D path and `calibrate mag`.
 The host app talks to it as to a board on USB (record, params, calibrate gyro), its attitude is the
 native float estimator's on the same samples, settings saved over the link survive a restart in
 the emulated EEPROM, the stack keeps its margin on the deepest paths, the watchdog reboots it and a
