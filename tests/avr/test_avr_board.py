@@ -432,6 +432,20 @@ def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp
         process.stop()
 
 
+def stored_after_power_on(board, link, eeprom, prefix, extra=()):
+    """The three parameters `prefix`X, Y, Z as a power-on from the saved EEPROM image serves them."""
+    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu, extra=extra)
+    try:
+        stored = []
+        for axis in "XYZ":
+            got = strapdown("params", "get", f"{prefix}{axis}", "--serial", str(link), "--timeout", "10")
+            assert got.returncode == 0, got.stderr
+            stored.append(float(got.stdout.split()[1]))
+    finally:
+        process.stop()
+    return stored
+
+
 def test_calibrate_gyro_over_the_serial_port_stores_the_bias(board, tmp_path):
     """`strapdown calibrate gyro --serial`, unchanged, against the board kept still with a gyroscope
     offset in the simulated sensor: it captures RAW_IMU, stores the bias it measured (counts) and
@@ -448,15 +462,7 @@ def test_calibrate_gyro_over_the_serial_port_stores_the_bias(board, tmp_path):
         info = process.stop()
     print(out.stdout.strip().splitlines()[-1] if out.stdout.strip() else out.stderr.strip())
     assert info["state"] != 7
-    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu, extra=still)
-    try:
-        bias = []
-        for axis in "XYZ":
-            got = strapdown("params", "get", f"CAL_GYR_B{axis}", "--serial", str(link), "--timeout", "10")
-            assert got.returncode == 0, got.stderr
-            bias.append(float(got.stdout.split()[1]))
-    finally:
-        process.stop()
+    bias = stored_after_power_on(board, link, eeprom, "CAL_GYR_B", still)
     assert bias == pytest.approx(offset, abs=0.6)
 
 
@@ -507,15 +513,7 @@ def test_calibrate_accel_over_the_serial_port_stores_scale_and_bias(board, tmp_p
     # The fit's scale maps counts to m/s²: (g/4096) / scale on the diagonal.
     assert np.diag(record["params"]["scale"]) * 4096 / 9.80665 == pytest.approx(1 / scale, rel=2e-3)
     assert record["params"]["bias"] == pytest.approx(bias, abs=8.0)  # counts (0.2 % of g)
-    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu)
-    try:
-        stored = []
-        for axis in "XYZ":
-            got = strapdown("params", "get", f"CAL_ACC_B{axis}", "--serial", str(link), "--timeout", "10")
-            assert got.returncode == 0, got.stderr
-            stored.append(float(got.stdout.split()[1]))
-    finally:
-        process.stop()
+    stored = stored_after_power_on(board, link, eeprom, "CAL_ACC_B")
     assert stored == pytest.approx(record["params"]["bias"], abs=0.01)
 
 
@@ -543,15 +541,7 @@ def test_calibrate_mag_over_the_serial_port_finds_the_hard_iron(board, tmp_path)
     # the nominal 0.15 µT/LSB on the diagonal.
     soft_iron = np.array(record["params"]["soft_iron_inv"])
     assert soft_iron == pytest.approx(float(AK8963_SENSITIVITY) * np.eye(3), abs=0.01 * float(AK8963_SENSITIVITY))
-    process = PtyBoard(board.elf, link, seconds=60, eeprom=eeprom, mcu=board.mcu, extra=sensor)
-    try:
-        stored = []
-        for axis in "XYZ":
-            got = strapdown("params", "get", f"CAL_MAG_B{axis}", "--serial", str(link), "--timeout", "10")
-            assert got.returncode == 0, got.stderr
-            stored.append(float(got.stdout.split()[1]))
-    finally:
-        process.stop()
+    stored = stored_after_power_on(board, link, eeprom, "CAL_MAG_B", sensor)
     assert stored == pytest.approx(record["params"]["bias"], abs=0.01)
 
 
