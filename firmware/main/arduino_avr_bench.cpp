@@ -1,5 +1,6 @@
 // Estimator benchmark for the AVR boards: the core's float AQUA-KF (or MEKF, with
-// -DSTRAPDOWN_BENCH_MEKF=1) on a fixed synthetic motion, 6D as on an MPU-6050 board. Each update is
+// -DSTRAPDOWN_BENCH_MEKF=1) on a fixed synthetic motion, 6D as on an MPU-6050 board, or 9D as on an
+// MPU-9250 board with -DSTRAPDOWN_BENCH_9D=1 (the earth's field seen from the same attitude). Each update is
 // timed by Timer1 in CPU cycles (platform/avr/avr_clock.hpp) and framed by pin PB0 high/low, so
 // a simulator (tests/avr/sim) can time it by its own cycle counter too. Prints one JSON line on
 // USART0 at 1 Mbaud, then sleeps with interrupts off (simavr then stops by itself).
@@ -21,6 +22,11 @@ static const char* const kName = "mekf";
 #include "core/aqua_kalman_filter.hpp"
 using Filter = strapdown::AquaKalmanFilter;
 static const char* const kName = "aqua-kf";
+#endif
+#if STRAPDOWN_BENCH_9D
+static const char* const kMode = "9d";
+#else
+static const char* const kMode = "6d";
 #endif
 
 using namespace strapdown;
@@ -52,15 +58,33 @@ int main() {
     uint32_t total = 0, lowest = 0xFFFFFFFFu, highest = 0;
     const float dt = 0.02f;
     for (int k = 0; k < kWarmUp + kUpdates; ++k) {
-        // A smooth tumble: rates in rad/s, the specific force of a slowly tilting board.
+        // A smooth tumble, R = Rz(ψ) Ry(θ) Rx(φ) (roll φ, pitch θ, heading ψ), its samples consistent
+        // with each other as a real sensor's are (the gyroscope's rates are the attitude's; an
+        // inconsistent motion would make the filters take their cheaper outlier paths): the body
+        // rates from the Euler angles' rates, the specific force Rᵀ (0, 0, g), the field Rᵀ m.
         const float t = float(k) * dt;
-        const Vector3T<float> gyr(0.8f * sinf(0.9f * t), 0.6f * sinf(0.7f * t + 1.0f), 0.5f * cosf(0.4f * t));
-        const float roll = 0.3f * sinf(0.5f * t), pitch = 0.2f * cosf(0.3f * t);
-        const Vector3T<float> acc(-9.80665f * sinf(pitch), 9.80665f * sinf(roll) * cosf(pitch),
-                                  9.80665f * cosf(roll) * cosf(pitch));
+        const float roll = 0.6f * sinf(1.3f * t), pitch = 0.4f * sinf(0.9f * t + 1.0f), yaw = 1.2f * sinf(0.5f * t);
+        const float rollRate = 0.78f * cosf(1.3f * t), pitchRate = 0.36f * cosf(0.9f * t + 1.0f), yawRate = 0.6f * cosf(0.5f * t);
+        const float sr = sinf(roll), cr = cosf(roll), sp = sinf(pitch), cp = cosf(pitch);
+        const Vector3T<float> gyr(rollRate - yawRate * sp, pitchRate * cr + yawRate * cp * sr, -pitchRate * sr + yawRate * cp * cr);
+        const Vector3T<float> acc(-9.80665f * sp, 9.80665f * sr * cp, 9.80665f * cr * cp);
+#if STRAPDOWN_BENCH_9D
+        // The field (µT) of the board's simulator (tests/avr/sim): 22 north (+y), 42 down; Rᵀ m =
+        // Rx(φ)ᵀ Ry(θ)ᵀ Rz(ψ)ᵀ m.
+        const float north = 22.0f, down = 42.0f;
+        const float ex = north * sinf(yaw), ey = north * cosf(yaw), ez = -down;  // Rz(ψ)ᵀ m
+        const float px = cp * ex - sp * ez, pz = sp * ex + cp * ez;               // Ry(θ)ᵀ
+        const Vector3T<float> mag(px, cr * ey + sr * pz, -sr * ey + cr * pz);     // Rx(φ)ᵀ
+#else
+        (void)yaw;
+#endif
         const uint64_t start = g_clock.cycles();
         PORTB |= _BV(PB0);
+#if STRAPDOWN_BENCH_9D
+        g_filter.update(gyr, acc, mag, dt);
+#else
         g_filter.update(gyr, acc, dt);
+#endif
         PORTB &= uint8_t(~_BV(PB0));
         const uint32_t cycles = uint32_t(g_clock.cycles() - start);
         if (k < kWarmUp) continue;  // the first step initialises from AQUA: not a typical update
@@ -72,9 +96,9 @@ int main() {
     const float* q = g_filter.quaternion().data();
     // avr-libc's printf has no %f by default: the quaternion in 1e-6 units, integers only.
     snprintf(line, sizeof line,
-             "{\"mcu\": \"%s\", \"estimator\": \"%s\", \"cycles_per_update\": %lu, \"cycles_min\": %lu, "
+             "{\"mcu\": \"%s\", \"estimator\": \"%s\", \"mode\": \"%s\", \"cycles_per_update\": %lu, \"cycles_min\": %lu, "
              "\"cycles_max\": %lu, \"updates\": %d, \"filter_bytes\": %u, \"q_e6\": [%ld, %ld, %ld, %ld]}\n",
-             STRAPDOWN_STRING(__AVR_DEVICE_NAME__), kName, (unsigned long)(total / kUpdates), (unsigned long)lowest,
+             STRAPDOWN_STRING(__AVR_DEVICE_NAME__), kName, kMode, (unsigned long)(total / kUpdates), (unsigned long)lowest,
              (unsigned long)highest, kUpdates, unsigned(sizeof(Filter)), long(lroundf(q[0] * 1e6f)),
              long(lroundf(q[1] * 1e6f)), long(lroundf(q[2] * 1e6f)), long(lroundf(q[3] * 1e6f)));
     print(line);

@@ -175,8 +175,9 @@ $(SIM): tests/avr/sim/avr_board_sim.c
 	cc -O2 -Wall -Wextra -Werror $$(pkg-config --cflags simavr) $< -o $@ $$(pkg-config --libs simavr) -lelf -lm
 board: $(OUT)/strapdown-board.elf
 # The estimator benchmark programs (each estimator alone, whatever the board build carries: the
-# bench reports every estimator on every chip).
-bench: $(OUT)/strapdown-bench-aqua-kf.elf $(OUT)/strapdown-bench-mekf.elf
+# bench reports every estimator on every chip, 6D and 9D).
+BENCH_VARIANTS := aqua-kf mekf aqua-kf-9d mekf-9d
+bench: $(foreach v,$(BENCH_VARIANTS),$(OUT)/strapdown-bench-$(v).elf)
 
 $(MAVLINK_H):
 	@test -n "$(findstring include,$(EIGEN))" && test -d "$(EIGEN)" || { echo "avr: Eigen not found through $(PYTHON) -m cmeel (hint: make setup)"; exit 1; }
@@ -222,16 +223,14 @@ board-if-fits:
 	@rm -f $(OUT)/over-budget.txt
 	@$(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) board || \
 	 { test -s $(OUT)/over-budget.txt && echo "avr: $(MCU) skipped (its tests skip with this reason)"; }
-$(OUT)/strapdown-bench-aqua-kf.elf: $(call obj,$(BENCH_SRC))
-	$(CXX) $(LDFLAGS) $^ -o $@ -lm
-	@! avr-nm $@ | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; rm -f $@; exit 1; }
-	avr-size $@
-# The MEKF bench: the same program with the other filter (its own object file).
-$(OUT)/obj/mekf/arduino_avr_bench.o: firmware/main/arduino_avr_bench.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/Makefile
+# Each benchmark variant compiles the program with its own defines into its own object:
+# -mekf the MEKF (else AQUA-KF), -9d a field with each sample (else 6D).
+bench_defines = $(if $(findstring mekf,$(1)),-DSTRAPDOWN_BENCH_MEKF=1) $(if $(findstring 9d,$(1)),-DSTRAPDOWN_BENCH_9D=1)
+$(OUT)/obj/bench-%/arduino_avr_bench.o: firmware/main/arduino_avr_bench.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/Makefile
 	@mkdir -p $(dir $@)
-	@$(CXX) $(CPPFLAGS) -DSTRAPDOWN_BENCH_MEKF=1 $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
+	@$(CXX) $(CPPFLAGS) $(call bench_defines,$*) $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
 	@if grep -E "^firmware/[^ ]+:[0-9]+:[0-9]+: warning" $@.log; then rm -f $@; exit 1; fi
-$(OUT)/strapdown-bench-mekf.elf: $(call obj,$(filter-out firmware/main/arduino_avr_bench.cpp,$(BENCH_SRC))) $(OUT)/obj/mekf/arduino_avr_bench.o
+$(OUT)/strapdown-bench-%.elf: $(call obj,$(filter-out firmware/main/arduino_avr_bench.cpp,$(BENCH_SRC))) $(OUT)/obj/bench-%/arduino_avr_bench.o
 	$(CXX) $(LDFLAGS) $^ -o $@ -lm
 	@! avr-nm $@ | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; rm -f $@; exit 1; }
 	avr-size $@
