@@ -61,12 +61,10 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
         m1 = upperBranch ? (*mag)(1) : -(*mag)(1);
         m2 = upperBranch ? (*mag)(2) : -(*mag)(2);
     }
-    const S magNorm2 = m0 * m0 + m1 * m1 + m2 * m2;
-    const bool magOk = positiveValue(magNorm2) && isFiniteValue(magNorm2);
     const S w = accNorm + az, x = ay, y = -ax;  // q_acc'(a') = (w, x, y, 0)
-    const S w2 = w + w;
+    const S w2 = twice(w);  // the doublings exact: on the bits, not by a float operation (quaternion.hpp)
     const S accScale = accNorm * w2;
-    const S k = az * w2, d2 = S(2) * (x * m0 + y * m1), wm = w2 * m2;
+    const S k = az * w2, d2 = twice(x * m0 + y * m1), wm = w2 * m2;
     const S lx = k * m0 + d2 * x + wm * y;
     const S ly = k * m1 + d2 * y - wm * x;
     const S lz = k * m2 + w2 * (x * m1 - y * m0);
@@ -75,12 +73,17 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     out.accelerometerScale = accScale;
     out.levelledFieldVertical = S(0);
     out.levelledFieldHorizontal = S(0);
+    out.accelerometerNorm = accNorm;
+    out.squaredNorm = accScale;
     if (factors != nullptr) factors->accelerometer = out.q;
-    if (!magOk) return AquaStatus::MagnetometerInvalid;
+    if (!magFinite) return AquaStatus::MagnetometerInvalid;
     const S horizontal2 = lx * lx + ly * ly;
-    // |l'| = |q_acc'|² |m|: the ratio test of aquaMinimumHorizontalFieldRatio, squared.
-    const S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > ratio2 * magNorm2 * accScale * accScale)) return AquaStatus::MagnetometerInvalid;
+    // The ratio test of aquaMinimumHorizontalFieldRatio, r: |l'_h|² > r² |l'|², with |l'|² = |l'_h|² +
+    // l'_z² the same as |l'_h|² > r²/(1 − r²) l'_z² (two multiplications, without |m|²: five fewer).
+    // A zero field fails it (0 > 0), and one whose squares overflow is refused by the finite test.
+    constexpr S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
+    constexpr S verticalWeight = ratio2 / (S(1) - ratio2);
+    if (!isFiniteValue(horizontal2) || !(horizontal2 > verticalWeight * (lz * lz))) return AquaStatus::MagnetometerInvalid;
     const S horizontal = std::sqrt(horizontal2);
     S h0, h3;  // q_mag' = (h0, 0, 0, h3), eq. 35 times its denominator
     headingFactor<S>(lx, ly, horizontal, h0, h3);
@@ -89,6 +92,8 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     out.q = upperBranch ? Vector4T<S>(u0, u1, u2, u3) : Vector4T<S>(-u1, u0, u3, -u2);
     out.levelledFieldVertical = lz;
     out.levelledFieldHorizontal = horizontal;
+    // |q'|² = |q_mag'|² |q_acc'|², |q_mag'|² = 2 G h with h = G + |l'_y| the branch's larger component (aqua.hpp).
+    out.squaredNorm = twice(horizontal * (notNegativeValue(ly) ? h0 : h3)) * accScale;
     if (factors != nullptr) {
         factors->levelledField = Vector3T<S>(lx, ly, lz);
         factors->h0 = h0;

@@ -60,6 +60,11 @@ template <typename Scalar> struct AquaSolutionT {
     Scalar accelerometerScale;       // |q_acc'|² = 2 |a| (|a| ± a_z)
     Scalar levelledFieldVertical;    // l'_z = |q_acc'|² (m · â)
     Scalar levelledFieldHorizontal;  // G = |q_acc'|² |m − (m · â) â|
+    Scalar accelerometerNorm;        // |a|, the square root the solution takes (a caller that needs |a| spares its own)
+    // |q|², from the factors (no sum of squares): |q_mag'|² = (G ± l'_y)² + l'_x² = 2 G (G ± l'_y), the
+    // larger of q_mag''s two components times 2 G, so |q|² = 2 G h_max |q_acc'|²; |q_acc'|² alone
+    // when the field is refused.
+    Scalar squaredNorm;
 };
 template <typename Scalar>
 AquaStatus aquaUnnormalised(const Vector3T<Scalar>& acc, const Vector3T<Scalar>& mag, AquaSolutionT<Scalar>& out);

@@ -24,6 +24,15 @@ template <typename S> inline S symmetricCoefficient(const Matrix4T<S>& P, int i,
     return i <= j ? P(i, j) : P(j, i);
 }
 
+// Comparisons on the bits (sample_checks.hpp's sign tests: IEEE 754 orders values that are not NaN
+// as their bits read as signed integers when the sign is clear, and every negative value below):
+// a > b for b ≥ +0, and the smaller of two such values, where the operands are never NaN. A
+// soft-float comparison call each otherwise (__gtsf2 with __fp_cmp, ~70 AVR cycles).
+template <typename S> inline bool exceedsNonNegative(S a, S b) {
+    return FloatBits<sizeof(S)>::signedBits(a) > FloatBits<sizeof(S)>::signedBits(b);
+}
+template <typename S> inline S smallerNonNegative(S a, S b) { return exceedsNonNegative(a, b) ? b : a; }  // std::min
+
 template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
     for (int j = 0; j < 4; ++j)
         for (int i = 0; i <= j; ++i)
@@ -37,32 +46,33 @@ template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
 // s = hᵀu + r, one reciprocal, k = u/s, and eq. 9 on the 10 coefficients kept.
 // False when s is not positive (P has lost its meaning).
 template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Vector4T<S>& h, S r) {
-    const S p00 = P(0, 0), p01 = P(0, 1), p02 = P(0, 2), p03 = P(0, 3), p11 = P(1, 1), p12 = P(1, 2),
-            p13 = P(1, 3), p22 = P(2, 2), p23 = P(2, 3), p33 = P(3, 3);
+    // P is read in place, not copied into locals first: each coefficient is read for u and once more
+    // for its own update (eq. 9 below, after every read of u's), so the copies only cost (AVR: 40
+    // loads and stores each way, and a stack frame past the 64 bytes a displacement reaches).
     const S h0 = h(0), h1 = h(1), h2 = h(2), h3 = h(3);
-    const S u0 = p00 * h0 + p01 * h1 + p02 * h2 + p03 * h3;
-    const S u1 = p01 * h0 + p11 * h1 + p12 * h2 + p13 * h3;
-    const S u2 = p02 * h0 + p12 * h1 + p22 * h2 + p23 * h3;
-    const S u3 = p03 * h0 + p13 * h1 + p23 * h2 + p33 * h3;
+    const S u0 = P(0, 0) * h0 + P(0, 1) * h1 + P(0, 2) * h2 + P(0, 3) * h3;
+    const S u1 = P(0, 1) * h0 + P(1, 1) * h1 + P(1, 2) * h2 + P(1, 3) * h3;
+    const S u2 = P(0, 2) * h0 + P(1, 2) * h1 + P(2, 2) * h2 + P(2, 3) * h3;
+    const S u3 = P(0, 3) * h0 + P(1, 3) * h1 + P(2, 3) * h2 + P(3, 3) * h3;
     const S s = h0 * u0 + h1 * u1 + h2 * u2 + h3 * u3 + r;
-    if (!(s > S(0)) || !isFiniteValue(s)) return false;
+    if (!positiveValue(s) || !isFiniteValue(s)) return false;  // s > 0 on the bits (a NaN fails the finite test)
     const S inverse = S(1) / s;
     const S k0 = u0 * inverse, k1 = u1 * inverse, k2 = u2 * inverse, k3 = u3 * inverse;  // eq. 7
     const S innovation = h0 * x(0) + h1 * x(1) + h2 * x(2) + h3 * x(3);  // hᵀx; the measurement is 0
+    P(0, 0) -= k0 * u0;  // eq. 9: P − k uᵀ = (I − k hᵀ) P, on the upper triangle
+    P(0, 1) -= k0 * u1;
+    P(1, 1) -= k1 * u1;
+    P(0, 2) -= k0 * u2;
+    P(1, 2) -= k1 * u2;
+    P(2, 2) -= k2 * u2;
+    P(0, 3) -= k0 * u3;
+    P(1, 3) -= k1 * u3;
+    P(2, 3) -= k2 * u3;
+    P(3, 3) -= k3 * u3;
     x(0) -= k0 * innovation;  // eq. 8: x + k (0 − hᵀx)
     x(1) -= k1 * innovation;
     x(2) -= k2 * innovation;
     x(3) -= k3 * innovation;
-    P(0, 0) = p00 - k0 * u0;  // eq. 9: P − k uᵀ = (I − k hᵀ) P, on the upper triangle
-    P(0, 1) = p01 - k0 * u1;
-    P(1, 1) = p11 - k1 * u1;
-    P(0, 2) = p02 - k0 * u2;
-    P(1, 2) = p12 - k1 * u2;
-    P(2, 2) = p22 - k2 * u2;
-    P(0, 3) = p03 - k0 * u3;
-    P(1, 3) = p13 - k1 * u3;
-    P(2, 3) = p23 - k2 * u3;
-    P(3, 3) = p33 - k3 * u3;
     return true;
 }
 
@@ -195,7 +205,7 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I. Ξ's columns are
     // orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ; in the frame c,
     // [c]_Rᵀ (I − x xᵀ) [c]_R = I − x̃ x̃ᵀ, added to P̃ term by term (upper triangle, mirrored).
-    if (dt != state_.processNoiseDt) {
+    if (!sameBits(dt, state_.processNoiseDt)) {  // dt > 0 here: the bits compare as the values
         const S halfDt = dt / S(2);
         state_.processNoise = halfDt * halfDt * coefficients_.gyroscopeVariance;
         state_.processNoiseDiagonal = state_.processNoise + processNoiseFloor<S>();
@@ -217,13 +227,14 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
     // acc2 = |a|², the sample's (a rotation keeps it; the screening computed it).
     const S deviation = std::sqrt(acc2) - S(parameters_.gravity);
     const S deviation2 = deviation * deviation;
-    if (!state_.accLowPassValid || !(dt > S(0)) || coefficients_.accelerometerTimeConstant <= S(0)) {
+    // dt ≥ 0 and τ_a ≥ 0 here: their sign tests on the bits.
+    if (!state_.accLowPassValid || !positiveValue(dt) || !positiveValue(coefficients_.accelerometerTimeConstant)) {
         state_.accLowPass = acc;
         state_.deviationLowPass = deviation2;
         state_.accLowPassValid = true;
         return deviation2;
     }
-    if (dt != state_.accAlphaDt) {
+    if (!sameBits(dt, state_.accAlphaDt)) {
         state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
         state_.accAlphaDt = dt;
     }
@@ -231,7 +242,7 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
     const S alpha = state_.accAlpha;
     for (int i = 0; i < 3; ++i) lowPass(i) += alpha * (acc(i) - lowPass(i));
     state_.deviationLowPass += state_.accAlpha * (deviation2 - state_.deviationLowPass);
-    return std::max(deviation2, state_.deviationLowPass);
+    return exceedsNonNegative(state_.deviationLowPass, deviation2) ? state_.deviationLowPass : deviation2;  // std::max of squares
 }
 
 template <typename S>
@@ -260,31 +271,39 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     const S acc2 = acc(0) * acc(0) + acc(1) * acc(1) + acc(2) * acc(2);  // |ā|², for AQUA, the weighting and R_k
     const Vector4& x = state_.qInFrame;
     // The predicted earth axes in the frame c are rows of R(x̃) (quaternion.hpp's formula), each
-    // entry 2 (…) or 1 − 2 (…): the sum first, then doubled by an addition (exact, and cheaper than
-    // a multiplication in software float).
+    // entry 2 (…) or 1 − 2 (…): the sum first, then doubled on its bits (twice(), quaternion.hpp: the
+    // same bits as an addition of it to itself, without a float operation).
     AquaSolutionT<S> aqua;
     S quarterFieldVariance = S(0);
     bool haveField = false;
     if (mag != nullptr) {
         const S up0 = x(1) * x(3) - x(0) * x(2), up1 = x(2) * x(3) + x(0) * x(1), up2 = x(1) * x(1) + x(2) * x(2);
-        const Vector3 up(up0 + up0, up1 + up1, S(1) - (up2 + up2));  // R(x̃)ᵀ e_z
+        const Vector3 up(twice(up0), twice(up1), S(1) - twice(up2));  // R(x̃)ᵀ e_z
         const S fieldNorm2 = mag2;  // |R(c) m|² = |m|²
-        const S vertical = up.dot(field);  // the field's up component in the predicted earth frame
+        const S vertical = up(0) * field(0) + up(1) * field(1) + up(2) * field(2);  // the field's up component, predicted
         const S horizontal2 = fieldNorm2 - vertical * vertical;
-        const S ratio = aquaMinimumHorizontalFieldRatio<S>();
-        if (horizontal2 > ratio * ratio * fieldNorm2) {
-            bool disturbed = false;
-            const S disturbance = magneticDisturbance_.update(acc, acc2, field, fieldNorm2, dt, disturbed);  // ā: up
-            if (disturbed) flags |= kFlagMagnetometerDisturbed;
-            quarterFieldVariance = coefficients_.quarterMagnetometerVariance * disturbance;
+        constexpr S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
+        if (horizontal2 > ratio2 * fieldNorm2) {
+            AquaStatus status;
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal part in the predicted earth frame: AQUA with it takes
                 // heading from the magnetometer and tilt from the accelerometer alone (header
                 // comment). Its heading variance, σ_m² / |m_h|², follows from its length (below).
                 const Vector3 levelled(field(0) - vertical * up(0), field(1) - vertical * up(1), field(2) - vertical * up(2));
-                haveField = aquaUnnormalised<S>(acc, acc2, levelled, aqua) == AquaStatus::Ok;
+                status = aquaUnnormalised<S>(acc, acc2, levelled, aqua);
             } else {
-                haveField = aquaUnnormalised<S>(acc, acc2, field, aqua) == AquaStatus::Ok;  // Valenti: the raw field
+                status = aquaUnnormalised<S>(acc, acc2, field, aqua);  // Valenti: the raw field
+            }
+            haveField = status == AquaStatus::Ok;
+            // The disturbance factor for the dip against ā, sin(dip) = −(m · ā)/(|m| |ā|) (ā: up,
+            // magnetic_disturbance.hpp), with the |ā| AQUA has just taken: one square root (|m|) where
+            // update() takes two and a product. (ā is finite and longer than 0 here, so AQUA took it.)
+            if (status != AquaStatus::AccelerometerInvalid) {
+                bool disturbed = false;
+                const S fieldAlongUp = (field(0) * acc(0) + field(1) * acc(1) + field(2) * acc(2)) / aqua.accelerometerNorm;
+                const S disturbance = magneticDisturbance_.updateUnitUp(fieldAlongUp, std::sqrt(fieldNorm2), dt, disturbed);
+                if (disturbed) flags |= kFlagMagnetometerDisturbed;
+                quarterFieldVariance = coefficients_.quarterMagnetometerVariance * disturbance;
             }
         }
         if (!haveField) flags |= kFlagMagnetometerDegenerate;
@@ -293,7 +312,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         // 6D: the predicted north stands in for the field (header comment).
         const S north0 = x(1) * x(2) + x(0) * x(3), north1 = x(1) * x(1) + x(3) * x(3),
                 north2 = x(2) * x(3) - x(0) * x(1);
-        const Vector3 north(north0 + north0, S(1) - (north1 + north1), north2 + north2);  // R(x̃)ᵀ e_y
+        const Vector3 north(twice(north0), S(1) - twice(north1), twice(north2));  // R(x̃)ᵀ e_y
         quarterFieldVariance = coefficients_.quarterHeadingVariance6D;
         haveField = aquaUnnormalised<S>(acc, acc2, north, aqua) == AquaStatus::Ok;
     }
@@ -306,15 +325,15 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // Computed as a quarter of each (¼ var, below) from the quartered coefficients: the same bits
     // as ¼ · min(var, 1) without the two multiplications.
     S quarterAccVariance = coefficients_.quarterAccelerometerVariance;
-    if (coefficients_.inverseDeviationScaleSquared > S(0)) {
+    if (positiveValue(coefficients_.inverseDeviationScaleSquared)) {  // > 0: it is ≥ 0, on the bits
         quarterAccVariance *= S(1) + deviation2 * coefficients_.inverseDeviationScaleSquared;
     }
     const S quarterMaximum = S(0.25) * maximumDirectionVariance<S>();
-    const S quarterTilt = std::min(quarterAccVariance / acc2, quarterMaximum);  // ¼ var_tilt
+    const S quarterTilt = smallerNonNegative(quarterAccVariance / acc2, quarterMaximum);  // ¼ var_tilt
     const S inverseHorizontal = S(1) / aqua.levelledFieldHorizontal;
     const S slope = aqua.levelledFieldVertical * inverseHorizontal;
     const S fieldScale = aqua.accelerometerScale * inverseHorizontal;  // 1/|l_h| in f's units
-    const S quarterHeading = std::min(quarterFieldVariance * fieldScale * fieldScale, quarterMaximum);  // ¼ var η
+    const S quarterHeading = smallerNonNegative(quarterFieldVariance * fieldScale * fieldScale, quarterMaximum);  // ¼ var η
 
     // Three scalar updates along h_i = e_i ⊗ z̃ (e_i the earth axes as pure quaternions), in the
     // frame c: z̃ = z ⊗ c*. z is AQUA's up to a positive scale n² = |z̃|²; hᵀz̃ = 0, and scaling h
@@ -325,7 +344,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
     // are the batch update exactly.
     const Vector4& zt = aqua.q;
     const S a = zt(0), b = zt(1), c = zt(2), d = zt(3);
-    const S n2 = a * a + b * b + c * c + d * d;
+    const S n2 = aqua.squaredNorm;  // |z̃|², from AQUA's factors (aqua.hpp): no sum of four squares
     const Vector4 east(-b, a, -d, c), north(-c, d, a, -b), upAxis(-d, -c, b, a);
     const S tiltNoise = quarterTilt + measurementNoiseFloor<S>();
     const S coupling = slope * quarterTilt;
@@ -343,10 +362,12 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         state_.P = Matrix4::Identity() * S(parameters_.initialCovariance);
         return flags | kFlagCorrectionSkipped;
     }
-    const S norm = std::sqrt(q(0) * q(0) + q(1) * q(1) + q(2) * q(2) + q(3) * q(3));
-    if (!isFiniteValue(norm) || !(norm > S(0))) return flags | kFlagCorrectionSkipped;
-    const S inverseNorm = S(1) / norm;
-    for (int i = 0; i < 4; ++i) state_.qInFrame(i) = q(i) * inverseNorm;
+    // Back onto the unit sphere. A correction moves x̃ mostly along the sphere (P has next to no
+    // variance along x̃), so |q|² is within 1e-5 of 1 on all but large corrections: there the series
+    // of normalisedNearUnit (quaternion.hpp) is q/|q| to < 4e-16, without a square root and a division.
+    const S norm2 = quat::squaredNorm4<S>(q);
+    if (!isFiniteValue(norm2) || !positiveValue(norm2)) return flags | kFlagCorrectionSkipped;
+    state_.qInFrame = quat::normalisedNearUnit<S>(q, norm2);
     return flags;
 }
 

@@ -254,8 +254,8 @@ template <typename S> inline Vector4T<S> normalised(const Vector4T<S>& q) {
 // anything farther from unit takes the square root.
 // For |e| < 256 ε the 3e²/8 term is below 1/100 ulp of 1 (float: |e| < 3e-5; a product of unit
 // quaternions is off by a few ε): the factor is 1 − e/2, and when that rounds to 1, q is kept.
-template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
-    const S n2 = squaredNorm4(q);
+// `n2` = |q|², for a caller that has it (it tested it); the one-argument form sums it.
+template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q, S n2) {
     const S e = n2 - S(1);
     S scale;
     if (magnitudeBelow(e, S(256) * std::numeric_limits<S>::epsilon())) {
@@ -269,6 +269,9 @@ template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q
     Vector4T<S> scaled;
     for (uint8_t i = 0; i < 4; ++i) scaled(i) = q(i) * scale;
     return scaled;
+}
+template <typename S> inline Vector4T<S> normalisedNearUnit(const Vector4T<S>& q) {
+    return normalisedNearUnit<S>(q, squaredNorm4(q));
 }
 
 // R(q) v for a unit q without forming R: t = 2 u × v, v' = v + w t + u × t (u = vector part).
