@@ -83,7 +83,9 @@ AquaStatus aquaSolve(const Vector3T<S>& acc, S accNorm2, const Vector3T<S>* mag,
     // A zero field fails it (0 > 0), and one whose squares overflow is refused by the finite test.
     constexpr S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
     constexpr S verticalWeight = ratio2 / (S(1) - ratio2);
-    if (!isFiniteValue(horizontal2) || !(horizontal2 > verticalWeight * (lz * lz))) return AquaStatus::MagnetometerInvalid;
+    // Both sides ≥ +0 and not NaN: compared on the bits (sample_checks.hpp).
+    if (!isFiniteValue(horizontal2) || !exceedsNonNegative(horizontal2, verticalWeight * (lz * lz)))
+        return AquaStatus::MagnetometerInvalid;
     const S horizontal = std::sqrt(horizontal2);
     S h0, h3;  // q_mag' = (h0, 0, 0, h3), eq. 35 times its denominator
     headingFactor<S>(lx, ly, horizontal, h0, h3);

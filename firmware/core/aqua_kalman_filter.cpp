@@ -24,15 +24,6 @@ template <typename S> inline S symmetricCoefficient(const Matrix4T<S>& P, int i,
     return i <= j ? P(i, j) : P(j, i);
 }
 
-// Comparisons on the bits (sample_checks.hpp's sign tests: IEEE 754 orders values that are not NaN
-// as their bits read as signed integers when the sign is clear, and every negative value below):
-// a > b for b ≥ +0, and the smaller of two such values, where the operands are never NaN. A
-// soft-float comparison call each otherwise (__gtsf2 with __fp_cmp, ~70 AVR cycles).
-template <typename S> inline bool exceedsNonNegative(S a, S b) {
-    return FloatBits<sizeof(S)>::signedBits(a) > FloatBits<sizeof(S)>::signedBits(b);
-}
-template <typename S> inline S smallerNonNegative(S a, S b) { return exceedsNonNegative(a, b) ? b : a; }  // std::min
-
 template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
     for (int j = 0; j < 4; ++j)
         for (int i = 0; i <= j; ++i)
@@ -174,7 +165,13 @@ uint16_t AquaKalmanFilterT<S>::step(const Vector3& gyr, const Vector3& acc, cons
 
     if (screenMotionSamples(limits_, gyr, dt, flags)) {
         if (parameters_.restBiasEstimation && accOk && rest_.update(gyr, acc, dt)) flags |= kFlagAtRest;
-        predict(parameters_.restBiasEstimation ? Vector3(gyr - rest_.bias()) : gyr, dt);
+        if (parameters_.restBiasEstimation) {
+            // ω − b component by component (Eigen's expression is an out-of-line loop on the AVR).
+            const Vector3& bias = rest_.bias();
+            predict(Vector3(gyr(0) - bias(0), gyr(1) - bias(1), gyr(2) - bias(2)), dt);
+        } else {
+            predict(gyr, dt);
+        }
     }
     const bool dtOk = (flags & kFlagTimeStepRejected) == 0;  // screenMotionSamples' timeStepValid
     if (accOk) flags |= correct(acc, usableMag, acc2, mag2, dtOk ? dt : S(0));
@@ -213,13 +210,21 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     }
     const S c = state_.processNoise;
     const S diagonal = state_.processNoiseDiagonal;
-    const Vector4& x = state_.qInFrame;
-    S cx[4];
-    for (int j = 0; j < 4; ++j) {
-        cx[j] = c * x(j);
-        for (int i = 0; i < j; ++i) state_.P(i, j) -= cx[i] * x(j);  // the upper triangle (above)
-        state_.P(j, j) += diagonal - cx[j] * x(j);
-    }
+    // Written out on the upper triangle (above): the same 14 products and 14 sums as a loop over it,
+    // without the loop's index arithmetic and address computations (AVR: ~300 cycles).
+    const S x0 = state_.qInFrame(0), x1 = state_.qInFrame(1), x2 = state_.qInFrame(2), x3 = state_.qInFrame(3);
+    const S cx0 = c * x0, cx1 = c * x1, cx2 = c * x2, cx3 = c * x3;
+    Matrix4& P = state_.P;
+    P(0, 0) += diagonal - cx0 * x0;
+    P(0, 1) -= cx0 * x1;
+    P(1, 1) += diagonal - cx1 * x1;
+    P(0, 2) -= cx0 * x2;
+    P(1, 2) -= cx1 * x2;
+    P(2, 2) += diagonal - cx2 * x2;
+    P(0, 3) -= cx0 * x3;
+    P(1, 3) -= cx1 * x3;
+    P(2, 3) -= cx2 * x3;
+    P(3, 3) += diagonal - cx3 * x3;
 }
 
 template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3& acc, S acc2, S dt) {
@@ -283,7 +288,7 @@ uint16_t AquaKalmanFilterT<S>::correct(const Vector3& rawAcc, const Vector3* mag
         const S vertical = up(0) * field(0) + up(1) * field(1) + up(2) * field(2);  // the field's up component, predicted
         const S horizontal2 = fieldNorm2 - vertical * vertical;
         constexpr S ratio2 = aquaMinimumHorizontalFieldRatio<S>() * aquaMinimumHorizontalFieldRatio<S>();
-        if (horizontal2 > ratio2 * fieldNorm2) {
+        if (exceedsNonNegative(horizontal2, ratio2 * fieldNorm2)) {  // horizontal2 > r² |m|², on the bits
             AquaStatus status;
             if (parameters_.levelFieldWithPrediction) {
                 // The field's horizontal part in the predicted earth frame: AQUA with it takes

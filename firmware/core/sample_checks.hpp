@@ -47,6 +47,14 @@ template <typename S> inline bool notNegativeValue(S x) {
     return bits >= 0 || bits == decltype(bits)(uint64_t(1) << (8 * sizeof(S) - 1));  // −0 = sign bit alone
 }
 
+// a > b for a value a that is not NaN and a b ≥ +0 (sign clear, not NaN), on the bits: by the same
+// order, every negative a (−0 too) is below such a b. And the smaller of two such values (std::min).
+// A soft-float comparison call each otherwise (AVR: __gtsf2 with __fp_cmp, ~70 cycles).
+template <typename S> inline bool exceedsNonNegative(S a, S b) {
+    return FloatBits<sizeof(S)>::signedBits(a) > FloatBits<sizeof(S)>::signedBits(b);
+}
+template <typename S> inline S smallerNonNegative(S a, S b) { return exceedsNonNegative(a, b) ? b : a; }
+
 // `count` values finite, by the bit test (Eigen's allFinite subtracts each coefficient from itself:
 // a software subtraction per entry on the cores without an FPU). Out of line: one copy of the loop
 // for every vector and matrix screened.
