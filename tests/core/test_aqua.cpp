@@ -181,6 +181,46 @@ TEST_CASE("aquaUnnormalised is aqua9D up to a positive scale, with the levelled 
     }
 }
 
+// What the AQUA Kalman filter reads off the solution instead of computing it again: |q|² from the
+// factors (2 G h_max |q_acc'|², aqua.hpp) and |a| (the square root AQUA took); and the field test in
+// the form without |m|², |l'_h|² > r²/(1 − r²) l'_z², deciding as the ratio test |l'_h| > r |l'| does
+// (l' = |q_acc'|² R(q_acc) m, so |l'| = |q_acc'|² |m|) on fields just inside and just outside it.
+TEST_CASE("aquaUnnormalised's |q|² and |a| are those of its result, and its field test is the ratio test") {
+    Noise noise(17);
+    int branches[2] = {0, 0};  // a_z < 0, a_z ≥ 0
+    for (int i = 0; i < 4000; ++i) {
+        const Vec3 acc = noise.vec(5.0), mag = noise.vec(30.0);
+        AquaSolutionT<double> s;
+        const AquaStatus status = aquaUnnormalised<double>(acc, mag, s);
+        if (status == AquaStatus::AccelerometerInvalid) continue;
+        CHECK(s.accelerometerNorm == doctest::Approx(acc.norm()).epsilon(1e-15));
+        CHECK(s.squaredNorm == doctest::Approx(s.q.squaredNorm()).epsilon(1e-13));
+        if (status != AquaStatus::Ok) continue;
+        ++branches[acc(2) >= 0];
+        // float: the same to float rounding.
+        AquaSolutionT<float> f;
+        REQUIRE(aquaUnnormalised<float>(acc.cast<float>(), mag.cast<float>(), f) == AquaStatus::Ok);
+        CHECK(double(f.squaredNorm) == doctest::Approx(f.q.cast<double>().squaredNorm()).epsilon(1e-6));
+        CHECK(double(f.accelerometerNorm) == doctest::Approx(acc.norm()).epsilon(1e-6));
+    }
+    CHECK(branches[0] > 1000);
+    CHECK(branches[1] > 1000);
+    // The field at an angle t from the accelerometer's axis, sin t = r (1 ± 1e-4), the heading both
+    // ways and the accelerometer on both branches: accepted just outside the cone, refused inside.
+    const double r = aquaMinimumHorizontalFieldRatio<double>();
+    for (int i = 0; i < 400; ++i) {
+        const Vec3 acc = noise.vec(5.0), side = noise.vec(1.0);
+        const Vec3 axis = acc.normalized(), perpendicular = (side - side.dot(axis) * axis).normalized();
+        for (double factor : {1.0 + 1e-4, 1.0 - 1e-4}) {
+            const double sine = r * factor, cosine = std::sqrt(1 - sine * sine);
+            const Vec3 mag = 40.0 * (cosine * (i % 2 ? 1.0 : -1.0) * axis + sine * perpendicular);
+            AquaSolutionT<double> s;
+            const AquaStatus status = aquaUnnormalised<double>(acc, mag, s);
+            CHECK((status == AquaStatus::Ok) == (factor > 1));
+        }
+    }
+}
+
 // The measurement covariance the AQUA Kalman filter takes its correction with (its header comment):
 // instead of R = σ_a² J_a J_aᵀ + σ_f² J_f J_fᵀ from AQUA's Jacobians (Valenti et al. 2016, IV-B),
 // the same R from what AQUA's two vectors fix: z = exp(E/2) ⊗ z_true with earth-frame errors

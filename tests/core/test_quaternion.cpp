@@ -192,6 +192,21 @@ TEST_CASE("multiplyUnitScalar is multiply with the scalar part 1, bit for bit; n
     CHECK(quat::normalisedNearUnit<float>(unit) == unit);
 }
 
+TEST_CASE("normalisedNearUnit with |q|² given is the one-argument form, bit for bit, on each of its branches") {
+    Noise noise(78);
+    for (int i = 0; i < 3000; ++i) {
+        const Vec3 qv = noise.vec(1.0);
+        // Scaled off unit by up to ~1e-2: the 1 − e/2 branch, the series (|e| < 1e-5) and the square root.
+        const double offset = std::pow(10.0, -8.0 + 6.0 * (i % 100) / 100.0) * (i % 2 ? 1 : -1);
+        const Eigen::Vector4f q = (Vec4(0.5, qv(0), qv(1), qv(2)).normalized() * (1.0 + offset)).cast<float>();
+        const Eigen::Vector4f one = quat::normalisedNearUnit<float>(q);
+        const Eigen::Vector4f given = quat::normalisedNearUnit<float>(q, quat::squaredNorm4<float>(q));
+        for (int k = 0; k < 4; ++k) REQUIRE(one(k) == given(k));
+        // And q/|q| to float rounding on every branch (the AQUA-KF's correction takes it for that).
+        CHECK((given.cast<double>() - q.cast<double>().normalized()).norm() < 3e-7);
+    }
+}
+
 TEST_CASE("fromRotationVectorUnnormalised's series equal the exact rotation up to 0.1 rad, unit to rounding") {
     for (double angle : {1e-6, 0.003, 0.0099, 0.0101, 0.03, 0.06, 0.0999, 0.1001, 0.5}) {
         const Vec3 theta = Vec3(0.48, -0.6, 0.64) * angle;  // a unit direction

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -114,6 +115,30 @@ TEST_CASE("the sign tests on the bits are the comparisons with zero, for every v
         CHECK(positiveValue(double(f)) == (double(f) > 0.0));
         CHECK(notNegativeValue(double(f)) == (double(f) >= 0.0));
     }
+}
+
+TEST_CASE("exceedsNonNegative and smallerNonNegative are a > b and std::min for b >= +0, every a but NaN") {
+    std::mt19937_64 rng(8);
+    int tested = 0;
+    for (int i = 0; i < 400000; ++i) {
+        const float a = fromBits<float>(rng()), b = std::abs(fromBits<float>(rng()));
+        const double ad = fromBits<double>(rng()), bd = std::abs(fromBits<double>(rng()));
+        if (!std::isnan(a) && !std::isnan(b)) {
+            REQUIRE(exceedsNonNegative(a, b) == (a > b));
+            if (a >= 0.0f) REQUIRE(smallerNonNegative(a, b) == std::min(a, b));
+            ++tested;
+        }
+        if (!std::isnan(ad) && !std::isnan(bd)) REQUIRE(exceedsNonNegative(ad, bd) == (ad > bd));
+    }
+    CHECK(tested > 390000);
+    // Near values, where a wrong order of the bits would show: neighbours, zeros, the limits.
+    const float inf = std::numeric_limits<float>::infinity(), tiny = std::numeric_limits<float>::denorm_min();
+    for (float a : {0.0f, -0.0f, tiny, -tiny, 1.0f, std::nextafter(1.0f, 2.0f), std::nextafter(1.0f, 0.0f), -1.0f, inf, -inf})
+        for (float b : {0.0f, tiny, 1.0f, std::nextafter(1.0f, 2.0f), std::nextafter(1.0f, 0.0f), inf}) {
+            CHECK(exceedsNonNegative(a, b) == (a > b));
+            CHECK(exceedsNonNegative(double(a), double(b)) == (double(a) > double(b)));
+            if (a >= 0.0f) CHECK(smallerNonNegative(a, b) == std::min(a, b));
+        }
 }
 
 TEST_CASE("the time step test is finite, positive and not above the limit") {
