@@ -196,7 +196,11 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     state_.frame = quat::multiply<S>(state_.frame, increment);
     // Back onto the unit sphere by one Newton step for 1/|c|, every 16th step: each product moves
     // |c|² from 1 by float rounding only (~1e-7), and the step removes the drift to second order.
-    if ((++state_.frameSteps & 15u) == 0) state_.frame *= S(1.5) - S(0.5) * state_.frame.squaredNorm();
+    // (½ |c|² halved on its bits, half(), quaternion.hpp; |c|² summed by squaredNorm4: no Eigen reduction.)
+    if ((++state_.frameSteps & 15u) == 0) {
+        const S scale = S(1.5) - half(quat::squaredNorm4<S>(state_.frame));
+        for (uint8_t i = 0; i < 4; ++i) state_.frame(i) *= scale;
+    }
     // The low-passed specific force ā is kept in the frame c, where what is fixed in inertial space
     // stays put (header comment): nothing to do here.
     // Eq. 6 with Q_k = (Δt/2)² Ξ Σ_ω Ξᵀ, Ξ(q) v = q ⊗ (0, v); Σ_ω = σ_ω² I. Ξ's columns are
