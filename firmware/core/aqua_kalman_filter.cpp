@@ -1,6 +1,5 @@
 #include "core/aqua_kalman_filter.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/estimator_common.hpp"
@@ -37,9 +36,8 @@ template <typename S> bool upperTriangleFinite(const Matrix4T<S>& P) {
 // s = hᵀu + r, one reciprocal, k = u/s, and eq. 9 on the 10 coefficients kept.
 // False when s is not positive (P has lost its meaning).
 template <typename S> bool scalarUpdate(Matrix4T<S>& P, Vector4T<S>& x, const Vector4T<S>& h, S r) {
-    // P is read in place, not copied into locals first: each coefficient is read for u and once more
-    // for its own update (eq. 9 below, after every read of u's), so the copies only cost (AVR: 40
-    // loads and stores each way, and a stack frame past the 64 bytes a displacement reaches).
+    // P's coefficients read where they are used rather than into ten named copies first (the
+    // compiler keeps what it reuses): the same operations, ~100 AVR cycles a call fewer (benchvar.sh).
     const S h0 = h(0), h1 = h(1), h2 = h(2), h3 = h(3);
     const S u0 = P(0, 0) * h0 + P(0, 1) * h1 + P(0, 2) * h2 + P(0, 3) * h3;
     const S u1 = P(0, 1) * h0 + P(1, 1) * h1 + P(1, 2) * h2 + P(1, 3) * h3;
