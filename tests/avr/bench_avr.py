@@ -1,15 +1,21 @@
-"""AVR benchmark: one JSON line per chip and estimator on stdout (issue 14), every figure measured on
-that chip's own ELF in simavr:
+"""AVR benchmark: one JSON line per chip, estimator and mode on stdout (issue 14), every figure
+measured on that chip's own ELF in simavr:
 
-    {"mcu": "atmega328p"|"atmega2560", "estimator": ..., "cycles_per_update": N, "flash_bytes": F,
-     "ram_bytes": R, "stack_peak_bytes": S, "max_update_rate_hz": H, "what": ..., "value": N,
-     "unit": ..., "peer": ...}
+    {"mcu": "atmega328p"|"atmega2560", "estimator": ..., "mode": "6d"|"9d", "cycles_per_update": N,
+     "flash_bytes": F, "ram_bytes": R, "stack_peak_bytes": S, "max_update_rate_hz": H, "what": ...,
+     "value": N, "unit": ..., "peer": ...}
 
-- cycles_per_update: one estimator update (6D, as with an MPU-6050) in the estimator benchmark
-  program built for that chip (firmware/main/arduino_avr_bench.cpp: the firmware's Timer1 counts
-  the CPU cycles; simavr's own cycle count between the edges of the marker pin the program raises
-  around each update is cycles_per_update_simulator). When that program does not fit the chip, the
-  board firmware's own timing of the update it runs (STRAPDOWN_ESTIMATOR_STATUS execution time).
+- cycles_per_update: the mean of one estimator update over 40 updates of a tumble, 6D (as with an
+  MPU-6050) or 9D (as with an MPU-9250: the earth's field with each sample), in the estimator
+  benchmark program built for that chip (firmware/main/arduino_avr_bench.cpp: the firmware's Timer1
+  counts the CPU cycles; simavr's own cycle count between the edges of the marker pin the program
+  raises around each update is cycles_per_update_simulator; cycles_max the longest update). When
+  that program does not fit the chip, the board firmware's own timing of the update it runs
+  (STRAPDOWN_ESTIMATOR_STATUS execution time). meets_budget: the mean and the longest update both
+  within the budget.
+- cycles_per_update_in_app (the chip's default estimator): the board firmware's own timing of its
+  update (the median), with the simulated MPU-6050 (6D) or MPU-9250 (9D); it includes the
+  interrupts served meanwhile (the UART's transmit ring, the timers).
 - flash_bytes, ram_bytes: the chip's board firmware (avr-size: flash = .text + .data, static RAM =
   .data + .bss), the build that carries the estimator (the chip's default, else ESTIMATORS=all).
 - stack_peak_bytes: the deepest the stack went (SP traced instruction by instruction) in that board
@@ -38,6 +44,7 @@ from avr_sim import (BUILD, F_CPU, REPO, PtyBoard, build, decode, dialect_stream
 
 CHIPS = ("atmega2560", "atmega328p")
 ESTIMATORS = ("aqua-kf", "mekf")
+MODES = ("6d", "9d")
 CARRIES = {"aqua_kf": ("aqua-kf",), "mekf": ("mekf",), "all": ("aqua-kf", "mekf")}
 DEFAULT = {"aqua_kf": "aqua-kf", "mekf": "mekf", "all": "aqua-kf"}  # the AVR boards' default estimator (arduino_avr_board.cpp)
 BUDGET_CYCLES = 100_000  # per update, so that 100 Hz leaves room for the I²C read and MAVLink (issue 14)
@@ -58,14 +65,18 @@ def make(target, mcu, **variables):
     return None
 
 
-def estimator_bench(mcu, estimator):
-    elf = BUILD / mcu / f"strapdown-bench-{estimator}.elf"
+def bench_program(estimator, mode):
+    return f"strapdown-bench-{estimator}{'-9d' if mode == '9d' else ''}.elf"
+
+
+def estimator_bench(mcu, estimator, mode):
+    elf = BUILD / mcu / bench_program(estimator, mode)
     out, info = run_stdout(elf, 30.0, mcu, extra=("--marker-skip", "5"))
     return json.loads(out.decode().strip().splitlines()[-1]), info
 
 
-def in_app_cycles(elf, mcu):
-    data, info = run_stdout(elf, 8.0, mcu, send=dialect_stream_request())
+def in_app_cycles(elf, mcu, mode):
+    data, info = run_stdout(elf, 8.0, mcu, send=dialect_stream_request(), extra=("--mpu9250",) if mode == "9d" else ())
     status = [m for m in decode(data) if m.get_type() == "STRAPDOWN_ESTIMATOR_STATUS"][5:]
     times = sorted(s.execution_time for s in status)
     return (round(times[len(times) // 2] * F_CPU * 1e-6) if times else None), info
@@ -124,6 +135,53 @@ def board_build(mcu, estimator):
     return REPO / out / "strapdown-board.elf", make("board", mcu, ESTIMATORS="all", OUT=out), "all"
 
 
+def bench_line(mcu, estimator, mode, elf, reason, carried, measured):
+    """The line of one estimator in one mode on one chip; `measured` keeps what its board ELF gave."""
+    record = {"mcu": mcu, "estimator": estimator, "mode": mode}
+    if reason:
+        unchecked = elf.with_name("strapdown-board.unchecked.elf")
+        flash, ram = sizes(unchecked) if unchecked.exists() else (None, None)
+        record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=None,
+                      board_firmware=f"does not fit ({carried}): {reason}")
+    else:
+        flash, ram = sizes(elf)
+        if elf not in measured:
+            measured[elf] = deepest_stack(elf, mcu, carried)
+        stack = measured[elf]
+        record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=stack["stack_bytes"],
+                      stack_never_used_bytes=stack["stack_free_bytes"], board_firmware=f"fits ({carried})",
+                      ram_with_stack_and_margin_bytes=ram + stack["stack_bytes"] + 64,
+                      ram_size_bytes=int(makefile_value("RAM_SIZE", mcu)))
+        if estimator == DEFAULT[carried]:
+            record["cycles_per_update_in_app"] = in_app_cycles(elf, mcu, mode)[0]
+    cycles = longest = None
+    program = bench_program(estimator, mode)
+    bench_reason = make(f"build/avr/{mcu}/{program}", mcu)
+    if not bench_reason:
+        line, info = estimator_bench(mcu, estimator, mode)
+        assert info["stack_free_bytes"] >= 0, f"the {mcu} benchmark program's stack ran into its static data"
+        assert line["mode"] == mode, line
+        cycles, longest = line["cycles_per_update"], line["cycles_max"]
+        record.update(cycles_per_update_simulator=round(info["marker_mean_cycles"]), cycles_min=line["cycles_min"],
+                      cycles_max=longest, filter_object_bytes=line["filter_bytes"],
+                      cycles_measured_by=f"the estimator benchmark program on this chip (Timer1): {program}")
+    elif record.get("cycles_per_update_in_app"):
+        cycles = longest = record["cycles_per_update_in_app"]
+        record["cycles_measured_by"] = (f"the board firmware on this chip (STRAPDOWN_ESTIMATOR_STATUS); the "
+                                        f"benchmark program does not fit: {bench_reason}")
+    else:
+        record["cycles_measured_by"] = f"not measured: the benchmark program does not fit: {bench_reason}"
+    if mode == "6d" and estimator == DEFAULT[carried] and not reason and carried == makefile_value("ESTIMATORS", mcu):
+        record["app_max_rate_hz"] = app_max_rate(mcu)
+    record.update(cycles_per_update=cycles, max_update_rate_hz=round(F_CPU / cycles, 1) if cycles else None,
+                  meets_budget=cycles is not None and max(cycles, longest) <= BUDGET_CYCLES)
+    record.update(what=f"{estimator} {mode.upper()} update on the {mcu} (16 MHz)", value=cycles,
+                  unit=f"CPU cycles per {mode.upper()} update (mean), simavr", peer=f"budget {BUDGET_CYCLES} cycles (issue 14)")
+    first = ("mcu", "estimator", "mode", "cycles_per_update", "flash_bytes", "ram_bytes", "stack_peak_bytes",
+             "max_update_rate_hz", "what", "value", "unit", "peer")  # the issue's line, then the rest
+    return {**{k: record[k] for k in first}, **record}
+
+
 def main():
     missing = missing_tools()
     if missing:
@@ -131,50 +189,11 @@ def main():
         return 1
     build("sim")
     for mcu in CHIPS:
-        measured = {}  # per board ELF: (in-app cycles, stack info), measured once
+        measured = {}  # per board ELF: its stack peak, measured once
         for estimator in ESTIMATORS:
             elf, reason, carried = board_build(mcu, estimator)
-            record = {"mcu": mcu, "estimator": estimator}
-            if reason:
-                unchecked = elf.with_name("strapdown-board.unchecked.elf")
-                flash, ram = sizes(unchecked) if unchecked.exists() else (None, None)
-                record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=None,
-                              board_firmware=f"does not fit ({carried}): {reason}")
-            else:
-                flash, ram = sizes(elf)
-                if elf not in measured:
-                    measured[elf] = (in_app_cycles(elf, mcu)[0], deepest_stack(elf, mcu, carried))
-                app_cycles, stack = measured[elf]
-                record.update(flash_bytes=flash, ram_bytes=ram, stack_peak_bytes=stack["stack_bytes"],
-                              stack_never_used_bytes=stack["stack_free_bytes"], board_firmware=f"fits ({carried})",
-                              ram_with_stack_and_margin_bytes=ram + stack["stack_bytes"] + 64,
-                              ram_size_bytes=int(makefile_value("RAM_SIZE", mcu)))
-                if estimator == DEFAULT[carried]:
-                    record["cycles_per_update_in_app"] = app_cycles
-            cycles = None
-            bench_reason = make(f"build/avr/{mcu}/strapdown-bench-{estimator}.elf", mcu)
-            if not bench_reason:
-                line, info = estimator_bench(mcu, estimator)
-                assert info["stack_free_bytes"] >= 0, f"the {mcu} benchmark program's stack ran into its static data"
-                cycles = line["cycles_per_update"]
-                record.update(cycles_per_update_simulator=round(info["marker_mean_cycles"]), cycles_min=line["cycles_min"],
-                              cycles_max=line["cycles_max"], filter_object_bytes=line["filter_bytes"],
-                              cycles_measured_by="the estimator benchmark program on this chip (Timer1)")
-            elif record.get("cycles_per_update_in_app"):
-                cycles = record["cycles_per_update_in_app"]
-                record["cycles_measured_by"] = (f"the board firmware on this chip (STRAPDOWN_ESTIMATOR_STATUS); the "
-                                                f"benchmark program does not fit: {bench_reason}")
-            else:
-                record["cycles_measured_by"] = f"not measured: the benchmark program does not fit: {bench_reason}"
-            if estimator == DEFAULT[carried] and not reason and carried == makefile_value("ESTIMATORS", mcu):
-                record["app_max_rate_hz"] = app_max_rate(mcu)
-            record.update(cycles_per_update=cycles, max_update_rate_hz=round(F_CPU / cycles, 1) if cycles else None,
-                          meets_budget=cycles is not None and cycles <= BUDGET_CYCLES)
-            record.update(what=f"{estimator} update on the {mcu} (16 MHz)", value=cycles,
-                          unit="CPU cycles per 6D update, simavr", peer=f"budget {BUDGET_CYCLES} cycles (issue 14)")
-            first = ("mcu", "estimator", "cycles_per_update", "flash_bytes", "ram_bytes", "stack_peak_bytes",
-                     "max_update_rate_hz", "what", "value", "unit", "peer")  # the issue's line, then the rest
-            print(json.dumps({**{k: record[k] for k in first}, **record}), flush=True)
+            for mode in MODES:
+                print(json.dumps(bench_line(mcu, estimator, mode, elf, reason, carried, measured)), flush=True)
     return 0
 
 

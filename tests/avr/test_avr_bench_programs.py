@@ -1,0 +1,57 @@
+"""The estimator benchmark programs that `make bench-avr` times (firmware/main/arduino_avr_bench.cpp),
+each on its chip in simavr: they measure a working filter, 6D and 9D. Their last attitude is the
+tumble's own (the samples are consistent with it), the line names its chip, estimator and mode, and
+the simulator's cycle count between the marker pin's edges agrees with the program's Timer1. The
+cycle figures themselves are the benchmark's (bench_avr.py), not asserted here."""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
+
+from avr_sim import BUILD, build, run_stdout  # noqa: E402
+
+VARIANTS = [(mcu, estimator, mode) for mcu in ("atmega2560", "atmega328p") for estimator in ("aqua-kf", "mekf")
+            for mode in ("6d", "9d")]
+
+
+def tumble_truth(t):
+    """The benchmark's attitude at time t (its comment: R = Rz(ψ) Ry(θ) Rx(φ)), as a quaternion
+    (w, x, y, z) = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ)."""
+    roll, pitch, yaw = 0.6 * np.sin(1.3 * t), 0.4 * np.sin(0.9 * t + 1.0), 1.2 * np.sin(0.5 * t)
+
+    def about(axis, angle):
+        q = np.zeros(4)
+        q[0], q[1 + axis] = np.cos(angle / 2), np.sin(angle / 2)
+        return q
+
+    def multiply(a, b):
+        w1, x1, y1, z1 = a
+        w2, x2, y2, z2 = b
+        return np.array([w1 * w2 - x1 * x2 - y1 * y2 - z1 * z2, w1 * x2 + x1 * w2 + y1 * z2 - z1 * y2,
+                         w1 * y2 - x1 * z2 + y1 * w2 + z1 * x2, w1 * z2 + x1 * y2 - y1 * x2 + z1 * w2])
+
+    return multiply(multiply(about(2, yaw), about(1, pitch)), about(0, roll))
+
+
+@pytest.mark.parametrize("mcu,estimator,mode", VARIANTS)
+def test_bench_program_tracks_the_tumble(mcu, estimator, mode):
+    program = f"strapdown-bench-{estimator}{'-9d' if mode == '9d' else ''}.elf"
+    build(f"build/avr/{mcu}/{program}", mcu)
+    out, info = run_stdout(BUILD / mcu / program, 30.0, mcu, extra=("--marker-skip", "5"))
+    line = json.loads(out.decode().strip().splitlines()[-1])
+    assert (line["mcu"], line["estimator"], line["mode"], line["updates"]) == (mcu, estimator, mode, 40)
+    q = np.array(line["q_e6"]) * 1e-6
+    truth = tumble_truth((5 + 40 - 1) * 0.02)  # the last of 45 updates, 20 ms apart
+    error = np.degrees(2 * np.arccos(min(1.0, abs(q @ truth) / np.linalg.norm(q))))
+    print(f"{mcu} {estimator} {mode}: {line['cycles_per_update']} cycles per update (max {line['cycles_max']}); "
+          f"last attitude {error:.2f}° from the tumble's")
+    assert error < 1.0
+    # Timer1 and simavr's own count agree (the marker frames the update: a few instructions more)
+    assert info["marker_count"] == 40
+    assert abs(info["marker_mean_cycles"] - line["cycles_per_update"]) < 0.01 * line["cycles_per_update"]
+    assert line["cycles_min"] <= line["cycles_per_update"] <= line["cycles_max"]
