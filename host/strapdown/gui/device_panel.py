@@ -207,6 +207,9 @@ class DevicePanel(QtWidgets.QWidget):
                     self.table.setItem(row, column, item)
             for row, (name, _) in enumerate(STREAMS):
                 self.streams.item(row, 1).setText(rate_text(self._values[name]) if name in self._values else "—")
+                # A build lists only the streams it publishes (the Uno: no SCALED_IMU): once the
+                # device's parameters are read, a stream it has no SR_* for is not offered.
+                self.streams.setRowHidden(row, bool(self._values) and name not in self._values)
             if "SD_ESTIMATOR" in self._values:
                 self.estimator.setCurrentIndex(max(0, self.estimator.findData(int(self._values["SD_ESTIMATOR"]))))
         finally:

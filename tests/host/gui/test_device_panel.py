@@ -3,7 +3,7 @@ is refused with a message and nothing is sent; save, reset filter and stream rat
 
 import pytest
 
-from strapdown.gui.device_panel import STREAMS, interval_from_rate, rate_text
+from strapdown.gui.device_panel import STREAMS, DevicePanel, interval_from_rate, rate_text
 from strapdown.errors import StrapdownError
 
 
@@ -77,3 +77,18 @@ def test_reboot_restarts_the_board_from_its_stored_settings(live, qtbot):
     qtbot.waitUntil(lambda: "parameters read" in panel.status.text(), timeout=8000)
     assert panel.value_of("MEKF_MAG_TAU") == "30"  # the unsaved edit is gone: it restarted
     assert panel.value_of("MEKF_ACC_TAU") == "3"
+
+
+def test_a_stream_the_device_does_not_list_is_not_offered(qtbot):
+    """The Uno's build publishes no SCALED_IMU and lists no SR_SCALED_IMU: once a device's
+    parameters are read, only the streams it lists are shown (before, all of them, with "—")."""
+    panel = DevicePanel(lambda call: call())
+    qtbot.addWidget(panel)
+    names = [name for name, _ in STREAMS]
+    assert "SR_SCALED_IMU" in names
+    assert not any(panel.streams.isRowHidden(row) for row in range(len(names)))  # nothing read yet
+    panel._values = {name: 20000.0 for name in names if name != "SR_SCALED_IMU"}  # as refresh() keeps them
+    panel._fill()
+    hidden = [names[row] for row in range(len(names)) if panel.streams.isRowHidden(row)]
+    assert hidden == ["SR_SCALED_IMU"]
+    assert panel.streams.item(names.index("SR_HIGHRES_IMU"), 1).text() == "50 Hz"
