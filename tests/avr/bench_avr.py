@@ -23,7 +23,8 @@ measured on that chip's own ELF in simavr:
 - max_update_rate_hz: 16 MHz / cycles_per_update, the estimator alone.
 - app_max_rate_hz (the chip's default estimator): the rate the whole application keeps, the
   attitudes it publishes per second with the sensor at 200 Hz (above what the application keeps,
-  so that the figure is the application's, not the sensor's; the Mega's default is 100 Hz).
+  so that the figure is the application's, not the sensor's; the Mega's default is 100 Hz), with
+  the MPU-6050 (6D) or the MPU-9250 (9D).
 
 A build over its chip's budgets is not run: its line says why (`board_firmware`), with the sizes of
 the measured link and null for what could not be measured.
@@ -114,13 +115,14 @@ def deepest_stack(elf, mcu, carried):
     return info
 
 
-def app_max_rate(mcu):
+def app_max_rate(mcu, mode):
     """The rate the whole application keeps: the board firmware with the sensor at 200 Hz, above
-    what the application keeps, counting the attitudes it publishes per second."""
+    what the application keeps, counting the attitudes it publishes per second (9D: with the
+    simulated MPU-9250, whose AK8963 measures at 100 Hz)."""
     out = f"build/avr/{mcu}-rate200"
     if make("board", mcu, RATE_HZ=200, OUT=out):
         return None
-    data, _ = run_stdout(REPO / out / "strapdown-board.elf", 11.0, mcu)
+    data, _ = run_stdout(REPO / out / "strapdown-board.elf", 11.0, mcu, extra=("--mpu9250",) if mode == "9d" else ())
     stamps = [m.time_boot_ms for m in decode(data) if m.get_type() == "ATTITUDE_QUATERNION" and m.time_boot_ms > 1000]
     return round((len(stamps) - 1) / ((stamps[-1] - stamps[0]) * 1e-3), 1) if len(stamps) > 1 else None
 
@@ -171,8 +173,8 @@ def bench_line(mcu, estimator, mode, elf, reason, carried, measured):
                                         f"benchmark program does not fit: {bench_reason}")
     else:
         record["cycles_measured_by"] = f"not measured: the benchmark program does not fit: {bench_reason}"
-    if mode == "6d" and estimator == DEFAULT[carried] and not reason and carried == makefile_value("ESTIMATORS", mcu):
-        record["app_max_rate_hz"] = app_max_rate(mcu)
+    if estimator == DEFAULT[carried] and not reason and carried == makefile_value("ESTIMATORS", mcu):
+        record["app_max_rate_hz"] = app_max_rate(mcu, mode)
     record.update(cycles_per_update=cycles, max_update_rate_hz=round(F_CPU / cycles, 1) if cycles else None,
                   meets_budget=cycles is not None and max(cycles, longest) <= BUDGET_CYCLES)
     record.update(what=f"{estimator} {mode.upper()} update on the {mcu} (16 MHz)", value=cycles,
