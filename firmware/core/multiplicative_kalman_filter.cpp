@@ -263,6 +263,8 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
         if (motionOk && rest_.update(gyr, acc, dt)) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
+        } else if (state_.restPhase != 0) {
+            endRest();
         }
     }
     inject();
@@ -546,9 +548,30 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(const Vector3& gyr) {
-    // Still: the gyroscope reads its bias. ν = ω − b for each axis; rest detection has already
-    // vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
-    for (uint8_t i = 0; i < 3; ++i) scalarUpdate(3 + i, gyr(i) - state_.b(i), coefficients_.restVariance, 0, nullptr);
+    // Still: the gyroscope reads its bias, ω = b + noise (H = [0 I], σ_rest); rest detection has
+    // already vetted the samples, so a large ν here is a wrong bias to correct, not an outlier.
+    // One axis a step, in turn (x, y, z), its measurement the mean of its n ≤ 3 readings since it
+    // was last corrected, with variance σ_rest²/n: for a bias constant over three steps (its random
+    // walk moves it by 1e-7 rad/s in 30 ms), the same information as every axis corrected with each
+    // reading, for one scalar update a step instead of three (each ~10,000 cycles on the AVR: the
+    // MEKF's update at rest was its longest by far). ν = mean − b: b already holds what the
+    // readings taught the other axes; the readings themselves are independent of it.
+    for (uint8_t i = 0; i < 3; ++i) state_.restSum(i) += gyr(i);
+    const uint8_t phase = state_.restPhase;  // 0, 1, 2 in the first round, then 3, 4, 5
+    const uint8_t axis = phase < 3 ? phase : uint8_t(phase - 3);
+    const uint8_t readings = phase < 3 ? uint8_t(axis + 1) : uint8_t(3);  // axis a's first turn has a + 1
+    // 1/n as constants chosen, not a table (on the AVR a float table indexed at run time sits in RAM)
+    const S inverseCount = readings == 3 ? S(1) / S(3) : (readings == 2 ? S(0.5) : S(1));
+    scalarUpdate(uint8_t(3 + axis), state_.restSum(axis) * inverseCount - state_.b(axis),
+                 coefficients_.restVariance * inverseCount, 0, nullptr);
+    state_.restSum(axis) = S(0);
+    state_.restPhase = phase == 5 ? uint8_t(3) : uint8_t(phase + 1);
+}
+
+template <typename S> void MultiplicativeKalmanFilterT<S>::endRest() {
+    // The readings of a rest that ended are not a next rest's: each rest starts its own round.
+    std::memset(state_.restSum.data(), 0, sizeof state_.restSum);
+    state_.restPhase = 0;
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {

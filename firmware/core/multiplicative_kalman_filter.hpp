@@ -20,7 +20,8 @@
 //                  disturbance factor of magnetic_disturbance.hpp. The gain's inclination rows
 //                  are zero, so the field can only ever change heading (and, when undisturbed, the
 //                  bias); the covariance update is then the Joseph form, valid for any gain
-//   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest
+//   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest;
+//                  one axis a step in turn, the mean of its n ≤ 3 readings, R = σ_rest² / n
 //   reset          q ← exp(δθ̂/2) ⊗ q, b ← b + δb̂ (clipped to ±b_max), δx̂ ← 0
 //
 // Measurements are processed as scalars (their noises are independent), so no matrix is
@@ -147,6 +148,8 @@ private:
         bool accLowPassValid;
         bool initialized;
         uint16_t flags;
+        Vector3 restSum;    // at rest: each axis's gyroscope readings since its last correction, summed
+        uint8_t restPhase;  // at rest: the axis corrected next (0–2 in a rest's first round, 3–5 after)
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
@@ -156,6 +159,7 @@ private:
     uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
+    void endRest();
     // scalarUpdate's options, bits of one byte rather than three bools: on the AVR all its
     // arguments then travel in registers (the seventh went on the stack at each call).
     enum UpdateOption : uint8_t { kHeadingOnly = 1, kKeepBias = 2, kOutlierTest = 4 };

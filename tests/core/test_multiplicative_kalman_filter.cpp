@@ -54,6 +54,8 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
                                 (outlierTest ? Filter::kOutlierTest : 0);
         return f.scalarUpdate(index, innovation, variance, options, fixed);
     }
+    static void correctBiasAtRest(Filter& f, const Vec3& gyr) { f.correctBiasAtRest(gyr); }
+    static void inject(Filter& f) { f.inject(); }
 };
 }  // namespace strapdown
 
@@ -272,6 +274,41 @@ TEST_CASE("a long rest converges the bias to the noise floor") {
         f.update(bias + noise.vec(0.003), bodyAccelerometer(truth) + noise.vec(0.05), bodyMagnetometer(truth) + noise.vec(0.5), dt);
     // σ/√N for N ≈ 1.2e5 samples of σ = 0.003 rad/s is 9e-6 rad/s: allow five times that.
     CHECK((f.gyroscopeBias() - bias).norm() < 5e-5);
+}
+
+TEST_CASE("at rest, one axis a step on the mean of its readings learns what every axis every step does") {
+    // The rest correction (correctBiasAtRest) against the three scalar updates a step it replaced,
+    // each axis with each reading (H = [0 I], R = σ_rest² I): from the same state, on the same
+    // noisy readings of a constant bias, with the same predictions between. For a constant bias
+    // the mean of n readings with σ²/n carries what the n readings do: the estimates agree to a
+    // fraction of their own uncertainty, and so do the bias variances.
+    Noise noise(77);
+    const Vec3 bias(0.004, -0.006, 0.0025);
+    const double dt = 0.01, sigma = 0.003;  // 100 Hz; restGyroscopeNoise's default
+    MekfD turned, every;
+    const Vec3 up = bodyAccelerometer(quat::fromEulerZYX<double>(0.0, 0.0, 0.0));
+    turned.update(bias, up, dt);  // initialises both alike (AQUA), P diagonal
+    every.update(bias, up, dt);
+    const Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    for (int k = 0; k < 600; ++k) {  // 6 s
+        const Vec3 reading = bias + noise.vec(sigma);
+        for (MekfD* f : {&turned, &every}) Internals::predict(*f, R, dt, 0.0);
+        Internals::correctBiasAtRest(turned, reading);
+        Internals::inject(turned);
+        for (int i = 0; i < 3; ++i)
+            Internals::update(every, 3 + i, reading(i) - every.gyroscopeBias()(i), sigma * sigma, false, false, false, nullptr);
+        Internals::inject(every);
+    }
+    const Mat6& P = Internals::covariance(turned);
+    const Mat6& Q = Internals::covariance(every);
+    for (int i = 0; i < 3; ++i) {
+        const double uncertainty = std::sqrt(Q(3 + i, 3 + i));  // ~σ/√600 = 1.2e-4 rad/s
+        // (x's last two readings and y's last one are still in their sums: ~σ/600 each)
+        CHECK(std::abs(turned.gyroscopeBias()(i) - every.gyroscopeBias()(i)) < 0.25 * uncertainty);
+        CHECK(std::abs(turned.gyroscopeBias()(i) - bias(i)) < 4 * uncertainty);
+        CHECK(std::abs(P(3 + i, 3 + i) / Q(3 + i, 3 + i) - 1.0) < 0.01);  // relative (Approx's scale is 1)
+    }
+    CHECK(Q(3, 3) < 1.1 * sigma * sigma / 600);  // the information of 600 readings, and no more
 }
 
 TEST_CASE("the bias is also learned during motion, without any rest") {
