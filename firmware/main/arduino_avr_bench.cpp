@@ -40,6 +40,10 @@ AvrUartLink g_link;
 Filter g_filter;  // static: avr-size counts it, as in the board firmware
 constexpr int kWarmUp = 5;
 constexpr int kUpdates = 40;
+// Then still at the tumble's last attitude for 5 s: once the rest detector has settled (its
+// low-pass, then its minimum time of 1.5 s), the updates at rest, which also measure the
+// gyroscope's bias (for the MEKF its most expensive path), are timed on their own.
+constexpr int kStill = 250;
 
 void print(const char* text) {
     size_t n = 0;
@@ -55,16 +59,20 @@ int main() {
     g_link.begin(1000000UL, 1000000UL);
     DDRB |= _BV(PB0);
 
-    uint32_t total = 0, lowest = 0xFFFFFFFFu, highest = 0;
+    uint32_t total = 0, lowest = 0xFFFFFFFFu, highest = 0, restTotal = 0, restHighest = 0;
+    unsigned restUpdates = 0;
     const float dt = 0.02f;
-    for (int k = 0; k < kWarmUp + kUpdates; ++k) {
+    for (int k = 0; k < kWarmUp + kUpdates + kStill; ++k) {
+        const bool still = k >= kWarmUp + kUpdates;
         // A smooth tumble, R = Rz(ψ) Ry(θ) Rx(φ) (roll φ, pitch θ, heading ψ), its samples consistent
         // with each other as a real sensor's are (the gyroscope's rates are the attitude's; an
         // inconsistent motion would make the filters take their cheaper outlier paths): the body
         // rates from the Euler angles' rates, the specific force Rᵀ (0, 0, g), the field Rᵀ m.
-        const float t = float(k) * dt;
+        const float t = float(still ? kWarmUp + kUpdates - 1 : k) * dt;
+        const float moving = still ? 0.0f : 1.0f;
         const float roll = 0.6f * sinf(1.3f * t), pitch = 0.4f * sinf(0.9f * t + 1.0f), yaw = 1.2f * sinf(0.5f * t);
-        const float rollRate = 0.78f * cosf(1.3f * t), pitchRate = 0.36f * cosf(0.9f * t + 1.0f), yawRate = 0.6f * cosf(0.5f * t);
+        const float rollRate = moving * 0.78f * cosf(1.3f * t), pitchRate = moving * 0.36f * cosf(0.9f * t + 1.0f),
+                    yawRate = moving * 0.6f * cosf(0.5f * t);
         const float sr = sinf(roll), cr = cosf(roll), sp = sinf(pitch), cp = cosf(pitch);
         const Vector3T<float> gyr(rollRate - yawRate * sp, pitchRate * cr + yawRate * cp * sr, -pitchRate * sr + yawRate * cp * cr);
         const Vector3T<float> acc(-9.80665f * sp, 9.80665f * sr * cp, 9.80665f * cr * cp);
@@ -79,27 +87,37 @@ int main() {
         (void)yaw;
 #endif
         const uint64_t start = g_clock.cycles();
-        PORTB |= _BV(PB0);
+        if (!still) PORTB |= _BV(PB0);  // the simulator's marker frames the tumble's updates only
 #if STRAPDOWN_BENCH_9D
-        g_filter.update(gyr, acc, mag, dt);
+        const uint16_t flags = g_filter.update(gyr, acc, mag, dt);
 #else
-        g_filter.update(gyr, acc, dt);
+        const uint16_t flags = g_filter.update(gyr, acc, dt);
 #endif
         PORTB &= uint8_t(~_BV(PB0));
         const uint32_t cycles = uint32_t(g_clock.cycles() - start);
+        if (still) {
+            if (flags & kFlagAtRest) {
+                restTotal += cycles;
+                ++restUpdates;
+                if (cycles > restHighest) restHighest = cycles;
+            }
+            continue;
+        }
         if (k < kWarmUp) continue;  // the first step initialises from AQUA: not a typical update
         total += cycles;
         if (cycles < lowest) lowest = cycles;
         if (cycles > highest) highest = cycles;
     }
-    char line[256];
+    char line[320];
     const float* q = g_filter.quaternion().data();
     // avr-libc's printf has no %f by default: the quaternion in 1e-6 units, integers only.
     snprintf(line, sizeof line,
              "{\"mcu\": \"%s\", \"estimator\": \"%s\", \"mode\": \"%s\", \"cycles_per_update\": %lu, \"cycles_min\": %lu, "
-             "\"cycles_max\": %lu, \"updates\": %d, \"filter_bytes\": %u, \"q_e6\": [%ld, %ld, %ld, %ld]}\n",
+             "\"cycles_max\": %lu, \"updates\": %d, \"rest_updates\": %u, \"cycles_at_rest\": %lu, \"cycles_at_rest_max\": %lu, "
+             "\"filter_bytes\": %u, \"q_e6\": [%ld, %ld, %ld, %ld]}\n",
              STRAPDOWN_STRING(__AVR_DEVICE_NAME__), kName, kMode, (unsigned long)(total / kUpdates), (unsigned long)lowest,
-             (unsigned long)highest, kUpdates, unsigned(sizeof(Filter)), long(lroundf(q[0] * 1e6f)),
+             (unsigned long)highest, kUpdates, restUpdates, (unsigned long)(restUpdates ? restTotal / restUpdates : 0),
+             (unsigned long)restHighest, unsigned(sizeof(Filter)), long(lroundf(q[0] * 1e6f)),
              long(lroundf(q[1] * 1e6f)), long(lroundf(q[2] * 1e6f)), long(lroundf(q[3] * 1e6f)));
     print(line);
     g_clock.delayMs(5);  // the rest of the line leaves the ring (128 bytes at 1 Mbaud: 1.3 ms)

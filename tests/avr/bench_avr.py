@@ -9,10 +9,12 @@ measured on that chip's own ELF in simavr:
   MPU-6050) or 9D (as with an MPU-9250: the earth's field with each sample), in the estimator
   benchmark program built for that chip (firmware/main/arduino_avr_bench.cpp: the firmware's Timer1
   counts the CPU cycles; simavr's own cycle count between the edges of the marker pin the program
-  raises around each update is cycles_per_update_simulator; cycles_max the longest update). When
-  that program does not fit the chip, the board firmware's own timing of the update it runs
-  (STRAPDOWN_ESTIMATOR_STATUS execution time). meets_budget: the mean and the longest update both
-  within the budget.
+  raises around each update is cycles_per_update_simulator; cycles_max the longest update). Then
+  the program keeps still for 5 s: cycles_at_rest (the mean) and cycles_at_rest_max time the
+  updates once rest is detected (the MEKF then also measures the gyroscope's bias). When that
+  program does not fit the chip, the board firmware's own timing of the update it runs
+  (STRAPDOWN_ESTIMATOR_STATUS execution time). meets_budget: every update timed, moving and at
+  rest, within the budget.
 - cycles_per_update_in_app (the chip's default estimator): the board firmware's own timing of its
   update (the median), with the simulated MPU-6050 (6D) or MPU-9250 (9D); it includes the
   interrupts served meanwhile (the UART's transmit ring, the timers).
@@ -163,9 +165,11 @@ def bench_line(mcu, estimator, mode, elf, reason, carried, measured):
         line, info = estimator_bench(mcu, estimator, mode)
         assert info["stack_free_bytes"] >= 0, f"the {mcu} benchmark program's stack ran into its static data"
         assert line["mode"] == mode, line
-        cycles, longest = line["cycles_per_update"], line["cycles_max"]
+        cycles, longest = line["cycles_per_update"], max(line["cycles_max"], line["cycles_at_rest_max"])
         record.update(cycles_per_update_simulator=round(info["marker_mean_cycles"]), cycles_min=line["cycles_min"],
-                      cycles_max=longest, filter_object_bytes=line["filter_bytes"],
+                      cycles_max=line["cycles_max"], cycles_at_rest=line["cycles_at_rest"],
+                      cycles_at_rest_max=line["cycles_at_rest_max"], rest_updates=line["rest_updates"],
+                      filter_object_bytes=line["filter_bytes"],
                       cycles_measured_by=f"the estimator benchmark program on this chip (Timer1): {program}")
     elif record.get("cycles_per_update_in_app"):
         cycles = longest = record["cycles_per_update_in_app"]

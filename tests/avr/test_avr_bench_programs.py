@@ -1,8 +1,9 @@
 """The estimator benchmark programs that `make bench-avr` times (firmware/main/arduino_avr_bench.cpp),
-each on its chip in simavr: they measure a working filter, 6D and 9D. Their last attitude is the
-tumble's own (the samples are consistent with it), the line names its chip, estimator and mode, and
-the simulator's cycle count between the marker pin's edges agrees with the program's Timer1. The
-cycle figures themselves are the benchmark's (bench_avr.py), not asserted here."""
+each on its chip in simavr: they measure a working filter, 6D and 9D, moving and at rest. Their
+last attitude is the tumble's own (the samples are consistent with it; then still), the line names
+its chip, estimator and mode, the rest is detected and its updates timed, and the simulator's cycle
+count between the marker pin's edges agrees with the program's Timer1. The cycle figures
+themselves are the benchmark's (bench_avr.py), not asserted here."""
 
 import json
 import sys
@@ -46,11 +47,14 @@ def test_bench_program_tracks_the_tumble(mcu, estimator, mode):
     line = json.loads(out.decode().strip().splitlines()[-1])
     assert (line["mcu"], line["estimator"], line["mode"], line["updates"]) == (mcu, estimator, mode, 40)
     q = np.array(line["q_e6"]) * 1e-6
-    truth = tumble_truth((5 + 40 - 1) * 0.02)  # the last of 45 updates, 20 ms apart
+    truth = tumble_truth((5 + 40 - 1) * 0.02)  # the last of the tumble's 45 updates, 20 ms apart, then still
     error = np.degrees(2 * np.arccos(min(1.0, abs(q @ truth) / np.linalg.norm(q))))
     print(f"{mcu} {estimator} {mode}: {line['cycles_per_update']} cycles per update (max {line['cycles_max']}); "
+          f"at rest {line['cycles_at_rest']} (max {line['cycles_at_rest_max']}, {line['rest_updates']} updates); "
           f"last attitude {error:.2f}° from the tumble's")
-    assert error < 1.0
+    assert error < 0.5
+    # the 5 s still: rest detected (after the detector's settling and its 1.5 s), and those updates timed
+    assert 50 <= line["rest_updates"] <= 250 and line["cycles_at_rest"] <= line["cycles_at_rest_max"]
     # Timer1 and simavr's own count agree (the marker frames the update: a few instructions more)
     assert info["marker_count"] == 40
     assert abs(info["marker_mean_cycles"] - line["cycles_per_update"]) < 0.01 * line["cycles_per_update"]
