@@ -162,9 +162,8 @@ def test_a_board_firmware_over_its_budget_is_refused_in_one_line_and_board_if_fi
                               cwd=REPO, capture_output=True, text=True, timeout=900)
 
     try:
-        # The ELF of a program that fits is up to date with its objects: without it, the link (and
-        # its budget check) runs again with the reserve given here.
-        elf.unlink(missing_ok=True)
+        # The ELF is up to date with its objects: the changed budget alone links and checks it again.
+        assert make("board-if-fits").returncode == 0
         refused = make("board", STACK_RESERVE=4000)
         assert refused.returncode != 0
         said = [line for line in refused.stdout.splitlines() if line.startswith("avr:")]

@@ -201,9 +201,14 @@ $(OUT)/obj/%.o: %.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/mavlink
 # and refused in one line (the reason also in $(OUT)/over-budget.txt, for `board-if-fits` and the
 # tests' skip) instead of the linker's overflow errors; the region lengths only decide whether
 # the linker complains, not where anything goes, so a program within budget is the same ELF.
-$(OUT)/strapdown-board.elf: $(call obj,$(BOARD_SRC))
+# The budgets the link is checked against, kept in a file rewritten only when they change: a budget
+# given on the command line (STACK_RESERVE=..., MEASURE_ONLY=1) checks an up-to-date program again.
+BUDGETS_FILE := $(OUT)/budgets.txt
+BUDGETS      := flash $(FLASH_BUDGET) ram $(RAM_SIZE) stack $(STACK_RESERVE) measure-only $(MEASURE_ONLY)
+$(shell mkdir -p $(OUT) && { test "$$(cat $(BUDGETS_FILE) 2>/dev/null)" = "$(BUDGETS)" || echo "$(BUDGETS)" > $(BUDGETS_FILE); })
+$(OUT)/strapdown-board.elf: $(call obj,$(BOARD_SRC)) $(BUDGETS_FILE)
 	@rm -f $@ $(OUT)/over-budget.txt
-	$(CXX) $(LDFLAGS) $(RAISED_REGIONS) $^ -o $(OUT)/strapdown-board.unchecked.elf -lm
+	$(CXX) $(LDFLAGS) $(RAISED_REGIONS) $(filter %.o,$^) -o $(OUT)/strapdown-board.unchecked.elf -lm
 	@! avr-nm $(OUT)/strapdown-board.unchecked.elf | grep -qwE "malloc|free" || { echo "avr: $@ links the heap (malloc/free)"; exit 1; }
 	@set -- $$(avr-size $(OUT)/strapdown-board.unchecked.elf | awk 'NR == 2 { print $$1 + $$2, $$2 + $$3 }'); \
 	 flash=$$1; ram=$$2; why=""; \
