@@ -1,6 +1,9 @@
 #include "core/rest_bias_estimator.hpp"
 
 #include <cmath>
+#include <limits>
+
+#include "core/low_pass.hpp"
 
 namespace strapdown {
 
@@ -33,7 +36,7 @@ void RestDetectorT<S>::set(float gyroscopeThreshold, float accelerometerThreshol
     accelerometerLowPassMin2_ = (g - thA) * (g - thA);
     accelerometerLowPassMax2_ = (g + thA) * (g + thA);
     minimumTime_ = S(minimumTime);
-    filterTimeConstant_ = S(filterTimeConstant);
+    inverseFilterTimeConstant_ = filterTimeConstant > 0.0f ? S(1) / S(filterTimeConstant) : std::numeric_limits<S>::infinity();
 }
 
 template <typename S> void RestDetectorT<S>::reset() {
@@ -53,9 +56,10 @@ template <typename S> bool RestDetectorT<S>::step(const Vector3& gyr, const Vect
         filtersStarted_ = true;
     } else {
         // First-order low-pass, exact discretisation of time constant τ; α is recomputed only when
-        // the sample period changes (it is constant on a fixed-rate device).
+        // the sample period changes (on a board that timestamps its samples as it reads them, at
+        // nearly every step: low_pass.hpp).
         if (dt != alphaDt_) {
-            alpha_ = S(1) - std::exp(-dt / filterTimeConstant_);
+            alpha_ = lowPassCoefficient(dt * inverseFilterTimeConstant_);
             alphaDt_ = dt;
         }
         // Per axis, both filters in one loop: the same operations as Eigen's x_lp += α (x − x_lp)

@@ -64,12 +64,12 @@ private:
     Scalar accelerometerLowPassMin2_;  // (g − threshold)²
     Scalar accelerometerLowPassMax2_;  // (g + threshold)²
     Scalar minimumTime_;               // s
-    Scalar filterTimeConstant_;        // s
+    Scalar inverseFilterTimeConstant_;  // 1/τ, 1/s (τ ≤ 0: +∞, each sample as it is)
     Vector3 gyrLowPass_;
     Vector3 accLowPass_;
     Scalar restTime_;
     Scalar alphaDt_;  // the Δt alpha_ was computed for
-    Scalar alpha_;    // low-pass coefficient 1 − exp(−Δt/τ)
+    Scalar alpha_;    // low-pass coefficient 1 − exp(−Δt/τ) (low_pass.hpp)
     bool filtersStarted_;
     bool atRest_;
 };

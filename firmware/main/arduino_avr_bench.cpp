@@ -61,14 +61,19 @@ int main() {
 
     uint32_t total = 0, lowest = 0xFFFFFFFFu, highest = 0, restTotal = 0, restHighest = 0;
     unsigned restUpdates = 0;
-    const float dt = 0.02f;
+    float t = 0.0f, tumbleEnd = 0.0f;  // s
     for (int k = 0; k < kWarmUp + kUpdates + kStill; ++k) {
         const bool still = k >= kWarmUp + kUpdates;
+        // 50 Hz, each step some microseconds off it as on a board, which timestamps a sample as it
+        // reads it (the simulated Uno: ±100 µs), so that the filters form their Δt-dependent
+        // coefficients at every step, as they do there.
+        const float dt = 0.02f + 1e-6f * float(int16_t((k * 37) % 201) - 100);
+        if (k > 0 && !still) t += dt;
+        if (!still) tumbleEnd = t;
         // A smooth tumble, R = Rz(ψ) Ry(θ) Rx(φ) (roll φ, pitch θ, heading ψ), its samples consistent
         // with each other as a real sensor's are (the gyroscope's rates are the attitude's; an
         // inconsistent motion would make the filters take their cheaper outlier paths): the body
         // rates from the Euler angles' rates, the specific force Rᵀ (0, 0, g), the field Rᵀ m.
-        const float t = float(still ? kWarmUp + kUpdates - 1 : k) * dt;
         const float moving = still ? 0.0f : 1.0f;
         const float roll = 0.6f * sinf(1.3f * t), pitch = 0.4f * sinf(0.9f * t + 1.0f), yaw = 1.2f * sinf(0.5f * t);
         const float rollRate = moving * 0.78f * cosf(1.3f * t), pitchRate = moving * 0.36f * cosf(0.9f * t + 1.0f),
@@ -114,10 +119,10 @@ int main() {
     snprintf(line, sizeof line,
              "{\"mcu\": \"%s\", \"estimator\": \"%s\", \"mode\": \"%s\", \"cycles_per_update\": %lu, \"cycles_min\": %lu, "
              "\"cycles_max\": %lu, \"updates\": %d, \"rest_updates\": %u, \"cycles_at_rest\": %lu, \"cycles_at_rest_max\": %lu, "
-             "\"filter_bytes\": %u, \"q_e6\": [%ld, %ld, %ld, %ld]}\n",
+             "\"filter_bytes\": %u, \"tumble_end_us\": %ld, \"q_e6\": [%ld, %ld, %ld, %ld]}\n",
              STRAPDOWN_STRING(__AVR_DEVICE_NAME__), kName, kMode, (unsigned long)(total / kUpdates), (unsigned long)lowest,
              (unsigned long)highest, kUpdates, restUpdates, (unsigned long)(restUpdates ? restTotal / restUpdates : 0),
-             (unsigned long)restHighest, unsigned(sizeof(Filter)), long(lroundf(q[0] * 1e6f)),
+             (unsigned long)restHighest, unsigned(sizeof(Filter)), long(lroundf(tumbleEnd * 1e6f)), long(lroundf(q[0] * 1e6f)),
              long(lroundf(q[1] * 1e6f)), long(lroundf(q[2] * 1e6f)), long(lroundf(q[3] * 1e6f)));
     print(line);
     g_clock.delayMs(5);  // the rest of the line leaves the ring (128 bytes at 1 Mbaud: 1.3 ms)

@@ -47,7 +47,8 @@ def test_bench_program_tracks_the_tumble(mcu, estimator, mode):
     line = json.loads(out.decode().strip().splitlines()[-1])
     assert (line["mcu"], line["estimator"], line["mode"], line["updates"]) == (mcu, estimator, mode, 40)
     q = np.array(line["q_e6"]) * 1e-6
-    truth = tumble_truth((5 + 40 - 1) * 0.02)  # the last of the tumble's 45 updates, 20 ms apart, then still
+    assert abs(line["tumble_end_us"] - 44 * 20000) < 44 * 100  # 44 steps of 20 ms ± 100 µs
+    truth = tumble_truth(line["tumble_end_us"] * 1e-6)  # the last of the tumble's 45 updates, then still
     error = np.degrees(2 * np.arccos(min(1.0, abs(q @ truth) / np.linalg.norm(q))))
     print(f"{mcu} {estimator} {mode}: {line['cycles_per_update']} cycles per update (max {line['cycles_max']}); "
           f"at rest {line['cycles_at_rest']} (max {line['cycles_at_rest_max']}, {line['rest_updates']} updates); "

@@ -6,6 +6,7 @@ add_executable(core_tests
   test_quaternion.cpp
   test_compensation.cpp
   test_aqua.cpp
+  test_low_pass.cpp
   test_rest_bias_estimator.cpp
   test_magnetic_disturbance.cpp
   test_sample_checks.cpp

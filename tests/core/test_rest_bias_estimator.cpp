@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "core/low_pass.hpp"
 #include "core/rest_bias_estimator.hpp"
 #include "test_support.hpp"
 
@@ -65,7 +66,8 @@ TEST_CASE("the rest bias is clipped to the maximum") {
 namespace {
 
 // The detector as it was written before its conditions were reordered and its Eigen expressions
-// written out (issue 13): the reference the current one must equal bit for bit.
+// written out (issue 13): the reference the current one must equal bit for bit (its low-pass
+// coefficient as the detector forms it since issue 14).
 template <typename S> struct ReferenceRestDetector {
     using V3 = Vector3T<S>;
     RestDetectionParameters p;
@@ -85,7 +87,8 @@ template <typename S> struct ReferenceRestDetector {
         if (!started) {
             gyrLowPass = gyr, accLowPass = acc, started = true;
         } else {
-            if (dt != alphaDt) alpha = S(1) - std::exp(-dt / S(p.filterTimeConstant)), alphaDt = dt;
+            // α as the filters form it (low_pass.hpp, held to exp() by its own test)
+            if (dt != alphaDt) alpha = lowPassCoefficient(dt * (S(1) / S(p.filterTimeConstant))), alphaDt = dt;
             gyrLowPass += alpha * (gyr - gyrLowPass);
             accLowPass += alpha * (acc - accLowPass);
         }

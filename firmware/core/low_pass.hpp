@@ -1,0 +1,24 @@
+// The coefficient of a first-order low-pass y += α (x − y), discretised exactly for a step Δt and a
+// time constant τ: α = 1 − exp(−Δt/τ). Formed from x = Δt/τ (Δt times 1/τ kept by the caller, no
+// division), without exp() where x is small, as it is for every low-pass of the estimators (Δt of
+// 5–40 ms; τ of 0.5 s and more): a board timestamps its samples as it reads them, so Δt differs
+// by some microseconds at every step, and each step forms α anew (an AVR's exp() and the division
+// Δt/τ: ~2,500 cycles; this: ~1,200).
+#pragma once
+
+#include <cmath>
+
+namespace strapdown {
+
+// 1 − e^(−x) for x ≥ 0 (x = +∞: 1). In float, for |x| < 0.1, its Taylor series to x⁵ in Horner's
+// form, x (1 − x/2 (…)) written out: the remainder, below x⁶/720, is under 1.4e-8 of α ≈ x, a
+// quarter of float's rounding unit (tests/core/test_low_pass.cpp holds it to exp() in double).
+// In double (the host's), exp() itself.
+template <typename S> S lowPassCoefficient(S x) {
+    if (sizeof(S) == sizeof(float) && x < S(0.1) && x > S(-0.1)) {
+        return x * (S(1) + x * (S(-0.5) + x * (S(1.0 / 6) + x * (S(-1.0 / 24) + x * S(1.0 / 120)))));
+    }
+    return S(1) - std::exp(-x);
+}
+
+}  // namespace strapdown
