@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/estimator_common.hpp"
+#include "core/low_pass.hpp"
 
 namespace strapdown {
 namespace {
@@ -96,6 +97,8 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<AquaKalmanFilterParameters, S>(p);
     coefficients_.quarterHeadingVariance6D = S(0.25) * (S(p.headingNoise6D) * S(p.headingNoise6D));
     coefficients_.accelerometerTimeConstant = p.accelerometerTimeConstant > 0.0f ? S(p.accelerometerTimeConstant) : S(0);
+    coefficients_.inverseAccelerometerTimeConstant =
+        p.accelerometerTimeConstant > 0.0f ? S(1) / coefficients_.accelerometerTimeConstant : S(0);
     state_.accAlphaDt = S(-1);
     state_.processNoiseDt = S(-1);
     magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
@@ -205,7 +208,7 @@ template <typename S> void AquaKalmanFilterT<S>::predict(const Vector3& gyr, S d
     // orthonormal and orthogonal to the unit q, so Ξ Ξᵀ = I − q qᵀ; in the frame c,
     // [c]_Rᵀ (I − x xᵀ) [c]_R = I − x̃ x̃ᵀ, added to P̃ term by term (upper triangle, mirrored).
     if (!sameBits(dt, state_.processNoiseDt)) {  // dt > 0 here: the bits compare as the values
-        const S halfDt = dt / S(2);
+        const S halfDt = half(dt);  // Δt/2 on the bits (quaternion.hpp): formed at every step on a board, whose Δt varies
         state_.processNoise = halfDt * halfDt * coefficients_.gyroscopeVariance;
         state_.processNoiseDiagonal = state_.processNoise + processNoiseFloor<S>();
         state_.processNoiseDt = dt;
@@ -242,7 +245,9 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
         return deviation2;
     }
     if (!sameBits(dt, state_.accAlphaDt)) {
-        state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
+        // 1 − exp(−Δt/τ_a) by low_pass.hpp: a board's Δt differs by microseconds at every step, so
+        // this is formed at every step (its series in float: no exp() and no division).
+        state_.accAlpha = lowPassCoefficient<S>(dt * coefficients_.inverseAccelerometerTimeConstant);
         state_.accAlphaDt = dt;
     }
     Vector3& lowPass = state_.accLowPass;
