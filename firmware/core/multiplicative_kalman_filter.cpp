@@ -257,13 +257,20 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
     if (motionOk) predictCovariance(R, dt, theta2);
 
     if (accOk) {
+        const bool atRest = motionOk && rest_.update(gyr, acc, dt);  // of the samples alone, not of the state
+        // At rest the bias is corrected too (correctBiasAtRest); the tilt then takes one axis a
+        // step, x and y in turn, each with half its variance: a step at rest makes as many scalar
+        // updates as one in motion (AVR: ~9,000 cycles each), and still, the low-passed specific
+        // force the tilt is measured on is the same on consecutive steps (BROAD: the same figures).
+        const uint8_t tiltAxes = atRest ? ((state_.restSteps & 1) ? kTiltAxisY : kTiltAxisX) : kBothTiltAxes;
         // Both corrections linearise at x⁻ (their effects gather in δx until the injection).
-        flags |= correctTilt(R, acc, acc2, dtOk ? dt : S(0), usableMag == nullptr);
+        flags |= correctTilt(R, acc, acc2, dtOk ? dt : S(0), usableMag == nullptr, tiltAxes);
         if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, mag2, dtOk ? dt : S(0));
-        if (motionOk && rest_.update(gyr, acc, dt)) {
+        if (atRest) {
             flags |= kFlagAtRest;
             correctBiasAtRest(gyr);
-        } else if (state_.restPhase != 0) {
+            ++state_.restSteps;  // wraps: only its parity is read
+        } else if (state_.restPhase != 0 || state_.restSteps != 0) {
             endRest();
         }
     }
@@ -477,7 +484,7 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
 }
 
 template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const Matrix3T<S>& R, const Vector3& acc, S norm2, S dt,
-                                                     bool withoutHeading) {
+                                                     bool withoutHeading, uint8_t axes) {
     const S deviation = std::sqrt(norm2) - coefficients_.gravity;  // |a| − g
     Vector3 accEarth;  // specific force, earth frame (x⁻)
     for (uint8_t i = 0; i < 3; ++i) accEarth(i) = rowTimes(R, i, acc);
@@ -518,7 +525,12 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     const Vector3* fixed = withoutHeading ? &verticalInBody : nullptr;
     // ν = (f_y, −f_x) / |f| on δθ_x, then δθ_y: one call site (−(f_x/|f|) is (−f_x)/|f| exactly).
     bool disturbed = false;
+    // One axis of two (at rest, step() alternates them): with half the variance, the information of
+    // both steps' corrections of that axis; f, a low-pass over τ_a = 3 s, is the same to within
+    // its noise on two steps.
+    if (axes != kBothTiltAxes) variance = half(variance);
     for (uint8_t axis = 0; axis < 2; ++axis) {
+        if (!(axes & (1u << axis))) continue;
         const S component = axis == 0 ? f(1) : -f(0);
         disturbed |= scalarUpdate(axis, component * inverseLength, variance, (keepBias ? kKeepBias : 0) | kOutlierTest, fixed);
     }
@@ -572,6 +584,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::endRest() {
     // The readings of a rest that ended are not a next rest's: each rest starts its own round.
     std::memset(state_.restSum.data(), 0, sizeof state_.restSum);
     state_.restPhase = 0;
+    state_.restSteps = 0;
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {

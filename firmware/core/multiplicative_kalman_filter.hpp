@@ -21,7 +21,8 @@
 //                  are zero, so the field can only ever change heading (and, when undisturbed, the
 //                  bias); the covariance update is then the Joseph form, valid for any gain
 //   rest           while rest_bias_estimator.hpp detects rest: ω = b + noise, H = [0 I], σ_rest;
-//                  one axis a step in turn, the mean of its n ≤ 3 readings, R = σ_rest² / n
+//                  one axis a step in turn, the mean of its n ≤ 3 readings, R = σ_rest² / n;
+//                  the tilt then one axis a step too, x and y in turn, each with R_a / 2
 //   reset          q ← exp(δθ̂/2) ⊗ q, b ← b + δb̂ (clipped to ±b_max), δx̂ ← 0
 //
 // Measurements are processed as scalars (their noises are independent), so no matrix is
@@ -150,13 +151,16 @@ private:
         uint16_t flags;
         Vector3 restSum;    // at rest: each axis's gyroscope readings since its last correction, summed
         uint8_t restPhase;  // at rest: the axis corrected next (0–2 in a rest's first round, 3–5 after)
+        uint8_t restSteps;  // steps of this rest, wrapping: its parity says which tilt axis is corrected
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
     bool initialise(const Vector3& acc, const Vector3* mag);
     Scalar predictAttitude(const Vector3& gyr, Scalar dt);  // q ← q ⊗ exp((ω − b) Δt / 2); returns |θ|²
     void predictCovariance(const Matrix3T<Scalar>& R, Scalar dt, Scalar theta2);
-    uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading);
+    enum TiltAxes : uint8_t { kTiltAxisX = 1, kTiltAxisY = 2, kBothTiltAxes = 3 };
+    uint16_t correctTilt(const Matrix3T<Scalar>& R, const Vector3& acc, Scalar acc2, Scalar dt, bool withoutHeading,
+                         uint8_t axes);
     uint16_t correctHeading(const Matrix3T<Scalar>& R, const Vector3& mag, Scalar mag2, Scalar dt);
     void correctBiasAtRest(const Vector3& gyr);
     void endRest();

@@ -55,6 +55,10 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
         return f.scalarUpdate(index, innovation, variance, options, fixed);
     }
     static void correctBiasAtRest(Filter& f, const Vec3& gyr) { f.correctBiasAtRest(gyr); }
+    static void correctTilt(Filter& f, const Vec3& acc, uint8_t axes) {
+        f.correctTilt(quat::toRotationMatrix<double>(f.state_.q), acc, acc.squaredNorm(), 0.01, false, axes);
+    }
+    static constexpr uint8_t kX = Filter::kTiltAxisX, kY = Filter::kTiltAxisY, kBoth = Filter::kBothTiltAxes;
     static void inject(Filter& f) { f.inject(); }
 };
 }  // namespace strapdown
@@ -309,6 +313,34 @@ TEST_CASE("at rest, one axis a step on the mean of its readings learns what ever
         CHECK(std::abs(P(3 + i, 3 + i) / Q(3 + i, 3 + i) - 1.0) < 0.01);  // relative (Approx's scale is 1)
     }
     CHECK(Q(3, 3) < 1.1 * sigma * sigma / 600);  // the information of 600 readings, and no more
+}
+
+TEST_CASE("at rest, the tilt axes in turn with half the variance learn what both axes every step do") {
+    // The tilt at rest (step(): x and y on alternate steps, each with R_a / 2) against both axes at
+    // every step, from the same state 2° off level, on the same noisy level readings, with the same
+    // predictions between: the tilts and their variances agree.
+    Noise noise(91);
+    const double dt = 0.01;
+    MekfD turned, both;
+    const Vec3 tilted = bodyAccelerometer(quat::fromEulerZYX<double>(2.0 * kDeg, -1.5 * kDeg, 0.0));
+    turned.update(Vec3::Zero(), tilted, dt);  // initialises both alike (AQUA), 2° off
+    both.update(Vec3::Zero(), tilted, dt);
+    const Vec3 level = bodyAccelerometer(quat::fromEulerZYX<double>(0.0, 0.0, 0.0));
+    for (int k = 0; k < 1000; ++k) {  // 10 s
+        const Vec3 reading = level + noise.vec(0.05);
+        for (MekfD* f : {&turned, &both}) Internals::predict(*f, quat::toRotationMatrix<double>(f->quaternion()), dt, 0.0);
+        Internals::correctTilt(turned, reading, k % 2 ? Internals::kY : Internals::kX);
+        Internals::correctTilt(both, reading, Internals::kBoth);
+        Internals::inject(turned);
+        Internals::inject(both);
+    }
+    const Mat6& P = Internals::covariance(turned);
+    const Mat6& Q = Internals::covariance(both);
+    for (int i = 0; i < 2; ++i) CHECK(std::abs(P(i, i) / Q(i, i) - 1.0) < 0.02);
+    const Vec3 e = quat::toEulerZYX<double>(turned.quaternion()), f = quat::toEulerZYX<double>(both.quaternion());
+    CHECK(std::abs(e(0)) < 0.1 * kDeg);  // both converged from 2° (τ_a = 3 s: 10 s is over three of them)
+    CHECK(std::abs(e(0) - f(0)) < 0.02 * kDeg);
+    CHECK(std::abs(e(1) - f(1)) < 0.02 * kDeg);
 }
 
 TEST_CASE("the bias is also learned during motion, without any rest") {
