@@ -3,6 +3,7 @@
 add_library(strapdown_core STATIC
   compensation.cpp
   aqua.cpp
+  low_pass.cpp
   rest_bias_estimator.cpp
   magnetic_disturbance.cpp
   thermal_gyro_bias.cpp

@@ -6,19 +6,15 @@
 // Δt/τ: ~2,500 cycles; this: ~1,200).
 #pragma once
 
-#include <cmath>
-
 namespace strapdown {
 
-// 1 − e^(−x) for x ≥ 0 (x = +∞: 1). In float, for |x| < 0.1, its Taylor series to x⁵ in Horner's
-// form, x (1 − x/2 (…)) written out: the remainder, below x⁶/720, is under 1.4e-8 of α ≈ x, a
-// quarter of float's rounding unit (tests/core/test_low_pass.cpp holds it to exp() in double).
-// In double (the host's), exp() itself.
-template <typename S> S lowPassCoefficient(S x) {
-    if (sizeof(S) == sizeof(float) && x < S(0.1) && x > S(-0.1)) {
-        return x * (S(1) + x * (S(-0.5) + x * (S(1.0 / 6) + x * (S(-1.0 / 24) + x * S(1.0 / 120)))));
-    }
-    return S(1) - std::exp(-x);
-}
+// 1 − e^(−x) for x ≥ 0 (x = +∞: 1). In float, for |x| < 0.1, its Taylor series to x⁵ in
+// Horner's form: the remainder, below x⁶/720, is under 1.4e-8 of α ≈ x, a quarter of float's
+// rounding unit (tests/core/test_low_pass.cpp holds it to exp() in double). In double (the
+// host's), exp() itself. Out of line (low_pass.cpp): one copy for the three low-passes that call it.
+template <typename S> S lowPassCoefficient(S x);
+
+extern template float lowPassCoefficient<float>(float);
+extern template double lowPassCoefficient<double>(double);
 
 }  // namespace strapdown
