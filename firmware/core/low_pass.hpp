@@ -8,8 +8,8 @@
 
 namespace strapdown {
 
-// 1 − e^(−x) for x ≥ 0 (x = +∞: 1). In float, for |x| < 0.1, its Taylor series to x⁵ in
-// Horner's form: the remainder, below x⁶/720, is under 1.4e-8 of α ≈ x, a quarter of float's
+// 1 − e^(−x) for x ≥ 0 (x = +∞: 1). In float, for |x| < 0.1, its Taylor series in Horner's form,
+// to x³, x⁴ or x⁵ as x needs: the remainder is under 1.4e-8 of α ≈ x, a quarter of float's
 // rounding unit (tests/core/test_low_pass.cpp holds it to exp() in double). In double (the
 // host's), exp() itself. Out of line (low_pass.cpp): one copy for the three low-passes that call it.
 template <typename S> S lowPassCoefficient(S x);
