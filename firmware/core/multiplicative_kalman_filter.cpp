@@ -41,6 +41,25 @@ template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     return r;
 }
 
+// P(i, j) −= a x_j for the columns j ≥ i whose bit is set in `columns` (bit j), and P(j, i) alike:
+// one row of the Joseph form's upper triangle, mirrored (scalarUpdate); x's elements `stride`
+// apart. A row per call, its pointers walking P's row i (6 apart, column-major), its mirror (column
+// i, contiguous) and x: few enough values to stay in registers across the soft-float calls (the
+// AVR: ~50 cycles of loop per element instead of ~175 as one loop over all (i, j) testing masks).
+// The same products and differences in the same order as element by element: the same bits.
+template <typename S>
+[[gnu::noinline]] void subtractScaledFromRow(S* P, uint8_t i, S a, const S* x, uint8_t stride, uint8_t columns) {
+    S* upper = P + 7 * i;  // P(i, i)
+    S* lower = upper;
+    x += stride * i;
+    for (uint8_t bit = uint8_t(1u << i); bit < 0x40; bit = uint8_t(bit << 1), upper += 6, ++lower, x += stride) {
+        if (!(columns & bit)) continue;
+        const S p = *upper - a * *x;
+        *upper = p;
+        *lower = p;
+    }
+}
+
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
 template <typename S> S rowTimes(const Matrix3T<S>& R, int i, const Vector3T<S>& v) { return dot3(&R(i, 0), v.data(), 3); }
 
@@ -451,21 +470,19 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // form). Where W = I it is the optimal P − c cᵀ/s. Its row `index` is c_j (1 − c_index/s) =
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
-    const S rowScale = variance * inverse;  // r/s
-    for (uint8_t i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
+    // Row by row (subtractScaledFromRow): a row in the gain loses k_i c_j on every column, a row
+    // with e_i ≠ 0 loses e_i k_j on the columns in the gain (both for a projected bias row, in
+    // that order), a row in neither (k_i = k_j = 0) keeps its elements. k_j = P(index, j), 6 apart.
+    const uint8_t otherColumns = uint8_t(~(1u << index)) & 0x3f;
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
         if (i == index) continue;
-        const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
-        const S ki = k[6 * i];
-        for (uint8_t j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
-            if (j == index) continue;
-            if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
-            S p = P(i, j);
-            if (use & bitI) p -= ki * c[j];
-            if ((hasE & bitI) && (use & bitJ)) p -= ei * k[6 * j];
-            P(i, j) = p;
-            P(j, i) = p;
+        if (use & bit) subtractScaledFromRow(P.data(), i, k[6 * i], c, 1, otherColumns);
+        if (hasE & bit) {
+            const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i
+            subtractScaledFromRow(P.data(), i, ei, k, 6, uint8_t(use & otherColumns));
         }
     }
+    const S rowScale = variance * inverse;  // r/s
     for (uint8_t j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
         const S p = c[j] * rowScale;
         P(index, j) = p;
