@@ -55,19 +55,29 @@ S MagneticDisturbanceT<S>::update(const Vector3& up, S up2, const Vector3& mag, 
 }
 
 template <typename S>
-S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S dt, bool& disturbed) {
+S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S inverseCosDip2, S dt, bool& disturbed) {
     disturbed = false;
     if (!enabled_) return S(1);
-    return weigh(magNorm, -fieldAlongUp / magNorm, dt, disturbed);
+    const S sinDip = -fieldAlongUp / magNorm;
+    if (adoptFirst(magNorm, sinDip)) return S(1);
+    const S dn = magNorm - normReference_;
+    const S dSinDip = sinDip - sinDipReference_;
+    // The general form's floor, cos² dip ≥ 1e-4, as 1/cos² ≤ 1e4: a bit test (the value is positive).
+    const S inverseCos2 = magnitudeBelow(inverseCosDip2, S(1e4)) ? inverseCosDip2 : S(1e4);
+    const S d = dn * dn * inverseNormScaleSquared_ + dSinDip * dSinDip * inverseCos2 * inverseDipScaleSquared_;
+    return follow(d, dn, dSinDip, dt, disturbed);
+}
+
+template <typename S> bool MagneticDisturbanceT<S>::adoptFirst(S norm, S sinDip) {
+    if (referenceValid_) return false;
+    normReference_ = norm;
+    sinDipReference_ = sinDip;
+    referenceValid_ = true;
+    return true;
 }
 
 template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, bool& disturbed) {
-    if (!referenceValid_) {
-        normReference_ = norm;
-        sinDipReference_ = sinDip;
-        referenceValid_ = true;
-        return S(1);
-    }
+    if (adoptFirst(norm, sinDip)) return S(1);
     const S dn = norm - normReference_;
     const S dSinDip = sinDip - sinDipReference_;
     // A change of sin(dip) by δ is a dip change of about δ / cos(dip) rad (spares an atan2); only
@@ -75,10 +85,16 @@ template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, b
     // floored at 1e-4: cos dip at 0.01, as before).
     const S cosDip2 = std::max(S(1) - sinDip * sinDip, S(1e-4));
     const S d = dn * dn * inverseNormScaleSquared_ + dSinDip * dSinDip / cosDip2 * inverseDipScaleSquared_;
+    return follow(d, dn, dSinDip, dt, disturbed);
+}
+
+template <typename S> S MagneticDisturbanceT<S>::follow(S d, S dn, S dSinDip, S dt, bool& disturbed) {
     const S factor = (S(1) + d) * (S(1) + d);
     disturbed = d > S(1);
     if (dt > S(0)) {
-        if (dt != alphaDt_) {
+        // dt > 0 and alphaDt_ (−1 or an earlier dt) are neither NaN nor zero: equal as their bits,
+        // an integer comparison rather than a soft-float one.
+        if (!sameBits(dt, alphaDt_)) {
             alpha_ = S(1) - std::exp(-dt / timeConstant_);
             alphaDt_ = dt;
         }

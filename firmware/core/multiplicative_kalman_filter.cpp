@@ -552,12 +552,17 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
     // R's last row is the estimate's up in the body frame, a unit vector: m · up is (R m)_z.
-    const S factor = magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), dt, disturbed);
+    // 1/|l_h|² serves both the dip's weight (1/cos² dip = |m|²/|l_h|², |l| = |m|: no division of
+    // the weighting's own, magnetic_disturbance.hpp) and the variance. The test above keeps
+    // |l_h|² > 1e-4 |m|²: 1/cos² dip < 1e4, within the weighting's floor.
+    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
+    const S inverseHorizontal2 = inverseHorizontal * inverseHorizontal;
+    const S factor =
+        magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), mag2 * inverseHorizontal2, dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
-    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
     const S sinPsi = lx * inverseHorizontal;
-    const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
+    const S variance = coefficients_.magnetometerVariance * factor * inverseHorizontal2;
     const bool outlier = scalarUpdate(2, sinPsi, variance, kHeadingOnly | (disturbed ? kKeepBias : 0) | kOutlierTest, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }

@@ -82,18 +82,37 @@ TEST_CASE("the disturbance weighting without the square root of cos² dip equals
     checkAgainstReference<float>(6, 2e-5);  // a few float roundings, carried by the references
 }
 
-TEST_CASE("the weighting for a unit up and a known |m| is the general one's") {
-    std::mt19937 rng(9);
+// updateUnitUp takes 1/cos² dip as |m|²/|m_h|² (the levelled field's horizontal part) instead of
+// 1/(1 − sin² dip): the same to rounding, amplified where d is large and where the dip is steep.
+template <typename S> void checkUnitUpAgainstGeneral(unsigned seed, double tolerance) {
+    std::mt19937 rng(seed);
     std::normal_distribution<double> n(0.0, 1.0);
-    MagneticDisturbanceT<double> general, unit;
+    MagneticDisturbanceT<S> general, unit;
+    int disturbed = 0, floored = 0;
     for (int i = 0; i < 5000; ++i) {
         const Vec3 up = Vec3(0.1 * n(rng), 0.1 * n(rng), 1.0).normalized();
-        const Vec3 mag = earthField() + Vec3(n(rng), n(rng), n(rng)) * (i % 10 == 0 ? 20.0 : 0.5);
+        Vec3 mag = earthField() + Vec3(n(rng), n(rng), n(rng)) * (i % 10 == 0 ? 20.0 : 0.5);
+        if (i % 100 == 0) mag = -up * 50.0 + Vec3(n(rng), n(rng), n(rng)) * 0.1;  // within 0.6° of up: cos² at its floor
+        const Vector3T<S> upS = up.cast<S>(), magS = mag.cast<S>();
+        const S along = magS.dot(upS), mag2 = magS.squaredNorm();
+        const S horizontal2 = (magS - along * upS).squaredNorm();  // |m_h|²
         bool a = false, b = false;
-        const double fa = general.update(up, mag, 0.01, a), fb = unit.updateUnitUp(mag.dot(up), mag.norm(), 0.01, b);
-        REQUIRE(fa == doctest::Approx(fb).epsilon(1e-9));  // |up| is 1 to rounding, amplified where d is large
-        REQUIRE(a == b);
+        const S fa = general.update(upS, magS, S(0.01), a);
+        const S fb = unit.updateUnitUp(along, std::sqrt(mag2), mag2 / horizontal2, S(0.01), b);
+        REQUIRE(double(fa) == doctest::Approx(double(fb)).epsilon(tolerance));
+        if (std::abs(double(fa) - 4) > 1e3 * tolerance) REQUIRE(a == b);  // d = 1 is factor 4
+        REQUIRE(double(general.normReference()) == doctest::Approx(double(unit.normReference())).epsilon(tolerance));
+        REQUIRE(double(general.sinDipReference()) == doctest::Approx(double(unit.sinDipReference())).epsilon(tolerance));
+        disturbed += a;
+        floored += mag2 > 1e4 * horizontal2;
     }
+    CHECK(disturbed > 400);
+    CHECK(floored > 20);
+}
+
+TEST_CASE("the weighting for a unit up, a known |m| and 1/cos² dip from the horizontal field is the general one's") {
+    checkUnitUpAgainstGeneral<double>(9, 1e-12);
+    checkUnitUpAgainstGeneral<float>(10, 2e-4);
 }
 
 TEST_CASE("the weighting is off when both scales are zero, and then leaves the reference alone") {
