@@ -90,7 +90,9 @@ template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, b
 
 template <typename S> S MagneticDisturbanceT<S>::follow(S d, S dn, S dSinDip, S dt, bool& disturbed) {
     const S factor = (S(1) + d) * (S(1) + d);
-    disturbed = d > S(1);
+    // d > 1 on the bits: d ≥ 0 (a sum of squares times non-negative scales, the samples finite),
+    // so above 1 is above 1's bits as integers: no soft-float comparison.
+    disturbed = FloatBits<sizeof(S)>::signedBits(d) > FloatBits<sizeof(S)>::signedBits(S(1));
     if (dt > S(0)) {
         // dt > 0 and alphaDt_ (−1 or an earlier dt) are neither NaN nor zero: equal as their bits,
         // an integer comparison rather than a soft-float one.

@@ -417,8 +417,9 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     const bool first = !state_.corrected;
     const S nu = first ? innovation : innovation - dx(index);
     const S s = P(index, index) + variance;
-    const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
-    if (!(s > S(0))) return outlier;
+    const bool outlier = outlierTest && beyondThreeSigma(nu, s);
+    // s > 0 and finite, as bits (a soft-float comparison otherwise); s is P's diagonal plus r.
+    if (!positiveValue(s) || !isFiniteValue(s)) return outlier;
     const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
     // c = P h, h = e_index: P's column `index`, contiguous (column-major), read in place rather
     // than copied (the AVR's frame then stays within its 63-byte displacements): the Joseph form
@@ -499,7 +500,8 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
-    if (!state_.accLowPassValid || !(dt > S(0)) || coefficients_.accelerometerTimeConstant <= S(0)) {
+    // dt ≥ 0 here (screened, or 0), the time constant a parameter: sign tests on the bits.
+    if (!state_.accLowPassValid || !positiveValue(dt) || !positiveValue(coefficients_.accelerometerTimeConstant)) {
         state_.accLowPass = accEarth;
         state_.accLowPassValid = true;
     } else {
@@ -517,7 +519,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
     // and it is the same to first order.
     S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
-    if (coefficients_.inverseDeviationScaleSquared > S(0)) {
+    if (positiveValue(coefficients_.inverseDeviationScaleSquared)) {  // 1/δ_a² or 0, never NaN
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not

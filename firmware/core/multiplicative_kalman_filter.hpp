@@ -160,6 +160,26 @@ private:
     // arguments then travel in registers (the seventh went on the stack at each call).
     enum UpdateOption : uint8_t { kHeadingOnly = 1, kKeepBias = 2, kOutlierTest = 4 };
     bool scalarUpdate(uint8_t index, Scalar innovation, Scalar variance, uint8_t options, const Vector3* fixedBiasDirection);
+    // ν² > 9 s, the innovation beyond 3 σ (s its variance), without the two soft-float products and
+    // the comparison when the exponents settle it. With |ν| < 2^(eν + 1) and, s normal, s ≥ 2^es:
+    // ν² < 2^(2 eν + 2) ≤ 8 s < 9 s whenever 2 eν + 2 ≤ es + 3, and then so for the rounded products
+    // too (rounding is monotonic, 2^(2 eν + 2) and 9 × 2^es are exact): not an outlier. Otherwise
+    // (|ν| beyond ~1.4 σ, or s not a normal positive number) the products decide, as before.
+    // On the biased exponents E = e + bias: 2 Eν ≤ Es + bias + 1, read in the top 16 bits of each
+    // value, where the exponent field is E × 2^7 (float) or E × 2^4 (double): 2 X ≤ Y + 2^14 with
+    // X, Y the fields in place (bias + 1 = 2^7, 2^10). Zero and subnormal ν (E = 0, below
+    // 2^(1 − bias)) satisfy the bound as written. 16-bit integers: a few instructions on the AVR.
+    [[gnu::always_inline]] static bool beyondThreeSigma(Scalar nu, Scalar s) {
+        constexpr uint8_t kLowBits = 8 * sizeof(Scalar) - 16;
+        constexpr unsigned kExponentField = sizeof(Scalar) == 4 ? 0x7f80u : 0x7ff0u;
+        // The top 16 bits (of a negative value's shift too: its sign extension is cut off).
+        const unsigned nuTop = uint16_t(FloatBits<sizeof(Scalar)>::signedBits(nu) >> kLowBits);
+        const unsigned sTop = uint16_t(FloatBits<sizeof(Scalar)>::signedBits(s) >> kLowBits);
+        const unsigned sExponent = sTop & kExponentField;
+        const bool sNormalPositive = sTop < 0x8000u && sExponent != 0 && sExponent != kExponentField;
+        if (sNormalPositive && 2u * (nuTop & kExponentField) <= sExponent + 0x4000u) return false;
+        return nu * nu > Scalar(9) * s;
+    }
     void inject();
     void turnLowPass(const Vector4& correction, bool firstOrder);
     bool stateFinite() const;

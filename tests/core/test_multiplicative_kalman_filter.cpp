@@ -54,6 +54,7 @@ template <typename S> struct MultiplicativeKalmanFilterInternals {
                                 (outlierTest ? Filter::kOutlierTest : 0);
         return f.scalarUpdate(index, innovation, variance, options, fixed);
     }
+    static bool beyondThreeSigma(S nu, S s) { return Filter::beyondThreeSigma(nu, s); }
 };
 }  // namespace strapdown
 
@@ -129,6 +130,36 @@ TEST_CASE("the covariance prediction is the textbook Phi P Phi^T + Q, and the he
         added(0, 0) = added(1, 1) = 0;
         if (!capped) CHECK(added.cwiseAbs().maxCoeff() == 0.0);
     }
+}
+
+// The outlier test's shortcut on the exponents decides as ν² > 9 s does, for every pair: near 3 σ
+// (where the products decide), far inside (where the exponents do), and at the edges (zero,
+// subnormal, negative, infinite, NaN).
+template <typename S> void checkThreeSigmaTest(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    const S inf = std::numeric_limits<S>::infinity(), nan = std::numeric_limits<S>::quiet_NaN();
+    const S tiny = std::numeric_limits<S>::denorm_min(), smallest = std::numeric_limits<S>::min();
+    const S edges[] = {S(0), -S(0), tiny, -tiny, smallest, S(1), S(-1), S(3), S(9), inf, -inf, nan, std::numeric_limits<S>::max()};
+    int beyond = 0, within = 0;
+    for (const S nu : edges)
+        for (const S s : edges) CHECK(MultiplicativeKalmanFilterInternals<S>::beyondThreeSigma(nu, s) == (nu * nu > S(9) * s));
+    for (int i = 0; i < 200000; ++i) {
+        const S s = S(std::pow(10.0, 12.0 * u(rng)));
+        const S ratio = S(i % 2 ? 3.0 * (1.0 + 0.01 * u(rng)) : 4.0 * std::abs(u(rng)));  // |ν| / σ
+        const S nu = ratio * std::sqrt(s) * (u(rng) < 0 ? S(-1) : S(1));
+        const bool expected = nu * nu > S(9) * s;
+        REQUIRE(MultiplicativeKalmanFilterInternals<S>::beyondThreeSigma(nu, s) == expected);
+        beyond += expected;
+        within += !expected;
+    }
+    CHECK(beyond > 40000);
+    CHECK(within > 40000);
+}
+
+TEST_CASE("the outlier test on the exponents first decides as nu^2 > 9 s") {
+    checkThreeSigmaTest<float>(3);
+    checkThreeSigmaTest<double>(4);
 }
 
 TEST_CASE("every kind of scalar update is the Joseph form with its masked or projected gain") {
