@@ -356,28 +356,30 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    // N and H C kept in P itself rather than in arrays of their own: N_ij in the upper-right block
-    // (B_ij is not read again once N_ij is formed), (H C)_ij in its mirror, the lower-left block
-    // (written last anyway, as M = N + H C): one 3×3 array (H) on the stack, not three, so that the
-    // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
-    // them). The same operations in the same order as with the arrays: the same bits.
-    S H[3][3];
-    for (uint8_t i = 0; i < 3; ++i)
-        for (uint8_t j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
+    // N and H C kept in P itself rather than in arrays of their own: N_ij in the lower-left block at
+    // P(3 + j, i) (so that N's row i is P's column i there, contiguous), (H C)_ij in the upper-right
+    // block at P(i, 3 + j) (B_ij, in both blocks, is not read again once N_ij is formed; both
+    // blocks become M = N + H C last): one 3×3 array (H) on the stack, not three, so that the AVR's
+    // frame stays near its 63-byte displacements (two more instructions per access beyond them).
+    // H in R's column-major order: one flat loop forms it, and its row i is read 3 apart. The same
+    // operations in the same order as with the arrays: the same bits.
+    S H[9];  // H(i, j) at H[i + 3 j]
+    const S* r = R.data();
+    for (uint8_t k = 0; k < 9; ++k) H[k] = minusHalfDt * r[k];
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = 0; j < 3; ++j) {
             // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
             // below: one call site of its three products and two sums instead of three inline
             // copies (AVR: ~400 B of flash, for ~150 cycles a call).
-            const S hc = dot3(H[i], &P(3, 3 + j));
-            P(i, 3 + j) += hc;  // N = B + H C
-            P(3 + j, i) = hc;
+            const S hc = dot3(&H[i], &P(3, 3 + j), 3);
+            P(3 + j, i) += hc;  // N = B + H C
+            P(i, 3 + j) = hc;
         }
-    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
+    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's lower-left block (P(3, j), contiguous).
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = i; j < 3; ++j) {
-            const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
-            const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
+            const S xij = dot3(&H[i], &P(3, j), 3);  // (H Nᵀ)_ij
+            const S xji = i == j ? xij : dot3(&H[j], &P(3, i), 3);
             S sum = xij + xji;
             const S a = P(i, j) + twice(sum);  // exact
             P(i, j) = a;
@@ -385,7 +387,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         }
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = 0; j < 3; ++j) {
-            const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
+            const S m = P(3 + j, i) + P(i, 3 + j);  // M = N + H C
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
@@ -455,13 +457,12 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
     // rather than a sixth-element array on the stack. k_index only enters δx.
     S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
+    // Only the rows in the gain: k_j of a row out of it (zero) is never read below.
     for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
-        S ki = S(0);
-        if (use & bit) {
-            ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
-            const S step = ki * nu;
-            dx(i) = first ? step : dx(i) + step;
-        }
+        if (!(use & bit)) continue;
+        const S ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
+        const S step = ki * nu;
+        dx(i) = first ? step : dx(i) + step;
         if (i != index) k[6 * i] = ki;
     }
     state_.corrected = true;
