@@ -41,22 +41,31 @@ template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     return r;
 }
 
-// P(i, j) −= a x_j for the columns j ≥ i whose bit is set in `columns` (bit j), and P(j, i) alike:
-// one row of the Joseph form's upper triangle, mirrored (scalarUpdate); x's elements `stride`
-// apart. A row per call, its pointers walking P's row i (6 apart, column-major), its mirror (column
-// i, contiguous) and x: few enough values to stay in registers across the soft-float calls (the
-// AVR: ~50 cycles of loop per element instead of ~175 as one loop over all (i, j) testing masks).
-// The same products and differences in the same order as element by element: the same bits.
+// P(i, j) −= a_i x_j for the rows i ≥ firstRow in `rows` and the columns j ≥ i in `columns` (bit
+// i, bit j), and P(j, i) alike: rows of the Joseph form's upper triangle, mirrored (scalarUpdate);
+// a_i (from row firstRow on) and x_j `aStride` and `xStride` elements apart. The pointers walk P's
+// row i (6 apart, column-major), its mirror (column i, contiguous), a and x, each advanced by its
+// step rather than indexed: few enough values to stay in registers across the soft-float calls
+// (the AVR: ~60 cycles of loop per element instead of ~175 as one loop over all (i, j) testing
+// masks). The same products and differences in the same order as element by element: the same bits.
 template <typename S>
-[[gnu::noinline]] void subtractScaledFromRow(S* P, uint8_t i, S a, const S* x, uint8_t stride, uint8_t columns) {
-    S* upper = P + 7 * i;  // P(i, i)
-    S* lower = upper;
-    x += stride * i;
-    for (uint8_t bit = uint8_t(1u << i); bit < 0x40; bit = uint8_t(bit << 1), upper += 6, ++lower, x += stride) {
-        if (!(columns & bit)) continue;
-        const S p = *upper - a * *x;
-        *upper = p;
-        *lower = p;
+[[gnu::noinline]] void subtractScaledRows(S* P, uint8_t firstRow, uint8_t rows, const S* a, uint8_t aStride, const S* x,
+                                          uint8_t xStride, uint8_t columns) {
+    S* diagonal = P + 7 * firstRow;  // P(i, i)
+    x += xStride * firstRow;
+    for (uint8_t rowBit = uint8_t(1u << firstRow); rowBit < 0x40;
+         rowBit = uint8_t(rowBit << 1), diagonal += 7, a += aStride, x += xStride) {
+        if (!(rows & rowBit)) continue;
+        const S ai = *a;
+        S* upper = diagonal;
+        S* lower = diagonal;
+        const S* xj = x;
+        for (uint8_t bit = rowBit; bit < 0x40; bit = uint8_t(bit << 1), upper += 6, ++lower, xj += xStride) {
+            if (!(columns & bit)) continue;
+            const S p = *upper - ai * *xj;
+            *upper = p;
+            *lower = p;
+        }
     }
 }
 
@@ -472,18 +481,15 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // form). Where W = I it is the optimal P − c cᵀ/s. Its row `index` is c_j (1 − c_index/s) =
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
-    // Row by row (subtractScaledFromRow): a row in the gain loses k_i c_j on every column, a row
-    // with e_i ≠ 0 loses e_i k_j on the columns in the gain (both for a projected bias row, in
-    // that order), a row in neither (k_i = k_j = 0) keeps its elements. k_j = P(index, j), 6 apart.
-    const uint8_t otherColumns = uint8_t(~(1u << index)) & 0x3f;
-    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
-        if (i == index) continue;
-        if (use & bit) subtractScaledFromRow(P.data(), i, k[6 * i], c, 1, otherColumns);
-        if (hasE & bit) {
-            const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i
-            subtractScaledFromRow(P.data(), i, ei, k, 6, uint8_t(use & otherColumns));
-        }
-    }
+    // Row by row (subtractScaledRows): a row in the gain loses k_i c_j on every column, a row with
+    // e_i ≠ 0 loses e_i k_j on the columns in the gain (both for a projected bias row, in that
+    // order), a row in neither (k_i = k_j = 0) keeps its elements. k_j = P(index, j), 6 apart;
+    // e_i is c_i on the rows out of the gain, projectedE on the projected ones.
+    const uint8_t others = uint8_t(~(1u << index)) & 0x3f;  // the rows and columns but `index`
+    const uint8_t usedColumns = use & others;
+    subtractScaledRows(P.data(), 0, usedColumns, k, 6, c, 1, others);
+    if (~use & others) subtractScaledRows(P.data(), 0, uint8_t(~use & others), c, 1, k, 6, usedColumns);
+    if (projected) subtractScaledRows(P.data(), 3, 0x38, projectedE, 1, k, 6, usedColumns);
     const S rowScale = variance * inverse;  // r/s
     for (uint8_t j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
         const S p = c[j] * rowScale;
