@@ -41,6 +41,22 @@ template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     return r;
 }
 
+// k_i = (W c)_i / s = w_i × inverse, stored at k[6 i] (P's row `index`; not for i = index, whose
+// place is c_index's), and δx_i += k_i ν (δx_i = k_i ν on the step's first correction), for the
+// rows i in `rows` (bit i). Out of line, as subtractScaledRows: its pointers and the two factors
+// stay in registers across the soft-float calls (in scalarUpdate the AVR kept its pointers in the
+// frame: ~110 cycles of loop a row). The same operations as before: the same bits.
+template <typename S>
+[[gnu::noinline]] void formGain(const S* w, S* k, S* dx, S inverse, S nu, uint8_t rows, uint8_t index, bool first) {
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit = uint8_t(bit << 1), ++w, k += 6, ++dx) {
+        if (!(rows & bit)) continue;
+        const S ki = *w * inverse;
+        if (i != index) *k = ki;
+        const S step = ki * nu;
+        *dx = first ? step : *dx + step;
+    }
+}
+
 // P(i, j) −= a_i x_j for the rows i ≥ firstRow in `rows` and the columns j ≥ i in `columns` (bit
 // i, bit j), and P(j, i) alike: rows of the Joseph form's upper triangle, mirrored (scalarUpdate);
 // a_i (from row firstRow on) and x_j `aStride` and `xStride` elements apart. The pointers walk P's
@@ -452,28 +468,32 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // comparison twice the code (AVR: 1,432 -> 1,254 B of scalarUpdate with its uint8_t index).
     const uint8_t inclinationRows = headingOnly ? 0 : 0x03, headingRow = fixedBiasDirection == nullptr ? 0x04 : 0;
     const uint8_t use = inclinationRows | headingRow | (zeroBias ? 0 : 0x38);
-    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
-    // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
-    // sixth-element array.
-    const uint8_t hasE = (~use & 0x3f) | (projected ? 0x38 : 0);  // e_i may be non-zero
+    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes (read in place),
+    // v_i (v · c) on the projected bias rows (projectedE), zero elsewhere.
     S projectedE[3];
+    // W c, the gain's numerator: c itself when W is a 0/1 mask (its zero rows are not read), or a
+    // copy with the projected bias rows' c_i − e_i.
+    const S* wc = c;
+    S projectedWc[6];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = dot3(v.data(), c + 3);
-        for (uint8_t i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
+        for (uint8_t i = 0; i < 6; ++i) {
+            S w = c[i];
+            if (i >= 3) {
+                projectedE[i - 3] = v(i - 3) * along;
+                w -= projectedE[i - 3];
+            }
+            projectedWc[i] = w;
+        }
+        wc = projectedWc;
     }
     // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
     // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
-    // rather than a sixth-element array on the stack. k_index only enters δx.
+    // rather than a sixth-element array on the stack. k_index only enters δx; k_j of a row out of
+    // the gain (zero) is never read below.
     S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
-    // Only the rows in the gain: k_j of a row out of it (zero) is never read below.
-    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
-        if (!(use & bit)) continue;
-        const S ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
-        const S step = ki * nu;
-        dx(i) = first ? step : dx(i) + step;
-        if (i != index) k[6 * i] = ki;
-    }
+    formGain(wc, k, dx.data(), inverse, nu, use, index, first);
     state_.corrected = true;
     // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
     // = P − k cᵀ − c kᵀ + s k kᵀ, and with W c = c − e and k = (c − e)/s this is P − k cᵀ − e kᵀ,
