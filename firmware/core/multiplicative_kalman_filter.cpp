@@ -623,12 +623,14 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         } else {
             correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dot3(dtheta, dtheta));
         }
-        state_.q = quat::multiply<S>(correction, state_.q);
         turnLowPass(correction, firstOrder);
+        // The one normalisation of the step (prediction and correction both keep |q| = 1 to
+        // rounding), of the product as it is formed: one copy of the quaternion, not two.
+        state_.q = quat::normalisedNearUnit<S>(quat::multiply<S>(correction, state_.q));
+    } else {
+        state_.q = quat::normalisedNearUnit<S>(state_.q);
+        return;  // δx is zero: b stays, and it is within its limit
     }
-    // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
-    state_.q = quat::normalisedNearUnit<S>(state_.q);
-    if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = coefficients_.maximumGyroscopeBias;
     const bool positiveLimit = positiveValue(limit);  // magnitudeBelow needs it (the parameter is free)
     for (int i = 0; i < 3; ++i) {
