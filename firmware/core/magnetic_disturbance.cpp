@@ -54,6 +54,12 @@ S MagneticDisturbanceT<S>::update(const Vector3& up, S up2, const Vector3& mag, 
     return weigh(norm, -mag.dot(up) / (norm * std::sqrt(up2)), dt, disturbed);
 }
 
+template <typename S> S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S dt, bool& disturbed) {
+    disturbed = false;
+    if (!enabled_) return S(1);
+    return weigh(magNorm, -fieldAlongUp / magNorm, dt, disturbed);
+}
+
 template <typename S>
 S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S inverseCosDip2, S dt, bool& disturbed) {
     disturbed = false;

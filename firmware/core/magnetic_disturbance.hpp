@@ -46,8 +46,11 @@ public:
     Scalar update(const Vector3& up, const Vector3& mag, Scalar dt, bool& disturbed);
     // The same with |up|² = up2 and |m|² = mag2 given (a filter that has them spares two squared norms).
     Scalar update(const Vector3& up, Scalar up2, const Vector3& mag, Scalar mag2, Scalar dt, bool& disturbed);
-    // The same for a unit `up` given as the field's component along it, m · û [µT], a known
-    // |m| = magNorm [µT] and 1/cos² dip = |m|² / |m_h|² (m_h = m − (m · û) û, the horizontal part),
+    // The same for a unit `up` given as the field's component along it, m · û [µT], and a known
+    // |m| = magNorm [µT] (no square root here; the caller forms m · û as it holds û: AQUA-KF from
+    // AQUA's |a|).
+    Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar dt, bool& disturbed);
+    // The same with 1/cos² dip = |m|² / |m_h|² given too (m_h = m − (m · û) û, the horizontal part),
     // which a caller that levels the field has (the MEKF: its rotation matrix's rows give m · û and
     // m_h, and 1/|m_h|² serves its heading's variance too): no square root here, and no division
     // for the dip's weight. cos² dip = 1 − sin² dip = |m_h|² / |m|² (|m|² = (m · û)² + |m_h|²), to

@@ -82,7 +82,21 @@ TEST_CASE("the disturbance weighting without the square root of cos² dip equals
     checkAgainstReference<float>(6, 2e-5);  // a few float roundings, carried by the references
 }
 
-// updateUnitUp takes 1/cos² dip as |m|²/|m_h|² (the levelled field's horizontal part) instead of
+TEST_CASE("the weighting for a unit up and a known |m| is the general one's") {
+    std::mt19937 rng(9);
+    std::normal_distribution<double> n(0.0, 1.0);
+    MagneticDisturbanceT<double> general, unit;
+    for (int i = 0; i < 5000; ++i) {
+        const Vec3 up = Vec3(0.1 * n(rng), 0.1 * n(rng), 1.0).normalized();
+        const Vec3 mag = earthField() + Vec3(n(rng), n(rng), n(rng)) * (i % 10 == 0 ? 20.0 : 0.5);
+        bool a = false, b = false;
+        const double fa = general.update(up, mag, 0.01, a), fb = unit.updateUnitUp(mag.dot(up), mag.norm(), 0.01, b);
+        REQUIRE(fa == doctest::Approx(fb).epsilon(1e-9));  // |up| is 1 to rounding, amplified where d is large
+        REQUIRE(a == b);
+    }
+}
+
+// updateUnitUp with 1/cos² dip as |m|²/|m_h|² (the levelled field's horizontal part) instead of
 // 1/(1 − sin² dip): the same to rounding, amplified where d is large and where the dip is steep.
 template <typename S> void checkUnitUpAgainstGeneral(unsigned seed, double tolerance) {
     std::mt19937 rng(seed);
