@@ -64,9 +64,10 @@ public:
 private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
     // Both forms' last part: the factor (1 + d)², the flag, the reference moved by dn and dSinDip.
-    Scalar follow(Scalar d, Scalar dn, Scalar dSinDip, Scalar dt, bool& disturbed);
+    // Inlined into both forms: the general one (AQUA-KF) then costs no call more than before.
+    [[gnu::always_inline]] inline Scalar follow(Scalar d, Scalar dn, Scalar dSinDip, Scalar dt, bool& disturbed);
     // The first sample's norm and dip become the reference (returns false once there is one).
-    bool adoptFirst(Scalar norm, Scalar sinDip);
+    [[gnu::always_inline]] inline bool adoptFirst(Scalar norm, Scalar sinDip);
 
     // Set by set() (the settings) and reset() (the reference), which both constructors call.
     Scalar inverseNormScaleSquared_;

@@ -198,7 +198,6 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
         STRAPDOWN_MEKF_COEFFICIENT(gyroscopeVariance, gyroscopeNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(biasVariancePerSecond, biasRandomWalk, true),
         STRAPDOWN_MEKF_COEFFICIENT(accelerometerVariance, accelerometerNoise, true),
-        STRAPDOWN_MEKF_COEFFICIENT(accelerometerTimeConstant, accelerometerTimeConstant, false),
         STRAPDOWN_MEKF_COEFFICIENT(magnetometerVariance, magnetometerNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(restVariance, restGyroscopeNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(initialTiltSigma, initialTiltSigma, false),
@@ -222,6 +221,10 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
         std::memcpy(coefficients + from[0] * sizeof(S), &value, sizeof value);
     }
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<Parameters, S>(p);
+    // 1/τ_a, so that the low-pass's coefficient takes Δt × (1/τ_a), no division per Δt (a board's
+    // Δt differs by microseconds at every step); −1 for τ_a ≤ 0 (or NaN): the low-pass off.
+    const float tau = p.accelerometerTimeConstant;
+    coefficients_.inverseAccelerometerTimeConstant = tau > 0.0f ? S(1) / S(tau) : S(-1);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
 
@@ -528,12 +531,13 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
     // dt ≥ 0 here (screened, or 0), the time constant a parameter: sign tests on the bits.
-    if (!state_.accLowPassValid || !positiveValue(dt) || !positiveValue(coefficients_.accelerometerTimeConstant)) {
+    const S inverseTau = coefficients_.inverseAccelerometerTimeConstant;
+    if (!state_.accLowPassValid || !positiveValue(dt) || !notNegativeValue(inverseTau)) {
         state_.accLowPass = accEarth;
         state_.accLowPassValid = true;
     } else {
         if (!sameBits(dt, state_.accAlphaDt)) {  // dt > 0 here
-            state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
+            state_.accAlpha = S(1) - std::exp(-(dt * inverseTau));
             state_.accAlphaDt = dt;
         }
         const S alpha = state_.accAlpha;

@@ -119,7 +119,7 @@ private:
         Scalar biasVariancePerSecond;
         Scalar accelerometerVariance;  // σ_a², m²/s⁴ (R_a = σ_a² / |a|², rad²)
         Scalar inverseDeviationScaleSquared;
-        Scalar accelerometerTimeConstant;
+        Scalar inverseAccelerometerTimeConstant;  // 1/τ_a, 1/s; −1: the low-pass off (τ_a ≤ 0)
         Scalar magnetometerVariance;  // µT²
         Scalar restVariance;
         // The parameters that the update reads as they are (the filter keeps no copy of the
