@@ -41,16 +41,17 @@ template <typename S> Vector3T<S> cross(const S* a, const S* b) {
     return r;
 }
 
-// k_i = (W c)_i / s = w_i × inverse, stored at k[6 i] (P's row `index`; not for i = index, whose
-// place is c_index's), and δx_i += k_i ν (δx_i = k_i ν on the step's first correction), for the
-// rows i in `rows` (bit i). Out of line, as subtractScaledRows: its pointers and the two factors
-// stay in registers across the soft-float calls (in scalarUpdate the AVR kept its pointers in the
-// frame: ~110 cycles of loop a row). The same operations as before: the same bits.
+// k_i = (W c)_i / s = w_i × inverse and δx_i += k_i ν (δx_i = k_i ν on the step's first
+// correction), for the rows i in `rows` (bit i); w_i read from k[6 i] (P's row `index`) and k_i
+// written there in its place, but for i = index (that place is c_index's, kept). Out of line, as
+// subtractScaledRows: its pointers and the two factors stay in registers across the soft-float
+// calls (in scalarUpdate the AVR kept its pointers in the frame: ~110 cycles of loop a row).
+// The same operations as before: the same bits.
 template <typename S>
-[[gnu::noinline]] void formGain(const S* w, S* k, S* dx, S inverse, S nu, uint8_t rows, uint8_t index, bool first) {
-    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit = uint8_t(bit << 1), ++w, k += 6, ++dx) {
+[[gnu::noinline]] void formGain(S* k, S* dx, S inverse, S nu, uint8_t rows, uint8_t index, bool first) {
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit = uint8_t(bit << 1), k += 6, ++dx) {
         if (!(rows & bit)) continue;
-        const S ki = *w * inverse;
+        const S ki = *k * inverse;
         if (i != index) *k = ki;
         const S step = ki * nu;
         *dx = first ? step : *dx + step;
@@ -473,30 +474,23 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     const uint8_t use = inclinationRows | headingRow | (zeroBias ? 0 : 0x38);
     // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes (read in place),
     // v_i (v · c) on the projected bias rows (projectedE), zero elsewhere.
-    S projectedE[3];
-    // W c, the gain's numerator: c itself when W is a 0/1 mask (its zero rows are not read), or a
-    // copy with the projected bias rows' c_i − e_i.
-    const S* wc = c;
-    S projectedWc[6];
-    if (projected) {
-        const Vector3& v = *fixedBiasDirection;
-        const S along = dot3(v.data(), c + 3);
-        for (uint8_t i = 0; i < 6; ++i) {
-            S w = c[i];
-            if (i >= 3) {
-                projectedE[i - 3] = v(i - 3) * along;
-                w -= projectedE[i - 3];
-            }
-            projectedWc[i] = w;
-        }
-        wc = projectedWc;
-    }
     // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
     // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
     // rather than a sixth-element array on the stack. k_index only enters δx; k_j of a row out of
-    // the gain (zero) is never read below.
+    // the gain (zero) is never read below. The row holds c_j, W c's element on a row in the gain
+    // of a 0/1 mask, before; on a projected bias row c_j − e_j is put there first: k_j = w_j / s
+    // is then formed in place (formGain).
     S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
-    formGain(wc, k, dx.data(), inverse, nu, use, index, first);
+    S projectedE[3];
+    if (projected) {
+        const Vector3& v = *fixedBiasDirection;
+        const S along = dot3(v.data(), c + 3);
+        for (uint8_t i = 0; i < 3; ++i) {
+            projectedE[i] = v(i) * along;
+            k[6 * (3 + i)] = c[3 + i] - projectedE[i];
+        }
+    }
+    formGain(k, dx.data(), inverse, nu, use, index, first);
     state_.corrected = true;
     // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
     // = P − k cᵀ − c kᵀ + s k kᵀ, and with W c = c − e and k = (c − e)/s this is P − k cᵀ − e kᵀ,
