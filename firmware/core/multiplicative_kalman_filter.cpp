@@ -574,7 +574,11 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
     const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
+    // Both sides sums and products of squares of finite values, ≥ 0 and not NaN: ordered as their
+    // bits read as integers (no soft-float comparison).
+    const S least2 = minimum * minimum * mag2;
+    if (!(FloatBits<sizeof(S)>::signedBits(horizontal2) > FloatBits<sizeof(S)>::signedBits(least2)))
+        return kFlagMagnetometerDegenerate;
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
@@ -582,8 +586,10 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // 1/|l_h|² serves both the dip's weight (1/cos² dip = |m|²/|l_h|², |l| = |m|: no division of
     // the weighting's own, magnetic_disturbance.hpp) and the variance. The test above keeps
     // |l_h|² > 1e-4 |m|²: 1/cos² dip < 1e4, within the weighting's floor.
-    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
-    const S inverseHorizontal2 = inverseHorizontal * inverseHorizontal;
+    // 1/|l_h|² first, and 1/|l_h| as its square root: one division and one square root, as
+    // 1/√|l_h|² takes, without the product that would square it again.
+    const S inverseHorizontal2 = S(1) / horizontal2;
+    const S inverseHorizontal = std::sqrt(inverseHorizontal2);  // 1/|l_h|
     const S factor =
         magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), mag2 * inverseHorizontal2, dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
