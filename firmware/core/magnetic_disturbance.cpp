@@ -71,7 +71,7 @@ S MagneticDisturbanceT<S>::updateUnitUp(S fieldAlongUp, S magNorm, S inverseCosD
     // The general form's floor, cos² dip ≥ 1e-4, as 1/cos² ≤ 1e4: a bit test (the value is positive).
     const S inverseCos2 = magnitudeBelow(inverseCosDip2, S(1e4)) ? inverseCosDip2 : S(1e4);
     const S d = dn * dn * inverseNormScaleSquared_ + dSinDip * dSinDip * inverseCos2 * inverseDipScaleSquared_;
-    return follow(d, dn, dSinDip, dt, disturbed);
+    return follow(d, dn, dSinDip, dt, positiveValue(dt), disturbed);
 }
 
 template <typename S> bool MagneticDisturbanceT<S>::adoptFirst(S norm, S sinDip) {
@@ -91,15 +91,16 @@ template <typename S> S MagneticDisturbanceT<S>::weigh(S norm, S sinDip, S dt, b
     // floored at 1e-4: cos dip at 0.01, as before).
     const S cosDip2 = std::max(S(1) - sinDip * sinDip, S(1e-4));
     const S d = dn * dn * inverseNormScaleSquared_ + dSinDip * dSinDip / cosDip2 * inverseDipScaleSquared_;
-    return follow(d, dn, dSinDip, dt, disturbed);
+    return follow(d, dn, dSinDip, dt, dt > S(0), disturbed);
 }
 
-template <typename S> S MagneticDisturbanceT<S>::follow(S d, S dn, S dSinDip, S dt, bool& disturbed) {
+template <typename S>
+S MagneticDisturbanceT<S>::follow(S d, S dn, S dSinDip, S dt, bool dtPositive, bool& disturbed) {
     const S factor = (S(1) + d) * (S(1) + d);
     // d > 1 on the bits: d ≥ 0 (a sum of squares times non-negative scales, the samples finite),
     // so above 1 is above 1's bits as integers: no soft-float comparison.
     disturbed = FloatBits<sizeof(S)>::signedBits(d) > FloatBits<sizeof(S)>::signedBits(S(1));
-    if (dt > S(0)) {
+    if (dtPositive) {
         // dt > 0 and alphaDt_ (−1 or an earlier dt) are neither NaN nor zero: equal as their bits,
         // an integer comparison rather than a soft-float one.
         if (!sameBits(dt, alphaDt_)) {

@@ -54,7 +54,8 @@ public:
     // which a caller that levels the field has (the MEKF: its rotation matrix's rows give m · û and
     // m_h, and 1/|m_h|² serves its heading's variance too): no square root here, and no division
     // for the dip's weight. cos² dip = 1 − sin² dip = |m_h|² / |m|² (|m|² = (m · û)² + |m_h|²), to
-    // rounding; floored at 1e-4 as the general form's, on the bits (1/cos² at most 1e4).
+    // rounding; floored at 1e-4 as the general form's, on the bits (1/cos² at most 1e4). Δt ≥ 0 and
+    // not NaN here (a screened step's, or 0): its sign tested on the bits.
     Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar inverseCosDip2, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
@@ -65,7 +66,10 @@ private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
     // Both forms' last part: the factor (1 + d)², the flag, the reference moved by dn and dSinDip.
     // Inlined into both forms: the general one (AQUA-KF) then costs no call more than before.
-    [[gnu::always_inline]] inline Scalar follow(Scalar d, Scalar dn, Scalar dSinDip, Scalar dt, bool& disturbed);
+    // `dtPositive`: Δt > 0, which the reference moves by (the caller's test: a comparison, or the
+    // bits for a Δt it knows is not NaN).
+    [[gnu::always_inline]] inline Scalar follow(Scalar d, Scalar dn, Scalar dSinDip, Scalar dt, bool dtPositive,
+                                                bool& disturbed);
     // The first sample's norm and dip become the reference (returns false once there is one).
     [[gnu::always_inline]] inline bool adoptFirst(Scalar norm, Scalar sinDip);
 
