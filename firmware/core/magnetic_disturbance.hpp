@@ -47,9 +47,16 @@ public:
     // The same with |up|² = up2 and |m|² = mag2 given (a filter that has them spares two squared norms).
     Scalar update(const Vector3& up, Scalar up2, const Vector3& mag, Scalar mag2, Scalar dt, bool& disturbed);
     // The same for a unit `up` given as the field's component along it, m · û [µT], and a known
-    // |m| = magNorm [µT] (no square root here; the caller forms m · û as it holds û: the MEKF's is a
-    // row of its rotation matrix).
+    // |m| = magNorm [µT] (no square root here; the caller forms m · û as it holds û: AQUA-KF from
+    // AQUA's |a|).
     Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar dt, bool& disturbed);
+    // The same with 1/cos² dip = |m|² / |m_h|² given too (m_h = m − (m · û) û, the horizontal part),
+    // which a caller that levels the field has (the MEKF: its rotation matrix's rows give m · û and
+    // m_h, and 1/|m_h|² serves its heading's variance too): no square root here, and no division
+    // for the dip's weight. cos² dip = 1 − sin² dip = |m_h|² / |m|² (|m|² = (m · û)² + |m_h|²), to
+    // rounding; floored at 1e-4 as the general form's, on the bits (1/cos² at most 1e4). Δt ≥ 0 and
+    // not NaN here (a screened step's, or 0): its sign tested on the bits.
+    Scalar updateUnitUp(Scalar fieldAlongUp, Scalar magNorm, Scalar inverseCosDip2, Scalar dt, bool& disturbed);
 
     bool referenceValid() const { return referenceValid_; }
     Scalar normReference() const { return normReference_; }  // µT
@@ -57,16 +64,24 @@ public:
 
 private:
     Scalar weigh(Scalar norm, Scalar sinDip, Scalar dt, bool& disturbed);
+    // Both forms' last part: the factor (1 + d)², the flag, the reference moved by dn and dSinDip.
+    // Inlined into both forms: the general one (AQUA-KF) then costs no call more than before.
+    // `dtPositive`: Δt > 0, which the reference moves by (the caller's test: a comparison, or the
+    // bits for a Δt it knows is not NaN).
+    [[gnu::always_inline]] inline Scalar follow(Scalar d, Scalar dn, Scalar dSinDip, Scalar dt, bool dtPositive,
+                                                bool& disturbed);
+    // The first sample's norm and dip become the reference (returns false once there is one).
+    [[gnu::always_inline]] inline bool adoptFirst(Scalar norm, Scalar sinDip);
 
     // Set by set() (the settings) and reset() (the reference), which both constructors call.
     Scalar inverseNormScaleSquared_;
     Scalar inverseDipScaleSquared_;
     bool enabled_;  // either scale set (from the parameters once, not compared per sample)
-    Scalar timeConstant_;
+    Scalar inverseTimeConstant_;  // 1/τ_ref, 1/s
     Scalar normReference_;
     Scalar sinDipReference_;
     Scalar alphaDt_;             // the Δt alpha_ was computed for
-    Scalar alpha_ = Scalar(0);   // 1 − exp(−Δt/τ_ref), formed before its first use (alphaDt_ is −1 until then)
+    Scalar alpha_ = Scalar(0);   // 1 − exp(−Δt/τ_ref) (low_pass.hpp), formed before its first use (alphaDt_ is −1 until then)
     bool referenceValid_;
 };
 

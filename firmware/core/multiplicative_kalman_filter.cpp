@@ -8,6 +8,7 @@
 #include "core_read_only.hpp"
 
 #include "core/aqua.hpp"
+#include "core/low_pass.hpp"
 #include "core/estimator_common.hpp"
 
 namespace strapdown {
@@ -39,6 +40,51 @@ template <typename S> Vector3T<S> cross(const S* a, const S* b) {
         r(i) = a[j] * b[k] - a[k] * b[j];
     }
     return r;
+}
+
+// k_i = (W c)_i / s = w_i × inverse and δx_i += k_i ν (δx_i = k_i ν on the step's first
+// correction), for the rows i in `rows` (bit i); w_i read from k[6 i] (P's row `index`) and k_i
+// written there in its place, but for i = index (that place is c_index's, kept). Out of line, as
+// subtractScaledRows: its pointers and the two factors stay in registers across the soft-float
+// calls (in scalarUpdate the AVR kept its pointers in the frame: ~110 cycles of loop a row).
+// The same operations as before: the same bits.
+template <typename S>
+[[gnu::noinline]] void formGain(S* k, S* dx, S inverse, S nu, uint8_t rows, uint8_t index, bool first) {
+    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit = uint8_t(bit << 1), k += 6, ++dx) {
+        if (!(rows & bit)) continue;
+        const S ki = *k * inverse;
+        if (i != index) *k = ki;
+        const S step = ki * nu;
+        *dx = first ? step : *dx + step;
+    }
+}
+
+// P(i, j) −= a_i x_j for the rows i ≥ firstRow in `rows` and the columns j ≥ i in `columns` (bit
+// i, bit j), and P(j, i) alike: rows of the Joseph form's upper triangle, mirrored (scalarUpdate);
+// a_i (from row firstRow on) and x_j `aStride` and `xStride` elements apart. The pointers walk P's
+// row i (6 apart, column-major), its mirror (column i, contiguous), a and x, each advanced by its
+// step rather than indexed: few enough values to stay in registers across the soft-float calls
+// (the AVR: ~60 cycles of loop per element instead of ~175 as one loop over all (i, j) testing
+// masks). The same products and differences in the same order as element by element: the same bits.
+template <typename S>
+[[gnu::noinline]] void subtractScaledRows(S* P, uint8_t firstRow, uint8_t rows, const S* a, uint8_t aStride, const S* x,
+                                          uint8_t xStride, uint8_t columns) {
+    S* diagonal = P + 7 * firstRow;  // P(i, i)
+    x += xStride * firstRow;
+    for (uint8_t rowBit = uint8_t(1u << firstRow); rowBit < 0x40;
+         rowBit = uint8_t(rowBit << 1), diagonal += 7, a += aStride, x += xStride) {
+        if (!(rows & rowBit)) continue;
+        const S ai = *a;
+        S* upper = diagonal;
+        S* lower = diagonal;
+        const S* xj = x;
+        for (uint8_t bit = rowBit; bit < 0x40; bit = uint8_t(bit << 1), upper += 6, ++lower, xj += xStride) {
+            if (!(columns & bit)) continue;
+            const S p = *upper - ai * *xj;
+            *upper = p;
+            *lower = p;
+        }
+    }
 }
 
 // Row `i` of R times v (R column-major: the row's elements are 3 apart).
@@ -154,7 +200,6 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
         STRAPDOWN_MEKF_COEFFICIENT(gyroscopeVariance, gyroscopeNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(biasVariancePerSecond, biasRandomWalk, true),
         STRAPDOWN_MEKF_COEFFICIENT(accelerometerVariance, accelerometerNoise, true),
-        STRAPDOWN_MEKF_COEFFICIENT(accelerometerTimeConstant, accelerometerTimeConstant, false),
         STRAPDOWN_MEKF_COEFFICIENT(magnetometerVariance, magnetometerNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(restVariance, restGyroscopeNoise, true),
         STRAPDOWN_MEKF_COEFFICIENT(initialTiltSigma, initialTiltSigma, false),
@@ -178,6 +223,10 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::setParameters(const M
         std::memcpy(coefficients + from[0] * sizeof(S), &value, sizeof value);
     }
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<Parameters, S>(p);
+    // 1/τ_a, so that the low-pass's coefficient takes Δt × (1/τ_a), no division per Δt (a board's
+    // Δt differs by microseconds at every step); −1 for τ_a ≤ 0 (or NaN): the low-pass off.
+    const float tau = p.accelerometerTimeConstant;
+    coefficients_.inverseAccelerometerTimeConstant = tau > 0.0f ? S(1) / S(tau) : S(-1);
     state_.accAlphaDt = S(-1);
     state_.noiseDt = S(-1);
 
@@ -346,28 +395,30 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
     const S attitudeNoise = state_.attitudeNoise;
     const S inclinationNoise = attitudeNoise + S(kGyroscopeScaleFactorError * kGyroscopeScaleFactorError) * theta2;
     const S minusHalfDt = state_.minusHalfDt;
-    // N and H C kept in P itself rather than in arrays of their own: N_ij in the upper-right block
-    // (B_ij is not read again once N_ij is formed), (H C)_ij in its mirror, the lower-left block
-    // (written last anyway, as M = N + H C): one 3×3 array (H) on the stack, not three, so that the
-    // AVR's frame stays near its 63-byte displacements (two more instructions per access beyond
-    // them). The same operations in the same order as with the arrays: the same bits.
-    S H[3][3];
-    for (uint8_t i = 0; i < 3; ++i)
-        for (uint8_t j = 0; j < 3; ++j) H[i][j] = minusHalfDt * R(i, j);
+    // N and H C kept in P itself rather than in arrays of their own: N_ij in the lower-left block at
+    // P(3 + j, i) (so that N's row i is P's column i there, contiguous), (H C)_ij in the upper-right
+    // block at P(i, 3 + j) (B_ij, in both blocks, is not read again once N_ij is formed; both
+    // blocks become M = N + H C last): one 3×3 array (H) on the stack, not three, so that the AVR's
+    // frame stays near its 63-byte displacements (two more instructions per access beyond them).
+    // H in R's column-major order: one flat loop forms it, and its row i is read 3 apart. The same
+    // operations in the same order as with the arrays: the same bits.
+    S H[9];  // H(i, j) at H[i + 3 j]
+    const S* r = R.data();
+    for (uint8_t k = 0; k < 9; ++k) H[k] = minusHalfDt * r[k];
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = 0; j < 3; ++j) {
             // (H C)_ij: C's column j is contiguous (column-major). Through dot3(), as the two products
             // below: one call site of its three products and two sums instead of three inline
             // copies (AVR: ~400 B of flash, for ~150 cycles a call).
-            const S hc = dot3(H[i], &P(3, 3 + j));
-            P(i, 3 + j) += hc;  // N = B + H C
-            P(3 + j, i) = hc;
+            const S hc = dot3(&H[i], &P(3, 3 + j), 3);
+            P(3 + j, i) += hc;  // N = B + H C
+            P(i, 3 + j) = hc;
         }
-    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's upper-right block (column-major: 6 apart).
+    // (H Nᵀ)_ij = H_i · N_j, N's row j read from P's lower-left block (P(3, j), contiguous).
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = i; j < 3; ++j) {
-            const S xij = dot3(&P(j, 3), H[i], 6);  // (H Nᵀ)_ij (the products commute: the same bits)
-            const S xji = i == j ? xij : dot3(&P(i, 3), H[j], 6);
+            const S xij = dot3(&H[i], &P(3, j), 3);  // (H Nᵀ)_ij
+            const S xji = i == j ? xij : dot3(&H[j], &P(3, i), 3);
             S sum = xij + xji;
             const S a = P(i, j) + twice(sum);  // exact
             P(i, j) = a;
@@ -375,7 +426,7 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::predictCovariance(con
         }
     for (uint8_t i = 0; i < 3; ++i)
         for (uint8_t j = 0; j < 3; ++j) {
-            const S m = P(i, 3 + j) + P(3 + j, i);  // M = N + H C
+            const S m = P(3 + j, i) + P(i, 3 + j);  // M = N + H C
             P(i, 3 + j) = m;
             P(3 + j, i) = m;
         }
@@ -407,8 +458,9 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     const bool first = !state_.corrected;
     const S nu = first ? innovation : innovation - dx(index);
     const S s = P(index, index) + variance;
-    const bool outlier = outlierTest && nu * nu > S(9) * s;  // beyond 3 σ
-    if (!(s > S(0))) return outlier;
+    const bool outlier = outlierTest && beyondThreeSigma(nu, s);
+    // s > 0 and finite, as bits (a soft-float comparison otherwise); s is P's diagonal plus r.
+    if (!positiveValue(s) || !isFiniteValue(s)) return outlier;
     const S inverse = S(1) / s;  // one division; the gain is (W c) / s = (W c) × (1/s)
     // c = P h, h = e_index: P's column `index`, contiguous (column-major), read in place rather
     // than copied (the AVR's frame then stays within its 63-byte displacements): the Joseph form
@@ -430,29 +482,25 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // comparison twice the code (AVR: 1,432 -> 1,254 B of scalarUpdate with its uint8_t index).
     const uint8_t inclinationRows = headingOnly ? 0 : 0x03, headingRow = fixedBiasDirection == nullptr ? 0x04 : 0;
     const uint8_t use = inclinationRows | headingRow | (zeroBias ? 0 : 0x38);
-    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes, v_i (v · c) on the
-    // projected bias rows (projectedE), zero elsewhere; formed where used, not stored as a
-    // sixth-element array.
-    const uint8_t hasE = (~use & 0x3f) | (projected ? 0x38 : 0);  // e_i may be non-zero
+    // e = (I − W) c, the part of c the gain leaves out: c_i on a row W zeroes (read in place),
+    // v_i (v · c) on the projected bias rows (projectedE), zero elsewhere.
+    // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
+    // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
+    // rather than a sixth-element array on the stack. k_index only enters δx; k_j of a row out of
+    // the gain (zero) is never read below. The row holds c_j, W c's element on a row in the gain
+    // of a 0/1 mask, before; on a projected bias row c_j − e_j is put there first: k_j = w_j / s
+    // is then formed in place (formGain).
+    S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
     S projectedE[3];
     if (projected) {
         const Vector3& v = *fixedBiasDirection;
         const S along = dot3(v.data(), c + 3);
-        for (uint8_t i = 0; i < 3; ++i) projectedE[i] = v(i) * along;
-    }
-    // The gain k, kept in P's row `index` (j ≠ index): that row is column `index` (c) mirrored, not
-    // read by the Joseph form below (which skips it) and written last, so it holds k_j meanwhile
-    // rather than a sixth-element array on the stack. k_index only enters δx.
-    S* const k = &P(index, 0);  // k_j at k[6 j] (column-major)
-    for (uint8_t i = 0, bit = 1; i < 6; ++i, bit <<= 1) {
-        S ki = S(0);
-        if (use & bit) {
-            ki = (hasE & bit ? c[i] - projectedE[i - 3] : c[i]) * inverse;  // a used row has e ≠ 0 only if projected
-            const S step = ki * nu;
-            dx(i) = first ? step : dx(i) + step;
+        for (uint8_t i = 0; i < 3; ++i) {
+            projectedE[i] = v(i) * along;
+            k[6 * (3 + i)] = c[3 + i] - projectedE[i];
         }
-        if (i != index) k[6 * i] = ki;
     }
+    formGain(k, dx.data(), inverse, nu, use, index, first);
     state_.corrected = true;
     // The Joseph form with this gain, valid for any W: (I − k hᵀ) P (I − k hᵀ)ᵀ + r k kᵀ
     // = P − k cᵀ − c kᵀ + s k kᵀ, and with W c = c − e and k = (c − e)/s this is P − k cᵀ − e kᵀ,
@@ -460,21 +508,16 @@ bool MultiplicativeKalmanFilterT<S>::scalarUpdate(uint8_t index, S innovation, S
     // form). Where W = I it is the optimal P − c cᵀ/s. Its row `index` is c_j (1 − c_index/s) =
     // c_j r/s (e_index = 0: that row is always in the gain): a product, not a subtraction, and
     // positive on the diagonal by construction. Only the upper triangle is formed, then mirrored.
+    // Row by row (subtractScaledRows): a row in the gain loses k_i c_j on every column, a row with
+    // e_i ≠ 0 loses e_i k_j on the columns in the gain (both for a projected bias row, in that
+    // order), a row in neither (k_i = k_j = 0) keeps its elements. k_j = P(index, j), 6 apart;
+    // e_i is c_i on the rows out of the gain, projectedE on the projected ones.
+    const uint8_t others = uint8_t(~(1u << index)) & 0x3f;  // the rows and columns but `index`
+    const uint8_t usedColumns = use & others;
+    subtractScaledRows(P.data(), 0, usedColumns, k, 6, c, 1, others);
+    if (~use & others) subtractScaledRows(P.data(), 0, uint8_t(~use & others), c, 1, k, 6, usedColumns);
+    if (projected) subtractScaledRows(P.data(), 3, 0x38, projectedE, 1, k, 6, usedColumns);
     const S rowScale = variance * inverse;  // r/s
-    for (uint8_t i = 0, bitI = 1; i < 6; ++i, bitI <<= 1) {
-        if (i == index) continue;
-        const S ei = projected && i >= 3 ? projectedE[i - 3] : c[i];  // e_i where hasE[i]
-        const S ki = k[6 * i];
-        for (uint8_t j = i, bitJ = bitI; j < 6; ++j, bitJ <<= 1) {
-            if (j == index) continue;
-            if (!(use & (bitI | bitJ))) continue;  // k_i = k_j = 0: unchanged
-            S p = P(i, j);
-            if (use & bitI) p -= ki * c[j];
-            if ((hasE & bitI) && (use & bitJ)) p -= ei * k[6 * j];
-            P(i, j) = p;
-            P(j, i) = p;
-        }
-    }
     for (uint8_t j = 0; j < 6; ++j) {  // row and column `index`, last: c is column `index`
         const S p = c[j] * rowScale;
         P(index, j) = p;
@@ -491,12 +534,14 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // Low-pass of the specific force in the (estimated) earth frame, time constant τ_a: linear
     // accelerations that come and go average out there while gravity stays (the idea of VQF's
     // inclination correction, Laidig & Seel 2023). τ_a = 0 uses each sample as it is.
-    if (!state_.accLowPassValid || !(dt > S(0)) || coefficients_.accelerometerTimeConstant <= S(0)) {
+    // dt ≥ 0 here (screened, or 0), the time constant a parameter: sign tests on the bits.
+    const S inverseTau = coefficients_.inverseAccelerometerTimeConstant;
+    if (!state_.accLowPassValid || !positiveValue(dt) || !notNegativeValue(inverseTau)) {
         state_.accLowPass = accEarth;
         state_.accLowPassValid = true;
     } else {
         if (!sameBits(dt, state_.accAlphaDt)) {  // dt > 0 here
-            state_.accAlpha = S(1) - std::exp(-dt / coefficients_.accelerometerTimeConstant);
+            state_.accAlpha = lowPassCoefficient<S>(dt * inverseTau);  // at nearly every step on a board (low_pass.hpp)
             state_.accAlphaDt = dt;
         }
         const S alpha = state_.accAlpha;
@@ -509,7 +554,7 @@ template <typename S> uint16_t MultiplicativeKalmanFilterT<S>::correctTilt(const
     // exact angle under sustained acceleration (BROAD fast translation: 2.8° vs 4.1° inclination),
     // and it is the same to first order.
     S variance = coefficients_.accelerometerVariance / norm2;  // σ_a² / |a|², rad²
-    if (coefficients_.inverseDeviationScaleSquared > S(0)) {
+    if (positiveValue(coefficients_.inverseDeviationScaleSquared)) {  // 1/δ_a² or 0, never NaN
         variance *= S(1) + deviation * deviation * coefficients_.inverseDeviationScaleSquared;
     }
     // Only a specific force close to g may teach the bias: under acceleration the tilt error is not
@@ -544,17 +589,28 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     const S lx = rowTimes(R, 0, mag), ly = rowTimes(R, 1, mag);
     const S horizontal2 = lx * lx + ly * ly;
     const S minimum = aquaMinimumHorizontalFieldRatio<S>();
-    if (!(horizontal2 > minimum * minimum * mag2)) return kFlagMagnetometerDegenerate;
+    // Both sides sums and products of squares of finite values, ≥ 0 and not NaN: ordered as their
+    // bits read as integers (no soft-float comparison).
+    const S least2 = minimum * minimum * mag2;
+    if (!(FloatBits<sizeof(S)>::signedBits(horizontal2) > FloatBits<sizeof(S)>::signedBits(least2)))
+        return kFlagMagnetometerDegenerate;
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
     // R's last row is the estimate's up in the body frame, a unit vector: m · up is (R m)_z.
-    const S factor = magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), dt, disturbed);
+    // 1/|l_h|² serves both the dip's weight (1/cos² dip = |m|²/|l_h|², |l| = |m|: no division of
+    // the weighting's own, magnetic_disturbance.hpp) and the variance. The test above keeps
+    // |l_h|² > 1e-4 |m|²: 1/cos² dip < 1e4, within the weighting's floor.
+    // 1/|l_h|² first, and 1/|l_h| as its square root: one division and one square root, as
+    // 1/√|l_h|² takes, without the product that would square it again.
+    const S inverseHorizontal2 = S(1) / horizontal2;
+    const S inverseHorizontal = std::sqrt(inverseHorizontal2);  // 1/|l_h|
+    const S factor =
+        magneticDisturbance_.updateUnitUp(rowTimes(R, 2, mag), std::sqrt(mag2), mag2 * inverseHorizontal2, dt, disturbed);
     // The rotation about up turning (l_x, l_y) onto north (+y) is ψ = atan2(l_x, l_y); the
     // innovation is sin ψ = l_x / |l_h|, saturating like the tilt's (BROAD: 2.46° vs 2.63° mean).
-    const S inverseHorizontal = S(1) / std::sqrt(horizontal2);  // 1/|l_h|
     const S sinPsi = lx * inverseHorizontal;
-    const S variance = coefficients_.magnetometerVariance * factor * (inverseHorizontal * inverseHorizontal);
+    const S variance = coefficients_.magnetometerVariance * factor * inverseHorizontal2;
     const bool outlier = scalarUpdate(2, sinPsi, variance, kHeadingOnly | (disturbed ? kKeepBias : 0) | kOutlierTest, nullptr);
     return (disturbed || outlier) ? uint16_t(kFlagMagnetometerDisturbed) : uint16_t(0);
 }
@@ -608,12 +664,14 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::inject() {
         } else {
             correction = quat::fromRotationVectorUnnormalised<S>(dtheta, dot3(dtheta, dtheta));
         }
-        state_.q = quat::multiply<S>(correction, state_.q);
         turnLowPass(correction, firstOrder);
+        // The one normalisation of the step (prediction and correction both keep |q| = 1 to
+        // rounding), of the product as it is formed: one copy of the quaternion, not two.
+        state_.q = quat::normalisedNearUnit<S>(quat::multiply<S>(correction, state_.q));
+    } else {
+        state_.q = quat::normalisedNearUnit<S>(state_.q);
+        return;  // δx is zero: b stays, and it is within its limit
     }
-    // The one normalisation of the step (prediction and correction both keep |q| = 1 to rounding).
-    state_.q = quat::normalisedNearUnit<S>(state_.q);
-    if (!state_.corrected) return;  // δx is zero: b stays, and it is within its limit
     const S limit = coefficients_.maximumGyroscopeBias;
     const bool positiveLimit = positiveValue(limit);  // magnitudeBelow needs it (the parameter is free)
     for (int i = 0; i < 3; ++i) {
