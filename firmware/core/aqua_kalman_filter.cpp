@@ -96,9 +96,8 @@ template <typename S> void AquaKalmanFilterT<S>::setParameters(const AquaKalmanF
     coefficients_.quarterMagnetometerVariance = S(0.25) * (S(p.magnetometerNoise) * S(p.magnetometerNoise));
     coefficients_.inverseDeviationScaleSquared = inverseDeviationScaleSquared<AquaKalmanFilterParameters, S>(p);
     coefficients_.quarterHeadingVariance6D = S(0.25) * (S(p.headingNoise6D) * S(p.headingNoise6D));
-    coefficients_.accelerometerTimeConstant = p.accelerometerTimeConstant > 0.0f ? S(p.accelerometerTimeConstant) : S(0);
     coefficients_.inverseAccelerometerTimeConstant =
-        p.accelerometerTimeConstant > 0.0f ? S(1) / coefficients_.accelerometerTimeConstant : S(0);
+        p.accelerometerTimeConstant > 0.0f ? S(1) / S(p.accelerometerTimeConstant) : S(0);
     state_.accAlphaDt = S(-1);
     state_.processNoiseDt = S(-1);
     magneticDisturbance_.setParameters(magneticDisturbanceParameters(p));
@@ -238,7 +237,7 @@ template <typename S> S AquaKalmanFilterT<S>::lowPassAccelerometer(const Vector3
     const S deviation = std::sqrt(acc2) - S(parameters_.gravity);
     const S deviation2 = deviation * deviation;
     // dt ≥ 0 and τ_a ≥ 0 here: their sign tests on the bits.
-    if (!state_.accLowPassValid || !positiveValue(dt) || !positiveValue(coefficients_.accelerometerTimeConstant)) {
+    if (!state_.accLowPassValid || !positiveValue(dt) || !positiveValue(coefficients_.inverseAccelerometerTimeConstant)) {
         state_.accLowPass = acc;
         state_.deviationLowPass = deviation2;
         state_.accLowPassValid = true;

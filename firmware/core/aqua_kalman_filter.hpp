@@ -157,8 +157,7 @@ private:
         Scalar quarterAccelerometerVariance;  // ¼ σ_a² (¼: the measurement noise of δz = ½ E ⊗ z)
         Scalar quarterMagnetometerVariance;   // ¼ σ_m²
         Scalar inverseDeviationScaleSquared;  // 1/δ_a², 0 when off
-        Scalar accelerometerTimeConstant;     // τ_a, s; 0 = off
-        Scalar inverseAccelerometerTimeConstant;  // 1/τ_a, 1/s: α from Δt by a product (low_pass.hpp)
+        Scalar inverseAccelerometerTimeConstant;  // 1/τ_a, 1/s: α from Δt by a product (low_pass.hpp); 0 = off
         Scalar quarterHeadingVariance6D;      // ¼ σ² of the 6D pseudo field
     };
     struct State {

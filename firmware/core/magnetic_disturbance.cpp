@@ -100,7 +100,7 @@ S MagneticDisturbanceT<S>::follow(S d, S dn, S dSinDip, S dt, bool dtPositive, b
     const S factor = (S(1) + d) * (S(1) + d);
     // d > 1 on the bits: d ≥ 0 (a sum of squares times non-negative scales, the samples finite),
     // so above 1 is above 1's bits as integers: no soft-float comparison.
-    disturbed = FloatBits<sizeof(S)>::signedBits(d) > FloatBits<sizeof(S)>::signedBits(S(1));
+    disturbed = exceedsNonNegative(d, S(1));
     if (dtPositive) {
         // dt > 0 and alphaDt_ (−1 or an earlier dt) are neither NaN nor zero: equal as their bits,
         // an integer comparison rather than a soft-float one.

@@ -592,8 +592,7 @@ uint16_t MultiplicativeKalmanFilterT<S>::correctHeading(const Matrix3T<S>& R, co
     // Both sides sums and products of squares of finite values, ≥ 0 and not NaN: ordered as their
     // bits read as integers (no soft-float comparison).
     const S least2 = minimum * minimum * mag2;
-    if (!(FloatBits<sizeof(S)>::signedBits(horizontal2) > FloatBits<sizeof(S)>::signedBits(least2)))
-        return kFlagMagnetometerDegenerate;
+    if (!exceedsNonNegative(horizontal2, least2)) return kFlagMagnetometerDegenerate;
     bool disturbed = false;
     // The dip against the estimate's vertical: the tilt is well known here (initialised by AQUA,
     // corrected every sample), while the accelerometer's own vertical is off under acceleration.
