@@ -317,9 +317,8 @@ uint16_t MultiplicativeKalmanFilterT<S>::step(const Vector3& gyr, const Vector3&
         if (usableMag != nullptr) flags |= correctHeading(R, *usableMag, mag2, dtOk ? dt : S(0));
         if (atRest) {
             flags |= kFlagAtRest;
-            correctBiasAtRest(gyr);
-            ++state_.restSteps;  // wraps: only its parity is read
-        } else if (state_.restPhase != 0 || state_.restSteps != 0) {
+            correctBiasAtRest(gyr);  // advances restSteps
+        } else if (state_.restSteps != 0) {
             endRest();
         }
     }
@@ -624,21 +623,20 @@ template <typename S> void MultiplicativeKalmanFilterT<S>::correctBiasAtRest(con
     // MEKF's update at rest was its longest by far). ν = mean − b: b already holds what the
     // readings taught the other axes; the readings themselves are independent of it.
     for (uint8_t i = 0; i < 3; ++i) state_.restSum(i) += gyr(i);
-    const uint8_t phase = state_.restPhase;  // 0, 1, 2 in the first round, then 3, 4, 5
-    const uint8_t axis = phase < 3 ? phase : uint8_t(phase - 3);
-    const uint8_t readings = phase < 3 ? uint8_t(axis + 1) : uint8_t(3);  // axis a's first turn has a + 1
+    const uint8_t steps = state_.restSteps;  // 0–5 in the rest's first six steps, then 6–11 over and over
+    const uint8_t axis = steps % 3;
+    const uint8_t readings = steps < 3 ? uint8_t(axis + 1) : uint8_t(3);  // axis a's first turn has a + 1
     // 1/n as constants chosen, not a table (on the AVR a float table indexed at run time sits in RAM)
     const S inverseCount = readings == 3 ? S(1) / S(3) : (readings == 2 ? S(0.5) : S(1));
     scalarUpdate(uint8_t(3 + axis), state_.restSum(axis) * inverseCount - state_.b(axis),
                  coefficients_.restVariance * inverseCount, 0, nullptr);
     state_.restSum(axis) = S(0);
-    state_.restPhase = phase == 5 ? uint8_t(3) : uint8_t(phase + 1);
+    state_.restSteps = steps == 11 ? uint8_t(6) : uint8_t(steps + 1);  // a cycle of 6: the parity alternates on
 }
 
 template <typename S> void MultiplicativeKalmanFilterT<S>::endRest() {
     // The readings of a rest that ended are not a next rest's: each rest starts its own round.
     std::memset(state_.restSum.data(), 0, sizeof state_.restSum);
-    state_.restPhase = 0;
     state_.restSteps = 0;
 }
 

@@ -150,8 +150,8 @@ private:
         bool initialized;
         uint16_t flags;
         Vector3 restSum;    // at rest: each axis's gyroscope readings since its last correction, summed
-        uint8_t restPhase;  // at rest: the axis corrected next (0–2 in a rest's first round, 3–5 after)
-        uint8_t restSteps;  // steps of this rest, wrapping: its parity says which tilt axis is corrected
+        uint8_t restSteps;  // at rest: 0–5 over the first six steps, then 6–11 in turn; mod 3 the bias axis
+                            // corrected next, its parity the tilt axis (step())
     };
 
     uint16_t step(const Vector3& gyr, const Vector3& acc, const Vector3* mag, Scalar dt);
