@@ -5,7 +5,6 @@ its chip, estimator and mode, the rest is detected and its updates timed, and th
 count between the marker pin's edges agrees with the program's Timer1. The cycle figures
 themselves are the benchmark's (bench_avr.py), not asserted here."""
 
-import json
 import sys
 from pathlib import Path
 
@@ -13,8 +12,10 @@ import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "support"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # bench_avr.py, the benchmark these programs are for
 
-from avr_sim import BUILD, build, run_stdout  # noqa: E402
+from avr_sim import build  # noqa: E402
+from bench_avr import bench_program, estimator_bench  # noqa: E402
 
 VARIANTS = [(mcu, estimator, mode) for mcu in ("atmega2560", "atmega328p") for estimator in ("aqua-kf", "mekf")
             for mode in ("6d", "9d")]
@@ -41,10 +42,8 @@ def tumble_truth(t):
 
 @pytest.mark.parametrize("mcu,estimator,mode", VARIANTS)
 def test_bench_program_tracks_the_tumble(mcu, estimator, mode):
-    program = f"strapdown-bench-{estimator}{'-9d' if mode == '9d' else ''}.elf"
-    build(f"build/avr/{mcu}/{program}", mcu)
-    out, info = run_stdout(BUILD / mcu / program, 30.0, mcu, extra=("--marker-skip", "5"))
-    line = json.loads(out.decode().strip().splitlines()[-1])
+    build(f"build/avr/{mcu}/{bench_program(estimator, mode)}", mcu)
+    line, info = estimator_bench(mcu, estimator, mode)  # as make bench-avr runs and reads it
     assert (line["mcu"], line["estimator"], line["mode"], line["updates"]) == (mcu, estimator, mode, 40)
     q = np.array(line["q_e6"]) * 1e-6
     assert abs(line["tumble_end_us"] - 44 * 20000) < 44 * 100  # 44 steps of 20 ms ± 100 µs
