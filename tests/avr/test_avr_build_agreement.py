@@ -81,6 +81,7 @@ def test_the_same_sources():
 def ours(mcu, **variables):
     generated = set(makefile("MAVLINK", mcu) + makefile("EIGEN", mcu) + makefile("RECEIVE_CRCS", mcu))
     tokens = makefile("CPPFLAGS", mcu, **variables) + makefile("CXXFLAGS", mcu, **variables) + makefile("OPT", mcu)
+    tokens += makefile("SOFT_FLOAT_LINK", mcu)  # the link's --wrap of the soft-float routines (PlatformIO: LINKFLAGS)
     kept = []
     for i, flag in enumerate(tokens):
         if flag == "-include" or (i > 0 and tokens[i - 1] == "-include"):

@@ -152,12 +152,18 @@ $(OUT)/obj/firmware/core/%.o: OPT := $(CORE_OPT)
 DRIVERS  := firmware/drivers/mpu6050.cpp firmware/drivers/ak8963.cpp firmware/drivers/invensense_model.cpp
 PORTABLE := $(wildcard firmware/core/*.cpp) $(DRIVERS) $(wildcard firmware/app/*.cpp) \
             $(wildcard firmware/protocol/*.cpp)
-PLATFORM := $(wildcard firmware/platform/avr/*.cpp)
+# The soft-float routines the estimators' arithmetic calls most, faster than avr-libc's on their
+# common path (soft_float_*.S: avr-libc's own for every other case), in through the linker's
+# --wrap: every call of the routine goes to __wrap_<name>, avr-libc's stays __real_<name>.
+SOFT_FLOAT := $(wildcard firmware/platform/avr/soft_float_*.S)
+SOFT_FLOAT_LINK := -Wl,--wrap=__mulsf3
+LDFLAGS  += $(SOFT_FLOAT_LINK)
+PLATFORM := $(wildcard firmware/platform/avr/*.cpp) $(SOFT_FLOAT)
 BOARD_SRC := $(PORTABLE) $(PLATFORM) firmware/main/arduino_avr_board.cpp
 BENCH_SRC := $(wildcard firmware/core/*.cpp) firmware/platform/avr/avr_clock.cpp firmware/platform/avr/avr_uart_link.cpp \
-             firmware/platform/avr/cxx_runtime.cpp firmware/main/arduino_avr_bench.cpp
+             firmware/platform/avr/cxx_runtime.cpp $(SOFT_FLOAT) firmware/main/arduino_avr_bench.cpp
 
-obj = $(patsubst %.cpp,$(OUT)/obj/%.o,$(1))
+obj = $(patsubst %.S,$(OUT)/obj/%.o,$(patsubst %.cpp,$(OUT)/obj/%.o,$(1)))
 
 SIM      := build/avr/avr-board-sim
 
@@ -195,6 +201,11 @@ $(OUT)/obj/%.o: %.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/mavlink
 	@$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
 	@if grep -E "^firmware/[^ ]+:[0-9]+:[0-9]+: warning" $@.log; then rm -f $@; exit 1; fi
 	@echo "avr-g++ $(MCU) $<"
+
+$(OUT)/obj/%.o: %.S firmware/platform/avr/Makefile
+	@mkdir -p $(dir $@)
+	@avr-gcc -mmcu=$(MCU) -c $< -o $@
+	@echo "avr-gcc $(MCU) $<"
 
 # Linked, sized, and checked for the heap (nothing may pull malloc in) and against the chip's
 # budgets. The link itself runs with the regions raised, so that a program too large is measured
