@@ -86,6 +86,10 @@ RAM_SIZE   := 2048
 # on 932663d it measured 436 B (a parameter list, a set, a refused set, a save; the Mega running its
 # configuration 443-445 B). The reserve stays the highest reading until the ELF fits the chip.
 STACK_RESERVE ?= 562
+# The faster multiplication only (soft_float_multiply.S, 182 B: the 9D MEKF update 99,806 ->
+# 90,109 cycles, its longest at rest 109,873 -> 99,333); the faster addition (258 B more: 84,443,
+# longest 93,342) does not fit beside it (32,500 B of flash, 244 B over).
+SOFT_FLOAT_LINK := -Wl,--wrap=__mulsf3
 else
 ESTIMATORS ?= all
 # A transmit ring that holds a sample's default frames (ATTITUDE_QUATERNION, ATTITUDE, HIGHRES_IMU:
@@ -156,7 +160,9 @@ PORTABLE := $(wildcard firmware/core/*.cpp) $(DRIVERS) $(wildcard firmware/app/*
 # common path (soft_float_*.S: avr-libc's own for every other case), in through the linker's
 # --wrap: every call of the routine goes to __wrap_<name>, avr-libc's stays __real_<name>.
 SOFT_FLOAT := $(wildcard firmware/platform/avr/soft_float_*.S)
-SOFT_FLOAT_LINK := -Wl,--wrap=__mulsf3
+# Which of them a chip links is its block's SOFT_FLOAT_LINK above (by default all of them); the
+# others' sections are dropped (--gc-sections).
+SOFT_FLOAT_LINK ?= -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3
 LDFLAGS  += $(SOFT_FLOAT_LINK)
 PLATFORM := $(wildcard firmware/platform/avr/*.cpp) $(SOFT_FLOAT)
 BOARD_SRC := $(PORTABLE) $(PLATFORM) firmware/main/arduino_avr_board.cpp
