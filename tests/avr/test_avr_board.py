@@ -14,6 +14,7 @@ the reason, without avr-gcc or simavr (`make test-avr`)."""
 import json
 import math
 import os
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -397,19 +398,29 @@ def test_parameters_set_over_the_link_survive_a_restart_in_the_eeprom(board, tmp
         # the unchanged value echoed.
         from pymavlink import mavutil
 
+        # Resent as a ground station resends a PARAM_SET it had no answer to: the pty holds the
+        # telemetry sent while nobody read it, and, full, loses what comes next until the host has
+        # read it (as a USB-serial bridge does), so on a loaded machine the first answer, sent
+        # before the host got to its first read, can be lost (a refused set changes nothing).
         conn = mavutil.mavlink_connection(str(link), baud=1000000, source_system=255)
         try:
-            conn.mav.param_set_send(1, 1, name.encode(), 1000.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
             text = echo = None
-            while text is None or echo is None:
-                m = conn.recv_match(type=["STATUSTEXT", "PARAM_VALUE"], blocking=True, timeout=10)
-                assert m is not None, (text, echo)
-                if m.get_type() == "STATUSTEXT" and m.text.startswith(f"{name} 1000"):
-                    text = m.text
-                elif m.get_type() == "PARAM_VALUE" and m.param_id == name:
-                    echo = m.param_value
+            for _ in range(3):
+                conn.mav.param_set_send(1, 1, name.encode(), 1000.0, mavutil.mavlink.MAV_PARAM_TYPE_REAL32)
+                end = time.monotonic() + 5
+                while (text is None or echo is None) and time.monotonic() < end:
+                    m = conn.recv_match(type=["STATUSTEXT", "PARAM_VALUE"], blocking=True, timeout=1)
+                    if m is None:
+                        continue
+                    if m.get_type() == "STATUSTEXT" and m.text.startswith(f"{name} 1000"):
+                        text = m.text
+                    elif m.get_type() == "PARAM_VALUE" and m.param_id == name:
+                        echo = m.param_value
+                if text is not None and echo is not None:
+                    break
         finally:
             conn.close()
+        assert text is not None and echo is not None, (text, echo)
         assert text.startswith(f"{name} 1000 not in ") and echo == pytest.approx(0.75), (text, echo)
         saved = strapdown("params", "save", "--serial", str(link), "--timeout", "10")
         assert saved.returncode == 0, saved.stderr
