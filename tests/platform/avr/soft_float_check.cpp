@@ -358,7 +358,7 @@ Outcome g_outcome;
 void check(const char* name, Kind kind, Routine ours, Routine theirs, uint32_t seed) {
     compare(kind, ours, theirs, seed);
     const Outcome& outcome = g_outcome;
-    char line[420];
+    char line[600];  // the longest line, three mismatches kept: ~530 characters
     int n = snprintf(line, sizeof line, "{\"op\": \"%s\", \"seed\": %lu, \"pairs\": %lu, \"mismatches\": %lu, \"first\": [", name,
                      (unsigned long)seed, (unsigned long)kPairs, (unsigned long)outcome.mismatches);
     for (uint8_t k = 0; k < kKeptMismatches && k < outcome.mismatches; ++k)
