@@ -162,7 +162,8 @@ PORTABLE := $(wildcard firmware/core/*.cpp) $(DRIVERS) $(wildcard firmware/app/*
 SOFT_FLOAT := $(wildcard firmware/platform/avr/soft_float_*.S)
 # Which of them a chip links is its block's SOFT_FLOAT_LINK above (by default all of them); the
 # others' sections are dropped (--gc-sections).
-SOFT_FLOAT_LINK ?= -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3
+SOFT_FLOAT_ALL := -Wl,--wrap=__mulsf3 -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3
+SOFT_FLOAT_LINK ?= $(SOFT_FLOAT_ALL)
 LDFLAGS  += $(SOFT_FLOAT_LINK)
 PLATFORM := $(wildcard firmware/platform/avr/*.cpp) $(SOFT_FLOAT)
 BOARD_SRC := $(PORTABLE) $(PLATFORM) firmware/main/arduino_avr_board.cpp
@@ -258,14 +259,16 @@ $(OUT)/strapdown-bench-%.elf: $(call obj,$(filter-out firmware/main/arduino_avr_
 	avr-size $@
 
 # The check of the soft-float routines (tests/platform/avr/soft_float_check.cpp, run by
-# tests/platform/avr/test_soft_float.py): each routine SOFT_FLOAT_LINK wraps, against avr-libc's own
-# and against the host's IEEE arithmetic. Which routines it checks comes from SOFT_FLOAT_LINK itself
-# (-DSTRAPDOWN_CHECK_MUL=1 for --wrap=__mulsf3, ...), so that a routine wrapped later is checked
-# without a change here or in the program; the test fails when a wrapped routine goes unchecked.
+# tests/platform/avr/test_soft_float.py): every routine of soft_float_*.S (SOFT_FLOAT_ALL, on every
+# chip, whichever its board links: the Uno's board links the multiplication only), against
+# avr-libc's own and against the host's IEEE arithmetic. Which routines it checks comes from
+# SOFT_FLOAT_ALL itself (-DSTRAPDOWN_CHECK_MUL=1 for --wrap=__mulsf3, ...), so that a routine added
+# later is checked without a change here or in the program; the test fails when a routine a board
+# links goes unchecked.
 # A million pairs on the ATmega328P, the chip whose budgets the routines are for; a tenth of that on
 # the others, the same code on a core with 3-byte return addresses.
 SOFT_FLOAT_CHECK_PAIRS := $(if $(filter atmega328p,$(MCU)),1000000,100000)
-soft_float_checked = $(if $(findstring --wrap=__$(1)sf3,$(SOFT_FLOAT_LINK)),-DSTRAPDOWN_CHECK_$(2)=1)
+soft_float_checked = $(if $(findstring --wrap=__$(1)sf3,$(SOFT_FLOAT_ALL)),-DSTRAPDOWN_CHECK_$(2)=1)
 SOFT_FLOAT_CHECK_DEFS := -DSTRAPDOWN_CHECK_PAIRS=$(SOFT_FLOAT_CHECK_PAIRS)UL $(call soft_float_checked,mul,MUL) \
                          $(call soft_float_checked,add,ADD) $(call soft_float_checked,sub,SUB)
 soft-float-check: $(OUT)/soft-float-check.elf
@@ -276,7 +279,7 @@ $(OUT)/obj/soft-float-check/soft_float_check.o: tests/platform/avr/soft_float_ch
 	@echo "avr-g++ $(MCU) $<"
 $(OUT)/soft-float-check.elf: $(call obj,$(SOFT_FLOAT) firmware/platform/avr/avr_clock.cpp firmware/platform/avr/avr_uart_link.cpp \
                              firmware/platform/avr/cxx_runtime.cpp) $(OUT)/obj/soft-float-check/soft_float_check.o
-	$(CXX) $(LDFLAGS) $^ -o $@ -lm
+	$(CXX) $(filter-out $(SOFT_FLOAT_LINK),$(LDFLAGS)) $(SOFT_FLOAT_ALL) $^ -o $@ -lm
 	avr-size $@
 
 -include $(shell find $(OUT)/obj -name "*.d" 2>/dev/null)

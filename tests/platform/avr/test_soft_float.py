@@ -1,5 +1,5 @@
-"""The AVR's own soft-float routines (firmware/platform/avr/soft_float_*.S, linked in with the
-Makefile's SOFT_FLOAT_LINK) checked in simavr by tests/platform/avr/soft_float_check.cpp: each
+"""The AVR's own soft-float routines (firmware/platform/avr/soft_float_*.S; a board links those of
+the Makefile's SOFT_FLOAT_LINK, the check all of them, SOFT_FLOAT_ALL) checked in simavr by tests/platform/avr/soft_float_check.cpp: each
 routine against avr-libc's on the chip (their results' bits, pair by pair), and its results against
 the host's IEEE binary32 arithmetic (numpy's float32, round to nearest even, with subnormals) through
 a hash. The host redraws the program's operand pairs with the same generator (xorshift32 and the
@@ -220,9 +220,10 @@ def host_expectation(op, seed, pairs):
             "class_pairs": [int(np.sum(pair_class == c)) for c in range(4)]}
 
 
-def wrapped_routines(mcu):
-    """The routines the link wraps, by the program's names: --wrap=__mulsf3 is "mul"."""
-    wraps = re.findall(r"--wrap=(\S+)", makefile_value("SOFT_FLOAT_LINK", mcu))
+def wrapped_routines(mcu, variable="SOFT_FLOAT_ALL"):
+    """The routines a link wraps, by the program's names: --wrap=__mulsf3 is "mul" (the check's
+    link: every routine of soft_float_*.S; SOFT_FLOAT_LINK: those the chip's board links)."""
+    wraps = re.findall(r"--wrap=(\S+)", makefile_value(variable, mcu))
     names = []
     for symbol in wraps:
         match = re.fullmatch(r"__(\w+)sf3", symbol)
@@ -253,7 +254,9 @@ def test_soft_float_routines_agree_with_avr_libc_and_ieee(mcu):
     elf = BUILD / mcu / "soft-float-check.elf"
     pairs = int(makefile_value("SOFT_FLOAT_CHECK_PAIRS", mcu))
     routines = wrapped_routines(mcu)
-    assert routines, "SOFT_FLOAT_LINK wraps no routine: nothing to check"
+    assert routines, "SOFT_FLOAT_ALL wraps no routine: nothing to check"
+    board_links = wrapped_routines(mcu, "SOFT_FLOAT_LINK")
+    assert set(board_links) <= set(routines), f"the board links {board_links}, the check covers {routines}"
     stdout, _ = run_stdout(elf, seconds=len(routines) * pairs * SIMULATED_SECONDS_PER_PAIR + 1, mcu=mcu,
                            timeout=int(len(routines) * pairs * WALL_SECONDS_PER_PAIR) + 60)
     lines = [json.loads(line) for line in stdout.decode().splitlines() if line.startswith("{")]
