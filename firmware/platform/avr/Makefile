@@ -63,10 +63,10 @@ APP_OPT    := -mstrict-X -fno-tree-loop-optimize -fno-move-loop-invariants
 # (custom_app_only_flags, custom_core_flags), which pio_prebuild.py applies to the core's objects.
 CORE_OPT   := -mstrict-X -fno-move-loop-invariants -fno-split-wide-types -fno-tree-loop-ivcanon -finline-limit=20 -fno-tree-pre \
               -fno-tree-dominator-opts
-# 50 Hz: the whole application keeps 111 Hz with the MPU-6050 and 100 Hz with the MPU-9250 (make
-# bench-avr's app_max_rate_hz, the sensor at 200 Hz): the MEKF's 9D update is ~100,000 cycles
-# (105,000 at rest, 110,000 at most) against 6D's ~87,000, which leaves 100 Hz no room for the link
-# in 9D; 50 Hz keeps both with the CPU half free; SD_RATE_HZ changes it (stored in the EEPROM).
+# 50 Hz: the whole application keeps 117 Hz with the MPU-6050 and 106 Hz with the MPU-9250 (make
+# bench-avr's app_max_rate_hz, the sensor at 200 Hz): the MEKF's 9D update is ~90,000 cycles
+# (95,000 at rest, 99,300 at most) against 6D's ~79,000, which leaves 100 Hz little room for the
+# link in 9D; 50 Hz keeps both with the CPU half free; SD_RATE_HZ changes it (stored in the EEPROM).
 RATE_HZ    ?= 50
 FLASH_BUDGET := 32256
 RAM_SIZE   := 2048
