@@ -1,6 +1,6 @@
 // The check of the AVR's own soft-float routines (firmware/platform/avr/soft_float_*.S), run in
 // simavr by tests/platform/avr/test_soft_float.py. Each routine the link wraps (the Makefile's
-// SOFT_FLOAT_LINK, which gives this program -DSTRAPDOWN_CHECK_MUL=1 and so on) is called side by
+// SOFT_FLOAT_ALL, which gives this program -DSTRAPDOWN_CHECK_MUL=1 and so on) is called side by
 // side with avr-libc's, __wrap___X against __real___X, on operand pairs of every class; their
 // results must have the same bits (or both be a NaN). A hash of our results goes to the host, which
 // draws the same pairs from the same generator and hashes its own IEEE binary32 results: avr-libc
