@@ -1,7 +1,8 @@
 ; float + float and float − float for the AVR (avr-gcc's __addsf3, __subsf3), the estimators'
 ; second most frequent operations: a 9D estimator update makes ~210 of them. avr-libc's take
-; ~140 cycles each (two calls to unpack, general alignment and normalisation loops, one more call
-; to round); these take ~80 on the common path: both operands normal with biased exponents 25–253.
+; ~120 cycles each, not counting the call (two calls to unpack, general alignment and normalisation
+; loops, one more call to round); these take ~97 on random pairs of the common path, fewer when the
+; exponents are close (the alignment's bit loop): both operands normal, biased exponents 25–253.
 ; Then the sum is normal too (or an exact zero, or an infinity on overflow): a difference that
 ; cancels leaves at least the smaller operand's last bit, 2^(25 − 150) > 2^-126. Every other case
 ; is avr-libc's: the operands are passed on untouched to __real___addsf3 (b's sign turned first for

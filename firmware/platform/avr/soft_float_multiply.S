@@ -1,8 +1,8 @@
 ; float × float for the AVR (avr-gcc's __mulsf3), the estimators' most frequent operation: a 9D
-; estimator update makes ~285 of them. avr-libc's __mulsf3 (libm's fplib) takes ~132 cycles a
-; product: it unpacks both operands through two calls (__fp_split3, __fp_splitA), multiplies, then
-; normalises and rounds in general loops and one more call (__fp_round). This one takes ~97 on
-; the common path: both operands normal numbers (biased exponent 1–254) and the product's exponent
+; estimator update makes ~285 of them. avr-libc's __mulsf3 (libm's fplib) takes ~120 cycles a
+; product, not counting the call: it unpacks both operands through two calls (__fp_split3,
+; __fp_splitA), multiplies, then normalises and rounds in general loops and one more call
+; (__fp_round). This one takes ~89 on the common path (tests/platform/avr's check measures both): both operands normal numbers (biased exponent 1–254) and the product's exponent
 ; within 1–253 before normalisation. It unpacks and packs in place, forms the 48-bit product of the
 ; two 24-bit significands with nine MULs (the three diagonal products moved, not added, into their
 ; bytes), and rounds to nearest, ties to even, as IEEE 754 does: the same bits as avr-libc (and as
