@@ -261,20 +261,15 @@ $(OUT)/strapdown-bench-%.elf: $(call obj,$(filter-out firmware/main/arduino_avr_
 # The check of the soft-float routines (tests/platform/avr/soft_float_check.cpp, run by
 # tests/platform/avr/test_soft_float.py): every routine of soft_float_*.S (SOFT_FLOAT_ALL, on every
 # chip, whichever its board links: the Uno's board links the multiplication only), against
-# avr-libc's own and against the host's IEEE arithmetic. Which routines it checks comes from
-# SOFT_FLOAT_ALL itself (-DSTRAPDOWN_CHECK_MUL=1 for --wrap=__mulsf3, ...), so that a routine added
-# later is checked without a change here or in the program; the test fails when a routine a board
-# links goes unchecked.
+# avr-libc's own and against the host's IEEE arithmetic; the test fails when a routine
+# SOFT_FLOAT_ALL or a board links goes unchecked.
 # A million pairs on the ATmega328P, the chip whose budgets the routines are for; a tenth of that on
 # the others, the same code on a core with 3-byte return addresses.
 SOFT_FLOAT_CHECK_PAIRS := $(if $(filter atmega328p,$(MCU)),1000000,100000)
-soft_float_checked = $(if $(findstring --wrap=__$(1)sf3,$(SOFT_FLOAT_ALL)),-DSTRAPDOWN_CHECK_$(2)=1)
-SOFT_FLOAT_CHECK_DEFS := -DSTRAPDOWN_CHECK_PAIRS=$(SOFT_FLOAT_CHECK_PAIRS)UL $(call soft_float_checked,mul,MUL) \
-                         $(call soft_float_checked,add,ADD) $(call soft_float_checked,sub,SUB)
 soft-float-check: $(OUT)/soft-float-check.elf
 $(OUT)/obj/soft-float-check/soft_float_check.o: tests/platform/avr/soft_float_check.cpp $(MAVLINK_H) $(RECEIVE_CRCS) firmware/platform/avr/Makefile
 	@mkdir -p $(dir $@)
-	@$(CXX) $(CPPFLAGS) $(SOFT_FLOAT_CHECK_DEFS) $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
+	@$(CXX) $(CPPFLAGS) -DSTRAPDOWN_CHECK_PAIRS=$(SOFT_FLOAT_CHECK_PAIRS)UL $(CXXFLAGS) $(OPT) -MMD -MP -c $< -o $@ 2> $@.log || { cat $@.log; exit 1; }
 	@if grep -E "^(firmware|tests)/[^ ]+:[0-9]+:[0-9]+: warning" $@.log; then rm -f $@; exit 1; fi
 	@echo "avr-g++ $(MCU) $<"
 $(OUT)/soft-float-check.elf: $(call obj,$(SOFT_FLOAT) firmware/platform/avr/avr_clock.cpp firmware/platform/avr/avr_uart_link.cpp \

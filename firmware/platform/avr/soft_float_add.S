@@ -18,6 +18,10 @@
 ; subtraction's borrow from the sticky bit stays below the round position, so exact, above and
 ; below half are told apart as in the exact difference. With exponents 0 or 1 apart nothing falls
 ; below the guard byte and the difference is exact before rounding.
+; The exponents' unpacking and the round-and-pack tail are written as in soft_float_multiply.S, not
+; shared with it: the product is formed where its operands are not (its significand ends in
+; r18:r27:r31), so a common tail would cost each product moves into these registers and a jump,
+; and the Uno links the multiplication alone.
 ;
 ; Linked with -Wl,--wrap=__addsf3 -Wl,--wrap=__subsf3 (as soft_float_multiply.S: every call
 ; comes here, avr-libc's routine is __real___addsf3, its object kept whole for its other users).

@@ -1,6 +1,6 @@
 // The check of the AVR's own soft-float routines (firmware/platform/avr/soft_float_*.S), run in
-// simavr by tests/platform/avr/test_soft_float.py. Each routine the link wraps (the Makefile's
-// SOFT_FLOAT_ALL, which gives this program -DSTRAPDOWN_CHECK_MUL=1 and so on) is called side by
+// simavr by tests/platform/avr/test_soft_float.py. Each routine of soft_float_*.S (linked with all
+// of the Makefile's SOFT_FLOAT_ALL wraps, whichever a chip's board links) is called side by
 // side with avr-libc's, __wrap___X against __real___X, on operand pairs of every class; their
 // results must have the same bits (or both be a NaN). A hash of our results goes to the host, which
 // draws the same pairs from the same generator and hashes its own IEEE binary32 results: avr-libc
@@ -380,15 +380,9 @@ int main() {
     sei();
     g_link.begin(1000000UL, 1000000UL);
     // A fixed seed per routine (any nonzero word): the host reads it from the line.
-#if STRAPDOWN_CHECK_MUL
     check("mul", Kind::multiplication, __wrap___mulsf3, __real___mulsf3, 0x9e3779b9UL);
-#endif
-#if STRAPDOWN_CHECK_ADD
     check("add", Kind::addition, __wrap___addsf3, __real___addsf3, 0x7f4a7c15UL);
-#endif
-#if STRAPDOWN_CHECK_SUB
     check("sub", Kind::subtraction, __wrap___subsf3, __real___subsf3, 0x94d049bbUL);
-#endif
     print("{\"done\": true}\n");
     g_clock.delayMs(5);  // the rest of the line leaves the ring (at 1 Mbaud: 10 µs a byte)
     cli();
